@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(charmix VERSION 0.1.0 LANGUAGES CXX)
+
+option(CHARMIX_BUILD_TESTS "Build the gtest suites" ON)
+option(CHARMIX_BUILD_BENCH "Build the Google Benchmark harnesses" OFF)
+option(CHARMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Compiler flags live in INTERFACE targets.
+add_library(charmix_warnings INTERFACE)
+target_compile_options(charmix_warnings INTERFACE -Wall -Wextra)
+add_library(charmix_sanitizers INTERFACE)
+if(CHARMIX_SANITIZE)
+  target_compile_options(charmix_sanitizers INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(charmix_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(TBB CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OpenImageIO target lists /usr/include/opencv4, which is not installed.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+  list(FILTER _oiio_inc EXCLUDE REGEX "opencv4")
+  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+endif()
+
+add_subdirectory(src)
+add_subdirectory(pipeline)
+
+if(CHARMIX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CHARMIX_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

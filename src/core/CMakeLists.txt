@@ -1,0 +1,8 @@
+target_sources(charmix PRIVATE
+  cli.cpp
+  clip_sampler.cpp
+  math.cpp
+  palette.cpp
+  rig_builder.cpp
+  sha256.cpp
+  skeleton.cpp)

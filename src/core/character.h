@@ -1,0 +1,87 @@
+/// @file character.h
+/// @brief A rigged character in rest pose: node graph, skeleton, skinned mesh and clips,
+/// independent of the file format it came from.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "core/skeleton.h"
+
+namespace charmix {
+
+/// One node of the source scene graph (glTF), kept so clips can be sampled through
+/// animated non-joint ancestors.
+struct SceneNode {
+  std::string name;
+  int parent = -1;
+  bool hasMatrix = false;  ///< glTF `matrix` given (such nodes are not animated)
+  Mat4 matrix;             ///< local matrix when hasMatrix
+  Trs trs;                 ///< local TRS otherwise
+  int bone = -1;           ///< index of the bone this node is, or -1
+};
+
+/// Up to kMaxInfluences (bone, weight) pairs per vertex; weights sum to 1, unused slots
+/// have weight 0 and bone -1.
+constexpr int kMaxInfluences = 8;
+struct SkinInfluences {
+  std::array<int, kMaxInfluences> bone;
+  std::array<float, kMaxInfluences> weight;
+  SkinInfluences() {
+    bone.fill(-1);
+    weight.fill(0.f);
+  }
+};
+
+/// The rest-pose triangle mesh in world space, all primitives merged.
+struct RestMesh {
+  std::vector<Vec3> positions;                ///< #V, world units
+  std::vector<std::array<int, 3>> triangles;  ///< #F, indices into positions
+  std::vector<SkinInfluences> influences;     ///< #V
+  std::vector<int> labels;                    ///< #V: bone of max weight (paper §4)
+};
+
+enum class ChannelPath { Translation, Rotation, Scale };
+enum class Interpolation { Linear, Step, CubicSpline };
+
+/// One animation channel: keyframes for one node property.
+struct Channel {
+  int node = -1;
+  ChannelPath path = ChannelPath::Translation;
+  Interpolation interpolation = Interpolation::Linear;
+  std::vector<float> times;  ///< seconds, increasing
+  /// Components per key: 3 (T, S) or 4 (R, xyzw); CUBICSPLINE stores in-tangent, value,
+  /// out-tangent for every key, as glTF does.
+  std::vector<float> values;
+};
+
+struct Clip {
+  std::string name;  ///< may be empty (CesiumMan's walk): refer to clips by index too
+  int index = 0;
+  double start = 0;     ///< earliest key time, seconds
+  double duration = 0;  ///< latest minus earliest key time, seconds
+  std::vector<Channel> channels;
+};
+
+struct SourceInfo {
+  std::string file;    ///< path as given
+  std::string format;  ///< "gltf", "glb" or "rignet"
+  std::string sha256;  ///< of the main file
+  std::vector<std::string> sideFiles;  ///< external buffers, hashed into `sha256` in order
+};
+
+struct Character {
+  std::string name;
+  SourceInfo source;
+  std::vector<SceneNode> nodes;  ///< empty for RigNet input
+  Skeleton skeleton;
+  RestMesh mesh;
+  std::vector<Clip> clips;
+  int rigidMeshes = 0;  ///< unskinned meshes attached to a joint
+  int skins = 0;
+};
+
+}  // namespace charmix

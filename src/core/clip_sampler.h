@@ -1,0 +1,28 @@
+/// @file clip_sampler.h
+/// @brief Samples animation clips (translation, rotation, scale; LINEAR, STEP,
+/// CUBICSPLINE) into node and bone transforms.
+#pragma once
+
+#include <vector>
+
+#include "core/character.h"
+
+namespace charmix {
+
+/// Local TRS of every scene node at `time` seconds (clamped to the channel's keys); nodes
+/// a clip does not animate keep their rest TRS. Size = character.nodes.size().
+std::vector<Trs> sampleClip(const Character& character, const Clip& clip, double time);
+
+/// World matrices of every node for the given local TRS (see sampleClip). Nodes with a
+/// glTF `matrix` and no animated property keep that matrix.
+std::vector<Mat4> nodeWorldMatrices(const Character& character, const std::vector<Trs>& local,
+                                    const Clip* clip);
+
+/// Per-bone world matrices at `time` (index = bone).
+std::vector<Mat4> boneWorldMatrices(const Character& character, const Clip& clip, double time);
+
+/// Per-bone local transforms at `time`: relative to the parent bone's world matrix (through
+/// any non-joint nodes between them), or world for roots. Index = bone.
+std::vector<Mat4> boneLocalMatrices(const Character& character, const Clip& clip, double time);
+
+}  // namespace charmix

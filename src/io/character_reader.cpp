@@ -1,0 +1,29 @@
+#include "io/character_reader.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "core/rig_builder.h"
+#include "io/gltf_reader.h"
+#include "io/rignet_reader.h"
+
+namespace charmix {
+
+Character loadCharacter(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  Character ch;
+  if (ext == ".glb" || ext == ".gltf") {
+    ch = readGltfCharacter(path);
+  } else if (ext == ".obj") {
+    ch = readRignetCharacter(path);
+  } else {
+    throw UnsupportedError(path, "", "unknown character format '" + ext +
+                                         "' (expected .glb, .gltf or RigNet .obj)");
+  }
+  completeRig(ch);
+  return ch;
+}
+
+}  // namespace charmix

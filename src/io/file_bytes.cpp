@@ -1,0 +1,80 @@
+#include "io/file_bytes.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "core/errors.h"
+
+namespace charmix {
+
+std::vector<unsigned char> readFileBytes(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path, "", "read failed");
+  return bytes;
+}
+
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  static std::atomic<int> counter{0};
+  temp_ = path_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+}
+
+AtomicFile::~AtomicFile() {
+  if (!committed_) std::remove(temp_.c_str());
+}
+
+void AtomicFile::write(const std::string& data) {
+  int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw IoError(path_, std::string("cannot create: ") + std::strerror(errno));
+  size_t off = 0;
+  while (off < data.size()) {
+    ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      int e = errno;
+      ::close(fd);
+      throw IoError(path_, std::string("write failed: ") + std::strerror(e));
+    }
+    off += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0)
+    throw IoError(path_, std::string("flush failed: ") + std::strerror(errno));
+}
+
+void AtomicFile::commit() {
+  if (std::rename(temp_.c_str(), path_.c_str()) != 0)
+    throw IoError(path_, std::string("cannot move into place: ") + std::strerror(errno));
+  committed_ = true;
+}
+
+void writeFileAtomic(const std::string& path, const std::string& data) {
+  AtomicFile f(path);
+  f.write(data);
+  f.commit();
+}
+
+void checkReplaceable(const std::string& path, const std::string& marker, bool force) {
+  std::error_code ec;
+  if (force || !std::filesystem::exists(path, ec)) return;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.find(marker) == std::string::npos)
+    throw IoError(path, "exists and was not written by charmix; pass --force to replace it");
+}
+
+}  // namespace charmix

@@ -1,0 +1,44 @@
+/// @file file_bytes.h
+/// @brief Whole-file reads and crash-safe writes: outputs go to a temporary file in the
+/// destination folder and are renamed into place only once complete, so build graphs
+/// never see half a file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace charmix {
+
+/// The bytes of `path`. @throws InputError when it cannot be opened or read.
+std::vector<unsigned char> readFileBytes(const std::string& path);
+
+/// A file being written: `tempPath()` is a unique sibling of `path`; commit() flushes it
+/// and renames it over `path`; the destructor removes the temporary if not committed.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::string& tempPath() const { return temp_; }
+  /// Writes `data` to the temporary file (replacing what it held).
+  void write(const std::string& data);
+  /// Renames the temporary into place. @throws IoError.
+  void commit();
+
+ private:
+  std::string path_, temp_;
+  bool committed_ = false;
+};
+
+/// Writes `data` to `path` atomically. @throws IoError.
+void writeFileAtomic(const std::string& path, const std::string& data);
+
+/// Refuses to replace a file a user made: an existing `path` may be replaced only when
+/// `force` is set or its first `probeBytes` bytes contain `marker` (a charmix format tag).
+/// @throws IoError naming the file otherwise.
+void checkReplaceable(const std::string& path, const std::string& marker, bool force);
+
+}  // namespace charmix

@@ -1,0 +1,614 @@
+#include "io/gltf_reader.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <set>
+
+#include "core/errors.h"
+#include "core/sha256.h"
+#include "io/file_bytes.h"
+
+namespace charmix {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Images are never needed: skip decoding (and tolerate missing texture files).
+bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                 const unsigned char*, int, void*) {
+  return true;
+}
+
+std::string firstLine(const std::string& s) {
+  std::string t = s;
+  while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
+  auto nl = t.find('\n');
+  if (nl != std::string::npos) t = t.substr(0, nl);
+  return t;
+}
+
+int componentSize(int componentType) {
+  switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    default:
+      return 0;
+  }
+}
+
+int typeComponents(int type) {
+  switch (type) {
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
+  }
+}
+
+/// Reads accessors with full bounds checks, so a malformed file is an InputError and
+/// never an out-of-bounds read.
+class AccessorReader {
+ public:
+  AccessorReader(const tinygltf::Model& model, const std::string& file)
+      : model_(model), file_(file) {}
+
+  /// Elements of accessor `index` as floats (normalised integers mapped to [0,1]/[-1,1]),
+  /// `components` per element. `want` lists the allowed component counts.
+  std::vector<double> floats(int index, std::initializer_list<int> want, int* components) const {
+    const tinygltf::Accessor& a = accessor(index, want, components);
+    std::vector<double> out(a.count * *components, 0.0);
+    forEachComponent(index, a, *components, [&](size_t i, const unsigned char* p) {
+      double v = 0;
+      switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+          float f;
+          std::memcpy(&f, p, 4);
+          v = f;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+          v = a.normalized ? *p / 255.0 : *p;
+          break;
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+          v = a.normalized ? std::max(*reinterpret_cast<const int8_t*>(p) / 127.0, -1.0)
+                           : *reinterpret_cast<const int8_t*>(p);
+          break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+          uint16_t u;
+          std::memcpy(&u, p, 2);
+          v = a.normalized ? u / 65535.0 : u;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+          int16_t s;
+          std::memcpy(&s, p, 2);
+          v = a.normalized ? std::max(s / 32767.0, -1.0) : s;
+          break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+          uint32_t u;
+          std::memcpy(&u, p, 4);
+          v = u;
+          break;
+        }
+        default:
+          throw InputError(file_, field(index), "unsupported componentType");
+      }
+      out[i] = v;
+    });
+    return out;
+  }
+
+  /// Elements of an integer accessor (indices, JOINTS_n).
+  std::vector<uint32_t> ints(int index, std::initializer_list<int> want, int* components) const {
+    const tinygltf::Accessor& a = accessor(index, want, components);
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
+      throw InputError(file_, field(index), "integer data expected, found FLOAT");
+    std::vector<uint32_t> out(a.count * *components, 0);
+    forEachComponent(index, a, *components, [&](size_t i, const unsigned char* p) {
+      switch (componentSize(a.componentType)) {
+        case 1:
+          out[i] = *p;
+          break;
+        case 2: {
+          uint16_t u;
+          std::memcpy(&u, p, 2);
+          out[i] = u;
+          break;
+        }
+        default: {
+          uint32_t u;
+          std::memcpy(&u, p, 4);
+          out[i] = u;
+        }
+      }
+    });
+    return out;
+  }
+
+  size_t count(int index) const { return model_.accessors.at(index).count; }
+  std::string field(int index) const { return "accessors[" + std::to_string(index) + "]"; }
+
+ private:
+  const tinygltf::Accessor& accessor(int index, std::initializer_list<int> want,
+                                     int* components) const {
+    if (index < 0 || index >= static_cast<int>(model_.accessors.size()))
+      throw InputError(file_, field(index), "no such accessor");
+    const tinygltf::Accessor& a = model_.accessors[index];
+    int c = typeComponents(a.type);
+    if (std::find(want.begin(), want.end(), c) == want.end())
+      throw InputError(file_, field(index), "unexpected accessor type");
+    if (componentSize(a.componentType) == 0)
+      throw InputError(file_, field(index), "invalid componentType");
+    if (a.sparse.isSparse)
+      throw UnsupportedError(file_, field(index), "sparse accessors are not supported");
+    *components = c;
+    return a;
+  }
+
+  template <class F>
+  void forEachComponent(int index, const tinygltf::Accessor& a, int components, F&& f) const {
+    if (a.count == 0) return;
+    if (a.bufferView < 0) return;  // glTF: all zeros
+    if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
+      throw InputError(file_, field(index) + ".bufferView", "no such bufferView");
+    const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
+      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "].buffer",
+                       "no such buffer");
+    const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
+    size_t csize = componentSize(a.componentType);
+    size_t elem = csize * components;
+    size_t stride = view.byteStride ? view.byteStride : elem;
+    if (stride < elem)
+      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "].byteStride",
+                       "smaller than the element size");
+    if (view.byteOffset + view.byteLength > buffer.data.size())
+      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "]",
+                       "runs past the end of buffer " + std::to_string(view.buffer));
+    size_t need = a.byteOffset + stride * (a.count - 1) + elem;
+    if (need > view.byteLength)
+      throw InputError(file_, field(index),
+                       "runs past the end of its bufferView (" + std::to_string(need) + " > " +
+                           std::to_string(view.byteLength) + " bytes)");
+    const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
+    for (size_t e = 0; e < a.count; ++e)
+      for (int k = 0; k < components; ++k) f(e * components + k, base + e * stride + k * csize);
+  }
+
+  const tinygltf::Model& model_;
+  std::string file_;
+};
+
+Trs nodeTrs(const tinygltf::Node& n) {
+  Trs t;
+  if (n.translation.size() == 3) t.translation = {n.translation[0], n.translation[1], n.translation[2]};
+  if (n.rotation.size() == 4) t.rotation = {n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]};
+  if (n.scale.size() == 3) t.scale = {n.scale[0], n.scale[1], n.scale[2]};
+  return t;
+}
+
+void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
+               tinygltf::Model* model) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(ignoreImage, nullptr);
+  std::string err, warn;
+  std::string base = fs::path(path).parent_path().string();
+  bool isGlb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+  bool ok;
+  if (isGlb) {
+    ok = loader.LoadBinaryFromMemory(model, &err, &warn, bytes.data(),
+                                     static_cast<unsigned>(bytes.size()), base);
+  } else {
+    ok = loader.LoadASCIIFromString(model, &err, &warn,
+                                    reinterpret_cast<const char*>(bytes.data()),
+                                    static_cast<unsigned>(bytes.size()), base);
+  }
+  if (!ok) {
+    std::string msg = firstLine(err.empty() ? warn : err);
+    if (msg.empty()) msg = "not a valid glTF file";
+    throw InputError(path, "", (isGlb ? "invalid .glb: " : "invalid glTF: ") + msg);
+  }
+}
+
+}  // namespace
+
+Character readGltfCharacter(const std::string& path) {
+  std::vector<unsigned char> bytes = readFileBytes(path);
+  if (bytes.empty()) throw InputError(path, "", "file is empty");
+
+  tinygltf::Model model;
+  loadModel(path, bytes, &model);
+  AccessorReader acc(model, path);
+
+  Character ch;
+  ch.name = fs::path(path).stem().string();
+  ch.source.file = path;
+  ch.source.format = (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) ? "glb" : "gltf";
+  {
+    Sha256 h;
+    h.update(bytes.data(), bytes.size());
+    for (const auto& b : model.buffers) {
+      if (b.uri.empty() || b.uri.rfind("data:", 0) == 0) continue;
+      ch.source.sideFiles.push_back(b.uri);
+      h.update(b.data.data(), b.data.size());
+    }
+    ch.source.sha256 = h.hexDigest();
+  }
+
+  // --- node graph: parents, cycle check, rest world matrices
+  const int nodeCount = static_cast<int>(model.nodes.size());
+  ch.nodes.resize(nodeCount);
+  for (int i = 0; i < nodeCount; ++i) {
+    const tinygltf::Node& n = model.nodes[i];
+    SceneNode& s = ch.nodes[i];
+    s.name = n.name;
+    if (n.matrix.size() == 16) {
+      s.hasMatrix = true;
+      s.matrix = Mat4::fromColumnMajor(n.matrix.data());
+      s.trs = decompose(s.matrix);
+    } else {
+      s.trs = nodeTrs(n);
+    }
+    std::string field = "nodes[" + std::to_string(i) + "]";
+    if (!isFinite(s.hasMatrix ? s.matrix : toMat4(s.trs)))
+      throw InputError(path, field, "non-finite transform");
+  }
+  for (int i = 0; i < nodeCount; ++i) {
+    for (int c : model.nodes[i].children) {
+      std::string field = "nodes[" + std::to_string(i) + "].children";
+      if (c < 0 || c >= nodeCount) throw InputError(path, field, "no such node " + std::to_string(c));
+      if (c == i) throw InputError(path, field, "node is its own child (cycle)");
+      if (ch.nodes[c].parent >= 0)
+        throw InputError(path, field,
+                         "node " + std::to_string(c) + " has two parents (" +
+                             std::to_string(ch.nodes[c].parent) + " and " + std::to_string(i) +
+                             "), or the node graph has a cycle");
+      ch.nodes[c].parent = i;
+    }
+  }
+  for (int i = 0; i < nodeCount; ++i) {  // each node has one parent; a cycle never reaches a root
+    int steps = 0;
+    for (int p = ch.nodes[i].parent; p >= 0; p = ch.nodes[p].parent)
+      if (++steps > nodeCount)
+        throw InputError(path, "nodes[" + std::to_string(i) + "]",
+                         "the node graph has a cycle through this node");
+  }
+  std::vector<Mat4> world(nodeCount);
+  std::vector<char> done(nodeCount, 0);
+  std::function<const Mat4&(int)> worldOf = [&](int i) -> const Mat4& {
+    if (!done[i]) {
+      Mat4 local = ch.nodes[i].hasMatrix ? ch.nodes[i].matrix : toMat4(ch.nodes[i].trs);
+      world[i] = ch.nodes[i].parent >= 0 ? worldOf(ch.nodes[i].parent) * local : local;
+      done[i] = 1;
+    }
+    return world[i];
+  };
+  for (int i = 0; i < nodeCount; ++i) worldOf(i);
+
+  // --- joints: union over skins, ordered depth-first so parents precede children
+  if (model.skins.empty())
+    throw InputError(path, "skins", "no skin: the file has no rigged character");
+  ch.skins = static_cast<int>(model.skins.size());
+  std::vector<char> isJoint(nodeCount, 0);
+  for (size_t s = 0; s < model.skins.size(); ++s) {
+    const auto& joints = model.skins[s].joints;
+    if (joints.empty())
+      throw InputError(path, "skins[" + std::to_string(s) + "].joints", "skin has no joints");
+    for (int j : joints) {
+      if (j < 0 || j >= nodeCount)
+        throw InputError(path, "skins[" + std::to_string(s) + "].joints",
+                         "no such node " + std::to_string(j));
+      isJoint[j] = 1;
+    }
+  }
+  std::vector<std::vector<int>> kids(nodeCount);
+  std::vector<int> topNodes;
+  for (int i = 0; i < nodeCount; ++i) {
+    if (ch.nodes[i].parent < 0) topNodes.push_back(i);
+  }
+  for (int i = 0; i < nodeCount; ++i)
+    for (int c : model.nodes[i].children) kids[i].push_back(c);
+
+  Skeleton& sk = ch.skeleton;
+  std::function<void(int, int)> visit = [&](int node, int parentBone) {
+    int me = parentBone;
+    if (isJoint[node]) {
+      Bone b;
+      b.node = node;
+      b.parent = parentBone;
+      b.head = world[node].translation();
+      me = sk.size();
+      if (parentBone >= 0) sk.bones[parentBone].children.push_back(me);
+      sk.bones.push_back(b);
+      ch.nodes[node].bone = me;
+    }
+    for (int c : kids[node]) visit(c, me);
+  };
+  for (int r : topNodes) visit(r, -1);
+
+  // Deterministic unique names: glTF name, else node_<index>; repeats get #2, #3, ...
+  {
+    std::set<std::string> used;
+    for (Bone& b : sk.bones) {
+      std::string base = ch.nodes[b.node].name;
+      if (base.empty()) base = "node_" + std::to_string(b.node);
+      std::string name = base;
+      for (int k = 2; used.count(name); ++k) name = base + "#" + std::to_string(k);
+      used.insert(name);
+      b.name = name;
+      if (!isFinite(b.head))
+        throw InputError(path, "nodes[" + std::to_string(b.node) + "]", "non-finite joint position");
+    }
+  }
+
+  // --- geometry
+  auto addInfluence = [](SkinInfluences& inf, std::vector<std::pair<int, double>>& acc) {
+    std::sort(acc.begin(), acc.end(), [](auto& a, auto& b) {
+      return a.second != b.second ? a.second > b.second : a.first < b.first;
+    });
+    double sum = 0;
+    int n = std::min<int>(kMaxInfluences, static_cast<int>(acc.size()));
+    for (int i = 0; i < n; ++i) sum += acc[i].second;
+    for (int i = 0; i < n; ++i) {
+      inf.bone[i] = acc[i].first;
+      inf.weight[i] = static_cast<float>(acc[i].second / sum);
+    }
+  };
+  // Nearest joint at or above a node, as a bone index.
+  auto jointAbove = [&](int node) {
+    for (int p = node; p >= 0; p = ch.nodes[p].parent)
+      if (ch.nodes[p].bone >= 0) return ch.nodes[p].bone;
+    return -1;
+  };
+
+  RestMesh& mesh = ch.mesh;
+  for (int ni = 0; ni < nodeCount; ++ni) {
+    const tinygltf::Node& node = model.nodes[ni];
+    if (node.mesh < 0) continue;
+    std::string nodeField = "nodes[" + std::to_string(ni) + "]";
+    if (node.mesh >= static_cast<int>(model.meshes.size()))
+      throw InputError(path, nodeField + ".mesh", "no such mesh");
+    const bool skinned = node.skin >= 0;
+    int rigidBone = -1;
+    std::vector<Mat4> jointMatrices;
+    std::vector<int> jointBone;
+    if (skinned) {
+      if (node.skin >= static_cast<int>(model.skins.size()))
+        throw InputError(path, nodeField + ".skin", "no such skin");
+      const tinygltf::Skin& skin = model.skins[node.skin];
+      std::string skinField = "skins[" + std::to_string(node.skin) + "]";
+      std::vector<double> ibm;
+      if (skin.inverseBindMatrices >= 0) {
+        int comps;
+        ibm = acc.floats(skin.inverseBindMatrices, {16}, &comps);
+        if (acc.count(skin.inverseBindMatrices) < skin.joints.size())
+          throw InputError(path, skinField + ".inverseBindMatrices",
+                           "fewer matrices than joints");
+      }
+      for (size_t j = 0; j < skin.joints.size(); ++j) {
+        Mat4 ib;
+        if (!ibm.empty()) ib = Mat4::fromColumnMajor(&ibm[j * 16]);
+        if (!isFinite(ib))
+          throw InputError(path, skinField + ".inverseBindMatrices", "non-finite matrix");
+        jointMatrices.push_back(world[skin.joints[j]] * ib);
+        jointBone.push_back(ch.nodes[skin.joints[j]].bone);
+      }
+    } else {
+      rigidBone = jointAbove(ni);
+      if (rigidBone < 0) continue;  // scenery: not part of the character
+      ++ch.rigidMeshes;
+    }
+
+    const tinygltf::Mesh& m = model.meshes[node.mesh];
+    for (size_t pi = 0; pi < m.primitives.size(); ++pi) {
+      const tinygltf::Primitive& prim = m.primitives[pi];
+      std::string primField = "meshes[" + std::to_string(node.mesh) + "].primitives[" +
+                              std::to_string(pi) + "]";
+      int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        continue;  // points and lines carry no surface
+      auto posIt = prim.attributes.find("POSITION");
+      if (posIt == prim.attributes.end())
+        throw InputError(path, primField + ".attributes", "no POSITION");
+      int comps;
+      std::vector<double> pos = acc.floats(posIt->second, {3}, &comps);
+      const size_t nv = pos.size() / 3;
+      for (size_t k = 0; k < pos.size(); ++k)
+        if (!std::isfinite(pos[k]))
+          throw InputError(path, acc.field(posIt->second),
+                           "POSITION has a non-finite value at vertex " + std::to_string(k / 3));
+
+      std::vector<uint32_t> joints[2];
+      std::vector<double> weights[2];
+      int jointComps[2] = {0, 0};
+      if (skinned) {
+        for (int set = 0; set < 2; ++set) {
+          auto j = prim.attributes.find("JOINTS_" + std::to_string(set));
+          auto w = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+          if (j == prim.attributes.end() || w == prim.attributes.end()) {
+            if (set == 0)
+              throw InputError(path, primField + ".attributes",
+                               "skinned mesh without JOINTS_0/WEIGHTS_0");
+            break;
+          }
+          int wc;
+          joints[set] = acc.ints(j->second, {4}, &jointComps[set]);
+          weights[set] = acc.floats(w->second, {4}, &wc);
+          if (joints[set].size() != nv * 4 || weights[set].size() != nv * 4)
+            throw InputError(path, primField + ".attributes",
+                             "JOINTS_" + std::to_string(set) + "/WEIGHTS_" +
+                                 std::to_string(set) + " count differs from POSITION");
+        }
+      }
+
+      const int base = static_cast<int>(mesh.positions.size());
+      for (size_t v = 0; v < nv; ++v) {
+        Vec3 p{pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]};
+        SkinInfluences inf;
+        if (skinned) {
+          std::vector<std::pair<int, double>> accum;
+          Mat4 blended;
+          for (auto& c : blended.m) c = {0, 0, 0, 0};
+          double wsum = 0;
+          for (int set = 0; set < 2; ++set) {
+            if (joints[set].empty()) continue;
+            for (int k = 0; k < 4; ++k) {
+              double w = weights[set][v * 4 + k];
+              if (!(w > 0)) continue;
+              uint32_t j = joints[set][v * 4 + k];
+              if (j >= jointMatrices.size())
+                throw InputError(path, primField + ".attributes.JOINTS_" + std::to_string(set),
+                                 "joint index " + std::to_string(j) + " past the skin's " +
+                                     std::to_string(jointMatrices.size()) + " joints");
+              for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) blended.m[c][r] += w * jointMatrices[j].m[c][r];
+              wsum += w;
+              int bone = jointBone[j];
+              auto it = std::find_if(accum.begin(), accum.end(),
+                                     [&](auto& e) { return e.first == bone; });
+              if (it == accum.end())
+                accum.push_back({bone, w});
+              else
+                it->second += w;
+            }
+          }
+          if (wsum <= 0) {
+            // No weight at all (invalid, but seen in the wild): ride rigidly with the
+            // skin's first joint.
+            accum.push_back({jointBone[0], 1.0});
+            mesh.positions.push_back(transformPoint(jointMatrices[0], p));
+          } else {
+            for (auto& c : blended.m)
+              for (double& x : c) x /= wsum;  // renormalise
+            mesh.positions.push_back(transformPoint(blended, p));
+          }
+          addInfluence(inf, accum);
+        } else {
+          inf.bone[0] = rigidBone;
+          inf.weight[0] = 1.f;
+          mesh.positions.push_back(transformPoint(world[ni], p));
+        }
+        mesh.influences.push_back(inf);
+      }
+
+      std::vector<uint32_t> idx;
+      if (prim.indices >= 0) {
+        int ic;
+        idx = acc.ints(prim.indices, {1}, &ic);
+      } else {
+        idx.resize(nv);
+        for (size_t k = 0; k < nv; ++k) idx[k] = static_cast<uint32_t>(k);
+      }
+      for (uint32_t i : idx)
+        if (i >= nv)
+          throw InputError(path, acc.field(prim.indices),
+                           "index " + std::to_string(i) + " past the " + std::to_string(nv) +
+                               " vertices");
+      auto addTri = [&](uint32_t a, uint32_t b, uint32_t c) {
+        if (a == b || b == c || a == c) return;
+        mesh.triangles.push_back({base + static_cast<int>(a), base + static_cast<int>(b),
+                                  base + static_cast<int>(c)});
+      };
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        for (size_t k = 0; k + 2 < idx.size(); k += 3) addTri(idx[k], idx[k + 1], idx[k + 2]);
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (size_t k = 0; k + 2 < idx.size(); ++k)
+          k % 2 ? addTri(idx[k + 1], idx[k], idx[k + 2]) : addTri(idx[k], idx[k + 1], idx[k + 2]);
+      } else {
+        for (size_t k = 1; k + 1 < idx.size(); ++k) addTri(idx[0], idx[k], idx[k + 1]);
+      }
+    }
+  }
+  if (mesh.positions.empty())
+    throw InputError(path, "meshes", "the skin has no geometry: no skinned or joint-parented mesh");
+  for (const Vec3& p : mesh.positions)
+    if (!isFinite(p)) throw InputError(path, "skins", "skinning produced non-finite positions");
+
+  // --- clips
+  for (size_t ai = 0; ai < model.animations.size(); ++ai) {
+    const tinygltf::Animation& anim = model.animations[ai];
+    std::string animField = "animations[" + std::to_string(ai) + "]";
+    Clip clip;
+    clip.name = anim.name;
+    clip.index = static_cast<int>(ai);
+    double tmin = 1e300, tmax = -1e300;
+    for (size_t ci = 0; ci < anim.channels.size(); ++ci) {
+      const tinygltf::AnimationChannel& chn = anim.channels[ci];
+      std::string chField = animField + ".channels[" + std::to_string(ci) + "]";
+      Channel c;
+      if (chn.target_path == "translation") {
+        c.path = ChannelPath::Translation;
+      } else if (chn.target_path == "rotation") {
+        c.path = ChannelPath::Rotation;
+      } else if (chn.target_path == "scale") {
+        c.path = ChannelPath::Scale;
+      } else {
+        continue;  // morph weights do not move bones
+      }
+      if (chn.target_node < 0 || chn.target_node >= nodeCount)
+        throw InputError(path, chField + ".target.node", "no such node");
+      if (chn.sampler < 0 || chn.sampler >= static_cast<int>(anim.samplers.size()))
+        throw InputError(path, chField + ".sampler", "no such sampler");
+      const tinygltf::AnimationSampler& s = anim.samplers[chn.sampler];
+      c.node = chn.target_node;
+      if (s.interpolation == "STEP")
+        c.interpolation = Interpolation::Step;
+      else if (s.interpolation == "CUBICSPLINE")
+        c.interpolation = Interpolation::CubicSpline;
+      else
+        c.interpolation = Interpolation::Linear;
+      int tc, vc;
+      std::vector<double> times = acc.floats(s.input, {1}, &tc);
+      std::vector<double> vals =
+          acc.floats(s.output, {c.path == ChannelPath::Rotation ? 4 : 3}, &vc);
+      size_t keys = times.size();
+      size_t perKey = (c.interpolation == Interpolation::CubicSpline ? 3 : 1) * vc;
+      if (keys == 0) throw InputError(path, acc.field(s.input), "sampler has no keys");
+      if (vals.size() != keys * perKey)
+        throw InputError(path, acc.field(s.output),
+                         "sampler output count does not match its " + std::to_string(keys) +
+                             " input times");
+      for (size_t k = 0; k < keys; ++k) {
+        if (!std::isfinite(times[k]) || (k > 0 && times[k] < times[k - 1]))
+          throw InputError(path, acc.field(s.input), "key times must be finite and increasing");
+      }
+      for (double v : vals)
+        if (!std::isfinite(v)) throw InputError(path, acc.field(s.output), "non-finite key value");
+      c.times.assign(times.begin(), times.end());
+      c.values.assign(vals.begin(), vals.end());
+      tmin = std::min(tmin, times.front());
+      tmax = std::max(tmax, times.back());
+      clip.channels.push_back(std::move(c));
+    }
+    if (clip.channels.empty()) continue;
+    clip.start = tmin;
+    clip.duration = tmax - tmin;
+    ch.clips.push_back(std::move(clip));
+  }
+  return ch;
+}
+
+}  // namespace charmix

@@ -1,0 +1,21 @@
+/// @file gltf_reader.h
+/// @brief Reads a rigged glTF 2.0 character (.glb, or .gltf with embedded or side buffers)
+/// into its rest pose: every skinned primitive of every mesh node skinned with the nodes'
+/// default transforms, all skins merged into one skeleton over the union of their joints,
+/// rigid meshes under a joint attached to it, and every clip's channels.
+#pragma once
+
+#include <string>
+
+#include "core/character.h"
+
+namespace charmix {
+
+/// Loads `path`. The returned character has bone names, parents, nodes and heads set, and
+/// mesh positions (world, rest pose), triangles and normalised influences; tails, frames,
+/// labels and part boxes are filled by completeRig() (core/rig_builder.h).
+/// @throws InputError naming the file and the glTF field on any malformed or unsupported
+/// content (no skin, accessors out of bounds, non-finite values, node cycles, ...).
+Character readGltfCharacter(const std::string& path);
+
+}  // namespace charmix

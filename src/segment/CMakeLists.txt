@@ -1,0 +1,3 @@
+target_sources(charmix PRIVATE
+  part_preview.cpp
+  segment.cpp)

@@ -1,0 +1,44 @@
+#include "segment/segment.h"
+
+#include <filesystem>
+
+#include "core/errors.h"
+#include "core/palette.h"
+#include "io/character_reader.h"
+#include "io/file_bytes.h"
+#include "io/ply.h"
+#include "io/rig_json.h"
+#include "segment/part_preview.h"
+
+namespace charmix {
+
+SegmentResult runSegment(const SegmentSettings& s) {
+  namespace fs = std::filesystem;
+  SegmentResult r;
+  r.character = loadCharacter(s.input);  // all validation happens before any write
+  const Character& ch = r.character;
+
+  std::error_code ec;
+  fs::create_directories(s.outputDir, ec);
+  if (ec) throw IoError(s.outputDir, "cannot create folder: " + ec.message());
+  r.rigPath = (fs::path(s.outputDir) / "rig.json").string();
+  r.meshPath = (fs::path(s.outputDir) / "rest.ply").string();
+  checkReplaceable(r.rigPath, kRigFormat, s.force);
+  checkReplaceable(r.meshPath, kPlyMarker, s.force);
+
+  PlyMesh ply;
+  ply.positions = ch.mesh.positions;
+  ply.triangles = ch.mesh.triangles;
+  ply.labels = ch.mesh.labels;
+  for (int l : ch.mesh.labels) ply.colors.push_back(partColor(l));
+  writePly(r.meshPath, ply, "rest pose of " + ch.name + ", vertex property bone = part label");
+
+  if (s.preview) {
+    r.previewPath = (fs::path(s.outputDir) / "parts.png").string();
+    writeImage8(r.previewPath, renderPartPreview(ch, s.previewSize));
+  }
+  writeRigJson(r.rigPath, makeRigFile(ch, "rest.ply"));  // last: its presence means done
+  return r;
+}
+
+}  // namespace charmix

@@ -1,0 +1,21 @@
+include(GoogleTest)
+set(CHARMIX_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# charmix_test(NAME SOURCES...): one gtest binary per area.
+function(charmix_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE charmix charmix_testkit GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CHARMIX_TEST_DATA="${CHARMIX_TEST_DATA}"
+    CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_library(charmix_testkit STATIC testkit/procedural_gltf.cpp testkit/temp_dir.cpp)
+target_include_directories(charmix_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(charmix_testkit PUBLIC charmix GTest::gtest PRIVATE TinyGLTF::TinyGLTF)
+
+charmix_test(core_tests core/math_test.cpp core/sha256_test.cpp core/rig_builder_test.cpp core/cli_test.cpp)
+charmix_test(io_tests io/gltf_reader_test.cpp io/clip_sampler_test.cpp io/rignet_reader_test.cpp io/rig_json_test.cpp)
+charmix_test(segment_tests segment/real_characters_test.cpp segment/bad_input_test.cpp)
+add_dependencies(segment_tests charmix-segment)
