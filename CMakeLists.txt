@@ -26,6 +26,9 @@ find_package(TBB CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
+# Debian's OpenVDB ships only a Find module.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 # Debian's OpenImageIO target lists /usr/include/opencv4, which is not installed.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
 if(_oiio_inc)

@@ -1,6 +1,10 @@
-# One thin executable per stage.
-set(CHARMIX_STAGES charmix-segment)
-foreach(stage IN LISTS CHARMIX_STAGES)
-  add_executable(${stage} ${stage}.cpp)
+# One thin executable per stage: every pipeline/charmix-*.cpp.
+file(GLOB CHARMIX_STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/charmix-*.cpp)
+set(CHARMIX_STAGES "")
+foreach(src IN LISTS CHARMIX_STAGE_SOURCES)
+  get_filename_component(stage ${src} NAME_WE)
+  add_executable(${stage} ${src})
   target_link_libraries(${stage} PRIVATE charmix)
+  list(APPEND CHARMIX_STAGES ${stage})
 endforeach()
+set(CHARMIX_STAGES ${CHARMIX_STAGES} PARENT_SCOPE)

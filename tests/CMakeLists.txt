@@ -8,6 +8,8 @@ function(charmix_test name)
   target_compile_definitions(${name} PRIVATE
     CHARMIX_TEST_DATA="${CHARMIX_TEST_DATA}"
     CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>")
+  # Tests that run the executables need them built first.
+  add_dependencies(${name} ${CHARMIX_STAGES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -18,4 +20,10 @@ target_link_libraries(charmix_testkit PUBLIC charmix GTest::gtest PRIVATE TinyGL
 charmix_test(core_tests core/math_test.cpp core/sha256_test.cpp core/rig_builder_test.cpp core/cli_test.cpp)
 charmix_test(io_tests io/gltf_reader_test.cpp io/clip_sampler_test.cpp io/rignet_reader_test.cpp io/rig_json_test.cpp)
 charmix_test(segment_tests segment/real_characters_test.cpp segment/bad_input_test.cpp)
-add_dependencies(segment_tests charmix-segment)
+
+# Stage test folders add their own binaries with charmix_test().
+foreach(area voxelize correspond unify pose blend render shot eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
