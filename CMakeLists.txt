@@ -3,6 +3,7 @@ project(charmix VERSION 0.1.0 LANGUAGES CXX)
 
 option(CHARMIX_BUILD_TESTS "Build the gtest suites" ON)
 option(CHARMIX_BUILD_BENCH "Build the Google Benchmark harnesses" OFF)
+set(CHARMIX_SKIP_STAGES "" CACHE STRING "Stage folders to leave out of this build (a list), for work in progress")
 option(CHARMIX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(CMAKE_CXX_STANDARD 17)

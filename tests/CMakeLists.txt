@@ -23,7 +23,7 @@ charmix_test(segment_tests segment/real_characters_test.cpp segment/bad_input_te
 
 # Stage test folders add their own binaries with charmix_test().
 foreach(area voxelize correspond unify pose blend render shot eval)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT ${area} IN_LIST CHARMIX_SKIP_STAGES)
     add_subdirectory(${area})
   endif()
 endforeach()

@@ -1,0 +1,213 @@
+#include "io/vdb_parts.h"
+
+#include <unistd.h>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/SignedFloodFill.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "core/version.h"
+
+namespace charmix {
+namespace {
+
+void initVdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+/// index -> world: world = head + frame * (h * (ijk + origin)), as OpenVDB's row-vector
+/// matrix.
+openvdb::math::Transform::Ptr partTransform(Vec3 head, const Mat3& frame, double h,
+                                            Vec3 origin) {
+  head = head + frame * (origin * h);
+  openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+  for (int r = 0; r < 3; ++r) {
+    Vec3 axis = frame.col(r) * h;
+    m(r, 0) = axis.x;
+    m(r, 1) = axis.y;
+    m(r, 2) = axis.z;
+  }
+  m(3, 0) = head.x;
+  m(3, 1) = head.y;
+  m(3, 2) = head.z;
+  return openvdb::math::Transform::createLinearTransform(m);
+}
+
+openvdb::Vec3d toVdb(Vec3 v) { return {v.x, v.y, v.z}; }
+Vec3 fromVdb(const openvdb::Vec3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+struct PartGridWriter::Impl {
+  std::mutex mutex;
+  openvdb::GridPtrVec grids;
+};
+
+PartGridWriter::PartGridWriter() : impl_(std::make_unique<Impl>()) { initVdb(); }
+PartGridWriter::~PartGridWriter() = default;
+
+void PartGridWriter::add(const PartBand& b) {
+  const float background = static_cast<float>((b.exactBand + b.extension) * b.voxelSize);
+  const Vec3 origin{double(b.indexOrigin[0]), double(b.indexOrigin[1]), double(b.indexOrigin[2])};
+  openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
+  grid->setTransform(partTransform(b.head, b.frame, b.voxelSize, origin));
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  {
+    auto acc = grid->getAccessor();
+    for (size_t i = 0; i < b.ijk.size(); ++i)
+      acc.setValue(openvdb::Coord(b.ijk[i][0], b.ijk[i][1], b.ijk[i][2]), b.values[i]);
+  }
+  // Inactive voxels inside the band's closed surface become -background.
+  openvdb::tools::signedFloodFill(grid->tree());
+  grid->setName(b.bone);
+  grid->insertMeta("bone", openvdb::StringMetadata(b.bone));
+  grid->insertMeta("bone_index", openvdb::Int32Metadata(b.boneIndex));
+  grid->insertMeta("part_min", openvdb::Vec3DMetadata(toVdb(b.part.min)));
+  grid->insertMeta("part_max", openvdb::Vec3DMetadata(toVdb(b.part.max)));
+  grid->insertMeta("voxel_size", openvdb::DoubleMetadata(b.voxelSize));
+  grid->insertMeta("exact_band_voxels", openvdb::Int32Metadata(b.exactBand));
+  grid->insertMeta("extension_voxels", openvdb::Int32Metadata(b.extension));
+  grid->insertMeta("index_origin", openvdb::Vec3DMetadata(toVdb(origin)));
+  grid->pruneGrid();
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->grids.push_back(grid);
+}
+
+size_t PartGridWriter::memoryBytes() const {
+  size_t n = 0;
+  for (const auto& g : impl_->grids) n += g->memUsage();
+  return n;
+}
+
+void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
+  // Grids in a fixed order (by bone index), whatever order threads added them in.
+  std::sort(impl_->grids.begin(), impl_->grids.end(), [](const auto& a, const auto& b) {
+    return a->template metaValue<int32_t>("bone_index") < b->template metaValue<int32_t>("bone_index");
+  });
+  for (auto& g : impl_->grids) {
+    g->insertMeta("resolution", openvdb::Int32Metadata(info.resolution));
+    g->insertMeta("source_sha256", openvdb::StringMetadata(info.sourceSha256));
+    g->insertMeta("charmix_version", openvdb::StringMetadata(kVersion));
+  }
+  openvdb::MetaMap meta;
+  meta.insertMeta("format", openvdb::StringMetadata(kPartsFormat));
+  meta.insertMeta("rig", openvdb::StringMetadata(info.rigName));
+  meta.insertMeta("source_sha256", openvdb::StringMetadata(info.sourceSha256));
+  meta.insertMeta("resolution", openvdb::Int32Metadata(info.resolution));
+  meta.insertMeta("voxel_size", openvdb::DoubleMetadata(info.voxelSize));
+  meta.insertMeta("bones_without_geometry",
+                  openvdb::StringMetadata(nlohmann::json(info.bonesWithoutGeometry).dump()));
+  meta.insertMeta("charmix_version", openvdb::StringMetadata(kVersion));
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()));
+  try {
+    openvdb::io::File file(tmp.string());
+    file.setCompression(openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK);
+    file.write(impl_->grids, meta);
+    file.close();
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw IoError(path, std::string("cannot write: ") + e.what());
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw IoError(path, "cannot move into place: " + ec.message());
+  }
+}
+
+struct PartFieldSet::Impl {
+  std::vector<openvdb::FloatGrid::Ptr> grids;
+};
+
+PartFieldSet::PartFieldSet() : impl_(std::make_unique<Impl>()) {}
+PartFieldSet::PartFieldSet(PartFieldSet&&) noexcept = default;
+PartFieldSet::~PartFieldSet() = default;
+
+PartFieldSet PartFieldSet::read(const std::string& path) {
+  initVdb();
+  PartFieldSet set;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "cannot open: no such file");
+  try {
+    openvdb::io::File file(path);
+    file.open();
+    openvdb::MetaMap::Ptr meta = file.getMetadata();
+    auto fmt = meta->getMetadata<openvdb::StringMetadata>("format");
+    if (!fmt || fmt->value() != kPartsFormat)
+      throw InputError(path, "format", std::string("not a charmix parts file (expected ") +
+                                           kPartsFormat + ")");
+    set.info_.rigName = meta->metaValue<std::string>("rig");
+    set.info_.sourceSha256 = meta->metaValue<std::string>("source_sha256");
+    set.info_.resolution = meta->metaValue<int32_t>("resolution");
+    set.info_.voxelSize = meta->metaValue<double>("voxel_size");
+    for (auto& s : nlohmann::json::parse(meta->metaValue<std::string>("bones_without_geometry")))
+      set.info_.bonesWithoutGeometry.push_back(s.get<std::string>());
+    openvdb::GridPtrVecPtr grids = file.getGrids();
+    file.close();
+    for (auto& base : *grids) {
+      auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
+      if (!g || g->getGridClass() != openvdb::GRID_LEVEL_SET)
+        throw InputError(path, "grid " + base->getName(), "not a float level set");
+      Part p;
+      p.bone = g->getName();
+      p.voxelSize = g->metaValue<double>("voxel_size");
+      p.part.min = fromVdb(g->metaValue<openvdb::Vec3d>("part_min"));
+      p.part.max = fromVdb(g->metaValue<openvdb::Vec3d>("part_max"));
+      const openvdb::math::Mat4d m = g->transform().baseMap()->getAffineMap()->getMat4();
+      p.frame = Mat3::fromCols(Vec3{m(0, 0), m(0, 1), m(0, 2)} / p.voxelSize,
+                               Vec3{m(1, 0), m(1, 1), m(1, 2)} / p.voxelSize,
+                               Vec3{m(2, 0), m(2, 1), m(2, 2)} / p.voxelSize);
+      p.indexOrigin = fromVdb(g->metaValue<openvdb::Vec3d>("index_origin"));
+      p.head = Vec3{m(3, 0), m(3, 1), m(3, 2)} - p.frame * (p.indexOrigin * p.voxelSize);
+      openvdb::CoordBBox bb = g->evalActiveVoxelBoundingBox();
+      p.activeLocal.min =
+          (Vec3{double(bb.min().x()), double(bb.min().y()), double(bb.min().z())} + p.indexOrigin) *
+          p.voxelSize;
+      p.activeLocal.max =
+          (Vec3{double(bb.max().x()), double(bb.max().y()), double(bb.max().z())} + p.indexOrigin) *
+          p.voxelSize;
+      p.background = g->background();
+      set.parts_.push_back(p);
+      set.impl_->grids.push_back(g);
+    }
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("not a readable VDB file: ") + e.what());
+  }
+  return set;
+}
+
+int PartFieldSet::find(const std::string& bone) const {
+  for (size_t i = 0; i < parts_.size(); ++i)
+    if (parts_[i].bone == bone) return static_cast<int>(i);
+  return -1;
+}
+
+double PartFieldSet::sampleLocal(int i, Vec3 local) const {
+  const Part& p = parts_[i];
+  // Outside the stored region: background plus the distance to it (see the header).
+  Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
+  double outside = length(local - c);
+  Vec3 idx = c / p.voxelSize - p.indexOrigin;
+  double v = openvdb::tools::BoxSampler::sample(impl_->grids[i]->tree(),
+                                                openvdb::Vec3R(idx.x, idx.y, idx.z));
+  return outside > 0 ? std::max(v, p.background) + outside : v;
+}
+
+double PartFieldSet::sampleWorld(int i, Vec3 world) const {
+  const Part& p = parts_[i];
+  return sampleLocal(i, transpose(p.frame) * (world - p.head));
+}
+
+}  // namespace charmix

@@ -1,0 +1,176 @@
+#include "voxelize/triangle_bvh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace charmix {
+namespace {
+
+constexpr int kLeafSize = 8;
+
+double boxDistance2(Vec3 lo, Vec3 hi, Vec3 q) {
+  double d = 0;
+  for (int a = 0; a < 3; ++a) {
+    double v = q[a] < lo[a] ? lo[a] - q[a] : (q[a] > hi[a] ? q[a] - hi[a] : 0);
+    d += v * v;
+  }
+  return d;
+}
+
+// Squared distance from q to triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
+double pointTriangle2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+  Vec3 ab = b - a, ac = c - a, ap = q - a;
+  double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  auto sq = [](Vec3 v) { return dot(v, v); };
+  if (d1 <= 0 && d2 <= 0) return sq(ap);
+  Vec3 bp = q - b;
+  double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return sq(bp);
+  double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return sq(q - (a + ab * (d1 / (d1 - d3))));
+  Vec3 cp = q - c;
+  double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return sq(cp);
+  double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return sq(q - (a + ac * (d2 / (d2 - d6))));
+  double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return sq(q - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+  double denom = 1 / (va + vb + vc);
+  double v = vb * denom, w = vc * denom;
+  return sq(q - (a + ab * v + ac * w));
+}
+
+}  // namespace
+
+TriangleBvh::TriangleBvh(std::vector<Vec3> positions, std::vector<std::array<int, 3>> triangles)
+    : pos_(std::move(positions)), tris_(std::move(triangles)) {
+  order_.resize(tris_.size());
+  centroid_.resize(tris_.size());
+  for (size_t t = 0; t < tris_.size(); ++t) {
+    order_[t] = static_cast<int>(t);
+    centroid_[t] = (pos_[tris_[t][0]] + pos_[tris_[t][1]] + pos_[tris_[t][2]]) / 3.0;
+  }
+  if (!tris_.empty()) {
+    nodes_.reserve(2 * tris_.size() / kLeafSize + 2);
+    build(0, static_cast<int>(tris_.size()), 0);
+  }
+}
+
+int TriangleBvh::build(int first, int count, int depth) {
+  int index = static_cast<int>(nodes_.size());
+  nodes_.emplace_back();
+  Node n;
+  n.first = first;
+  n.count = count;
+  n.lo = {1e300, 1e300, 1e300};
+  n.hi = {-1e300, -1e300, -1e300};
+  double area = 0;
+  Vec3 weighted{};
+  for (int i = first; i < first + count; ++i) {
+    const auto& t = tris_[order_[i]];
+    for (int k = 0; k < 3; ++k) {
+      n.lo = cwiseMin(n.lo, pos_[t[k]]);
+      n.hi = cwiseMax(n.hi, pos_[t[k]]);
+    }
+    Vec3 cr = cross(pos_[t[1]] - pos_[t[0]], pos_[t[2]] - pos_[t[0]]) * 0.5;
+    n.normalArea += cr;
+    double a = length(cr);
+    area += a;
+    weighted += centroid_[order_[i]] * a;
+  }
+  n.center = area > 0 ? weighted / area : (n.lo + n.hi) * 0.5;
+  for (int i = first; i < first + count; ++i)
+    for (int k = 0; k < 3; ++k)
+      n.radius = std::max(n.radius, length(pos_[tris_[order_[i]][k]] - n.center));
+  if (count > kLeafSize && depth < 60) {
+    Vec3 e = n.hi - n.lo;
+    int axis = e.x > e.y ? (e.x > e.z ? 0 : 2) : (e.y > e.z ? 1 : 2);
+    int mid = first + count / 2;
+    std::nth_element(order_.begin() + first, order_.begin() + mid, order_.begin() + first + count,
+                     [&](int a, int b) { return centroid_[a][axis] < centroid_[b][axis]; });
+    n.left = build(first, mid - first, depth + 1);
+    n.right = build(mid, first + count - mid, depth + 1);
+  }
+  nodes_[index] = n;
+  return index;
+}
+
+double TriangleBvh::triangleDistance2(int t, Vec3 q) const {
+  const auto& f = tris_[t];
+  return pointTriangle2(q, pos_[f[0]], pos_[f[1]], pos_[f[2]]);
+}
+
+double TriangleBvh::triangleDistance(int t, Vec3 q) const { return std::sqrt(triangleDistance2(t, q)); }
+
+double TriangleBvh::distance(Vec3 q, int* nearest) const {
+  if (nearest) *nearest = -1;
+  if (tris_.empty()) return std::numeric_limits<double>::infinity();
+  double best = std::numeric_limits<double>::infinity();
+  int stack[128];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& n = nodes_[stack[--sp]];
+    if (boxDistance2(n.lo, n.hi, q) >= best) continue;
+    if (n.left < 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        double d = triangleDistance2(order_[i], q);
+        if (d < best) {
+          best = d;
+          if (nearest) *nearest = order_[i];
+        }
+      }
+      continue;
+    }
+    // Visit the nearer child first so the farther one is pruned more often.
+    double dl = boxDistance2(nodes_[n.left].lo, nodes_[n.left].hi, q);
+    double dr = boxDistance2(nodes_[n.right].lo, nodes_[n.right].hi, q);
+    if (dl < dr) {
+      stack[sp++] = n.right;
+      stack[sp++] = n.left;
+    } else {
+      stack[sp++] = n.left;
+      stack[sp++] = n.right;
+    }
+  }
+  return std::sqrt(best);
+}
+
+double TriangleBvh::solidAngle(int t, Vec3 q) const {
+  // Van Oosterom & Strackee: tan(Omega/2) = a.(b x c) / (|a||b||c| + (a.b)|c| + ...).
+  const auto& f = tris_[t];
+  Vec3 a = pos_[f[0]] - q, b = pos_[f[1]] - q, c = pos_[f[2]] - q;
+  double la = length(a), lb = length(b), lc = length(c);
+  double num = dot(a, cross(b, c));
+  double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+  return 2 * std::atan2(num, den);
+}
+
+double TriangleBvh::windingNumber(Vec3 q, double beta) const {
+  if (tris_.empty()) return 0;
+  double sum = 0;
+  int stack[128];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& n = nodes_[stack[--sp]];
+    Vec3 d = n.center - q;
+    double r = length(d);
+    if (r > beta * n.radius && n.radius > 0) {
+      // Far field: the node acts as a dipole of strength normalArea at its centre.
+      sum += dot(d, n.normalArea) / (r * r * r);
+      continue;
+    }
+    if (n.left < 0) {
+      for (int i = n.first; i < n.first + n.count; ++i) sum += solidAngle(order_[i], q);
+      continue;
+    }
+    stack[sp++] = n.left;
+    stack[sp++] = n.right;
+  }
+  return sum / (4 * M_PI);
+}
+
+}  // namespace charmix

@@ -1,0 +1,54 @@
+/// @file triangle_bvh.h
+/// @brief A bounding-volume hierarchy over a triangle soup answering the two questions
+/// voxelization asks of every sample: the unsigned distance to the surface and the
+/// generalised winding number (inside-ness that stays robust on open, overlapping and
+/// self-intersecting meshes), the latter with Barill et al.'s [BDS*18] far-field dipole
+/// approximation.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/math.h"
+
+namespace charmix {
+
+class TriangleBvh {
+ public:
+  /// @param positions #V points, any consistent space and unit
+  /// @param triangles #F index triples into positions
+  TriangleBvh(std::vector<Vec3> positions, std::vector<std::array<int, 3>> triangles);
+
+  bool empty() const { return tris_.empty(); }
+  /// Unsigned distance from `q` to the nearest triangle (same space and unit as the input).
+  double distance(Vec3 q) const { return distance(q, nullptr); }
+  /// Same, also giving the index of the nearest triangle (into the input's triangles).
+  double distance(Vec3 q, int* nearest) const;
+  /// Distance from `q` to triangle `t` alone.
+  double triangleDistance(int t, Vec3 q) const;
+  /// Generalised winding number at `q`: ~1 inside a closed, outward-oriented surface,
+  /// ~0 outside, fractional near holes. `beta` is the far-field accuracy parameter: a node
+  /// whose bounding sphere of radius r lies beyond beta*r uses its dipole term.
+  double windingNumber(Vec3 q, double beta = 2.0) const;
+
+ private:
+  struct Node {
+    Vec3 lo, hi;       // bounds
+    Vec3 center;       // area-weighted centroid
+    Vec3 normalArea;   // sum of area-weighted normals (half the cross products)
+    double radius = 0; // of the sphere about `center` that holds the node
+    int first = 0, count = 0;  // leaf: triangle range in order_
+    int left = -1, right = -1;
+  };
+  int build(int first, int count, int depth);
+  double triangleDistance2(int t, Vec3 q) const;
+  double solidAngle(int t, Vec3 q) const;
+
+  std::vector<Vec3> pos_;
+  std::vector<std::array<int, 3>> tris_;
+  std::vector<int> order_;
+  std::vector<Vec3> centroid_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace charmix

@@ -1,0 +1,219 @@
+#include "voxelize/voxelize.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/errors.h"
+#include "io/file_bytes.h"
+#include "io/ply.h"
+#include "io/rig_json.h"
+#include "io/vdb_parts.h"
+#include "voxelize/part_mesh.h"
+#include "voxelize/triangle_bvh.h"
+
+namespace charmix {
+namespace {
+
+/// The field of one part on a dense block of voxels around it.
+///
+/// 1. Exact band: voxels within `exactBand` voxels of the closed part surface get their
+///    BVH distance, signed by the generalised winding number.
+/// 2. Extension: layer by layer outward from the band (26-neighbourhood), a voxel takes
+///    the exact distance to the nearest of its known neighbours' nearest triangles, and
+///    their sign (a voxel outside the band cannot be on the other side of the surface
+///    from its neighbour without the band between them). This closest-feature
+///    propagation is exact except where the nearest triangle lies beyond every
+///    neighbour's nearest one, which at these distances is rare and errs by little.
+PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, double h,
+                      const VoxelizeSettings& s) {
+  PartBand out;
+  out.bone = bone.name;
+  out.boneIndex = boneIndex;
+  out.head = bone.head;
+  out.frame = bone.frame;
+  out.voxelSize = h;
+  out.part = bone.part;
+  out.exactBand = s.exactBand;
+
+  const Mat3 toLocal = transpose(bone.frame);
+  // Bone-local index-space box of the closed part.
+  Box idx;
+  for (const Vec3& p : mesh.positions) idx.extend(toLocal * (p - bone.head) / h);
+  double extentVoxels = std::max({idx.extents().x, idx.extents().y, idx.extents().z});
+  out.extension = std::clamp(static_cast<int>(std::lround(0.25 * extentVoxels)), s.minExtension,
+                             s.maxExtension);
+  const int pad = s.exactBand + out.extension + 1;
+  int lo[3], dim[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<int>(std::floor(idx.min[a])) - pad;
+    dim[a] = static_cast<int>(std::ceil(idx.max[a])) + pad - lo[a] + 1;
+  }
+  out.indexOrigin = {lo[0], lo[1], lo[2]};
+  const size_t total = size_t(dim[0]) * dim[1] * dim[2];
+  auto at = [&](int i, int j, int k) { return (size_t(i) * dim[1] + j) * dim[2] + k; };
+  auto world = [&](int i, int j, int k) {
+    return bone.head + bone.frame * (Vec3{double(i + lo[0]), double(j + lo[1]), double(k + lo[2])} * h);
+  };
+
+  // --- 1. exact band
+  std::vector<uint8_t> near(total, 0);
+  for (const auto& t : mesh.triangles) {
+    Box tb;
+    for (int k = 0; k < 3; ++k) tb.extend(toLocal * (mesh.positions[t[k]] - bone.head) / h);
+    int a0[3], a1[3];
+    for (int a = 0; a < 3; ++a) {
+      a0[a] = std::max(0, static_cast<int>(std::floor(tb.min[a] - s.exactBand)) - lo[a]);
+      a1[a] = std::min(dim[a] - 1, static_cast<int>(std::ceil(tb.max[a] + s.exactBand)) - lo[a]);
+    }
+    for (int i = a0[0]; i <= a1[0]; ++i)
+      for (int j = a0[1]; j <= a1[1]; ++j)
+        for (int k = a0[2]; k <= a1[2]; ++k) near[at(i, j, k)] = 1;
+  }
+  std::vector<size_t> cand;
+  for (size_t c = 0; c < total; ++c)
+    if (near[c]) cand.push_back(c);
+
+  TriangleBvh bvh(mesh.positions, mesh.triangles);
+  std::vector<float> dist(total, 0.f);
+  std::vector<int> nearestTri(total, -1);  // -1: unknown
+  std::vector<int8_t> sign(total, 0);
+  const double band = s.exactBand * h;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size(), 256), [&](const auto& r) {
+    for (size_t n = r.begin(); n != r.end(); ++n) {
+      size_t c = cand[n];
+      int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+      Vec3 q = world(i, j, k);
+      int tri;
+      double u = bvh.distance(q, &tri);
+      if (u > band) continue;
+      dist[c] = static_cast<float>(u);
+      nearestTri[c] = tri;
+      sign[c] = bvh.windingNumber(q) >= 0.5 ? -1 : 1;
+    }
+  });
+
+  // --- 2. extension by closest-triangle propagation
+  std::vector<size_t> front;
+  for (size_t c : cand)
+    if (nearestTri[c] >= 0) front.push_back(c);
+  for (int layer = 0; layer < out.extension; ++layer) {
+    std::vector<size_t> next;
+    std::vector<uint8_t> queued(total, 0);
+    for (size_t c : front) {
+      int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+      for (int di = -1; di <= 1; ++di)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int dk = -1; dk <= 1; ++dk) {
+            int a = i + di, b = j + dj, cc = k + dk;
+            if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+            size_t x = at(a, b, cc);
+            if (nearestTri[x] >= 0 || queued[x]) continue;
+            queued[x] = 1;
+            next.push_back(x);
+          }
+    }
+    std::vector<float> nd(next.size());
+    std::vector<int> nt(next.size());
+    std::vector<int8_t> ns(next.size());
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, next.size(), 512), [&](const auto& r) {
+      for (size_t n = r.begin(); n != r.end(); ++n) {
+        size_t x = next[n];
+        int i = int(x / (size_t(dim[1]) * dim[2])), j = int(x / dim[2] % dim[1]), k = int(x % dim[2]);
+        Vec3 q = world(i, j, k);
+        double best = 1e300;
+        int bestTri = -1, tried[27], ntried = 0;
+        int8_t sg = 1;
+        for (int di = -1; di <= 1; ++di)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int dk = -1; dk <= 1; ++dk) {
+              int a = i + di, b = j + dj, cc = k + dk;
+              if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+              size_t y = at(a, b, cc);
+              int t = nearestTri[y];
+              if (t < 0) continue;
+              sg = sign[y];
+              if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
+              tried[ntried++] = t;
+              double d = bvh.triangleDistance(t, q);
+              if (d < best) best = d, bestTri = t;
+            }
+        nd[n] = static_cast<float>(best);
+        nt[n] = bestTri;
+        ns[n] = sg;
+      }
+    });
+    for (size_t n = 0; n < next.size(); ++n) {
+      dist[next[n]] = nd[n];
+      nearestTri[next[n]] = nt[n];
+      sign[next[n]] = ns[n];
+    }
+    front.swap(next);
+  }
+
+  for (size_t c = 0; c < total; ++c) {
+    if (nearestTri[c] < 0) continue;
+    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+    out.ijk.push_back({i, j, k});
+    out.values.push_back(sign[c] * dist[c]);
+  }
+  return out;
+}
+
+}  // namespace
+
+VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (s.resolution < 32 || s.resolution > 512)
+    throw ConfigError("--resolution: " + std::to_string(s.resolution) + " is outside [32, 512]");
+  RigFile rig = readRigJson(s.rigPath);
+  const std::string meshPath = rigMeshPath(s.rigPath, rig);
+  PlyMesh ply = readPly(meshPath);
+  if (static_cast<int>(ply.positions.size()) != rig.meshVertices)
+    throw InputError(meshPath, "vertex", "has " + std::to_string(ply.positions.size()) +
+                                             " vertices, rig.json says " +
+                                             std::to_string(rig.meshVertices));
+  checkReplaceable(s.outputPath, kPartsFormat, s.force);
+
+  const Skeleton& sk = rig.skeleton;
+  Vec3 ext = rig.bounds.extents();
+  double largest = std::max({ext.x, ext.y, ext.z});
+  if (!(largest > 0)) throw InputError(s.rigPath, "rest.bounds", "the rest mesh has no extent");
+  const double h = largest / s.resolution;
+
+  std::vector<PartMesh> parts =
+      buildPartMeshes(ply.positions, ply.triangles, rig.labels, sk.size(), 1e-6 * largest);
+
+  VoxelizeResult res;
+  res.voxelSize = h;
+  PartsFileInfo info;
+  info.rigName = rig.name;
+  info.sourceSha256 = rig.source.sha256;
+  info.resolution = s.resolution;
+  info.voxelSize = h;
+  std::vector<int> withGeometry;
+  for (int b = 0; b < sk.size(); ++b) {
+    if (parts[b].patchTriangles == 0) {
+      info.bonesWithoutGeometry.push_back(sk.bones[b].name);
+    } else {
+      withGeometry.push_back(b);
+      res.cappedLoops += parts[b].boundaryLoops;
+    }
+  }
+  PartGridWriter writer;
+  // Parts in parallel, each also parallel inside (TBB nests without oversubscribing).
+  tbb::parallel_for(size_t(0), withGeometry.size(), [&](size_t i) {
+    int b = withGeometry[i];
+    writer.add(voxelizePart(sk.bones[b], b, parts[b], h, s));
+  });
+  writer.write(s.outputPath, info);
+  res.grids = static_cast<int>(withGeometry.size());
+  res.partsWithoutGeometry = static_cast<int>(info.bonesWithoutGeometry.size());
+  res.memoryBytes = writer.memoryBytes();
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace charmix

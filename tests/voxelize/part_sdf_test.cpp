@@ -1,0 +1,214 @@
+// Part fields on procedural characters whose distances are known exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "core/palette.h"
+#include "core/rig_builder.h"
+#include "io/character_reader.h"
+#include "io/ply.h"
+#include "io/rig_json.h"
+#include "segment/segment.h"
+#include "testkit/procedural_gltf.h"
+#include "testkit/temp_dir.h"
+#include "voxelize/part_mesh.h"
+#include "voxelize/triangle_bvh.h"
+#include "voxelize/voxelize.h"
+#include "voxelize_fixture.h"
+
+namespace charmix {
+namespace {
+
+/// An icosphere of radius r about c, subdivided `levels` times.
+void icosphere(Vec3 c, double r, int levels, std::vector<Vec3>* pos,
+               std::vector<std::array<int, 3>>* tris) {
+  const double g = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Vec3> p = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
+                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (auto& v : p) v = normalize(v);
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto m = [&](int a, int b) {
+      auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      p.push_back(normalize(p[a] + p[b]));
+      return mid[key] = static_cast<int>(p.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> nf;
+    for (auto& t : f) {
+      int a = m(t[0], t[1]), b = m(t[1], t[2]), cc = m(t[2], t[0]);
+      nf.push_back({t[0], a, cc});
+      nf.push_back({t[1], b, a});
+      nf.push_back({t[2], cc, b});
+      nf.push_back({a, b, cc});
+    }
+    f = nf;
+  }
+  int base = static_cast<int>(pos->size());
+  for (auto& v : p) pos->push_back(c + v * r);
+  for (auto& t : f) tris->push_back({base + t[0], base + t[1], base + t[2]});
+}
+
+/// Writes a one-bone sphere character (rig.json + rest.ply) and voxelizes it.
+struct SphereCase {
+  testing::TempDir dir;
+  double radius = 1.0, h = 0;
+  PartFieldSet set;
+  SphereCase() : set(make()) {}
+  PartFieldSet make() {
+    Character ch;
+    ch.name = "sphere";
+    ch.source.file = "procedural";
+    ch.source.format = "procedural";
+    Bone b;
+    b.name = "ball";
+    b.head = {0, -radius, 0};
+    ch.skeleton.bones.push_back(b);
+    icosphere({0, 0, 0}, radius, 4, &ch.mesh.positions, &ch.mesh.triangles);
+    SkinInfluences inf;
+    inf.bone[0] = 0;
+    inf.weight[0] = 1;
+    ch.mesh.influences.assign(ch.mesh.positions.size(), inf);
+    completeRig(ch);
+    PlyMesh ply;
+    ply.positions = ch.mesh.positions;
+    ply.triangles = ch.mesh.triangles;
+    ply.labels = ch.mesh.labels;
+    writePly(dir.file("rest.ply"), ply, "sphere");
+    writeRigJson(dir.file("rig.json"), makeRigFile(ch, "rest.ply"));
+    VoxelizeSettings s;
+    s.rigPath = dir.file("rig.json");
+    s.outputPath = dir.file("parts.vdb");
+    VoxelizeResult r = runVoxelize(s);
+    h = r.voxelSize;
+    return PartFieldSet::read(s.outputPath);
+  }
+};
+
+/// Built once for all sphere tests (voxelizing it takes a few seconds).
+const SphereCase& sphere() {
+  static SphereCase* sc = new SphereCase();
+  return *sc;
+}
+
+TEST(PartSdf, SphereDistancesInsideTheBandAreExact) {
+  const SphereCase& sc = sphere();
+  ASSERT_EQ(sc.set.parts().size(), 1u);
+  const double h = sc.h;
+  for (Vec3 dir : {Vec3{1, 0, 0}, normalize(Vec3{1, 1, 1}), normalize(Vec3{-0.3, 0.2, -1})})
+    for (double off : {-2.0, -0.5, 0.0, 0.7, 2.5}) {
+      double v = sc.set.sampleWorld(0, dir * (sc.radius + off * h));
+      EXPECT_NEAR(v / h, off, 0.1) << off;
+    }
+}
+
+// Bounding-box mapping samples parts well outside their surface: 10 voxels out must read
+// 10 voxels, not a clamped background.
+TEST(PartSdf, SphereTenVoxelsOutsideReadsTenVoxels) {
+  const SphereCase& sc = sphere();
+  const double h = sc.h;
+  for (Vec3 dir : {Vec3{0, 1, 0}, normalize(Vec3{1, -1, 1}), normalize(Vec3{0.2, 0.1, 1})}) {
+    EXPECT_NEAR(sc.set.sampleWorld(0, dir * (sc.radius + 10 * h)) / h, 10, 0.5);
+    EXPECT_NEAR(sc.set.sampleWorld(0, dir * (sc.radius - 10 * h)) / h, -10, 0.5);
+  }
+  // Far beyond the stored region: still positive and growing.
+  double a = sc.set.sampleWorld(0, {sc.radius * 3, 0, 0});
+  double b = sc.set.sampleWorld(0, {sc.radius * 6, 0, 0});
+  EXPECT_GT(a, 10 * h);
+  EXPECT_GT(b, a);
+}
+
+TEST(PartSdf, GridMetadataAndTransformMapWorldIntoThePart) {
+  const SphereCase& sc = sphere();
+  const auto& p = sc.set.parts()[0];
+  EXPECT_EQ(p.bone, "ball");
+  EXPECT_EQ(sc.set.info().resolution, 128);
+  EXPECT_NEAR(sc.h, 2.0 / 128, 1e-12);  // 128 voxels across the largest extent
+  EXPECT_NEAR(p.head.y, -sc.radius, 1e-9);
+  EXPECT_FALSE(p.part.empty());
+  EXPECT_NEAR(p.part.max.y, 2 * sc.radius, 1e-6);  // bone runs up through the sphere
+}
+
+TEST(PartSdf, BonesWithoutGeometryGetNoGrid) {
+  testing::TempDir dir;
+  testing::writeProceduralGltf(testing::branchingBiped(), dir.file("b.gltf"));
+  SegmentSettings seg;
+  seg.input = dir.file("b.gltf");
+  seg.outputDir = dir.file("out");
+  seg.preview = false;
+  SegmentResult sr = runSegment(seg);
+  VoxelizeSettings vs;
+  vs.rigPath = sr.rigPath;
+  vs.outputPath = dir.file("parts.vdb");
+  VoxelizeResult vr = runVoxelize(vs);
+  EXPECT_EQ(vr.grids, 6);
+  EXPECT_EQ(vr.partsWithoutGeometry, 1);
+  PartFieldSet set = PartFieldSet::read(vs.outputPath);
+  EXPECT_EQ(set.find("neck_end"), -1);
+  ASSERT_EQ(set.info().bonesWithoutGeometry.size(), 1u);
+  EXPECT_EQ(set.info().bonesWithoutGeometry[0], "neck_end");
+  // Each box part is negative at its own centre and positive far away.
+  for (const char* b : {"root", "chest", "armL", "handL", "armR"}) {
+    int i = set.find(b);
+    ASSERT_GE(i, 0) << b;
+    const Bone& bone = sr.character.skeleton.bones[sr.character.skeleton.find(b)];
+    EXPECT_LT(set.sampleWorld(i, (bone.head + bone.tail) * 0.5), 0) << b;
+    EXPECT_GT(set.sampleWorld(i, {50, 50, 50}), 0) << b;
+  }
+}
+
+TEST(PartMesh, OpenTubeIsCappedIntoAClosedSolid) {
+  // An open cylinder (no end caps): two boundary loops.
+  std::vector<Vec3> p;
+  std::vector<std::array<int, 3>> t;
+  const int n = 16;
+  for (int ring = 0; ring < 2; ++ring)
+    for (int i = 0; i < n; ++i)
+      p.push_back({std::cos(2 * M_PI * i / n), ring * 2.0, std::sin(2 * M_PI * i / n)});
+  for (int i = 0; i < n; ++i) {
+    int a = i, b = (i + 1) % n, c = n + i, d = n + (i + 1) % n;
+    t.push_back({a, c, b});
+    t.push_back({b, c, d});
+  }
+  std::vector<int> labels(p.size(), 0);
+  std::vector<PartMesh> parts = buildPartMeshes(p, t, labels, 1, 1e-9);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_EQ(parts[0].boundaryLoops, 2);
+  EXPECT_EQ(parts[0].patchTriangles, 2 * n);
+  EXPECT_EQ(parts[0].triangles.size(), size_t(4 * n));
+  TriangleBvh open(p, t), closed(parts[0].positions, parts[0].triangles);
+  // Inside near an open end the open tube's winding number is fractional; capped, it is 1.
+  EXPECT_LT(open.windingNumber({0, 1.95, 0}), 0.6);
+  EXPECT_NEAR(closed.windingNumber({0, 1.95, 0}), 1.0, 1e-6);
+  EXPECT_NEAR(closed.windingNumber({0, 2.05, 0}), 0.0, 1e-6);
+  EXPECT_NEAR(closed.distance({0, 3, 0}), 1.0, 1e-9);
+}
+
+TEST(TriangleBvh, WindingNumberMatchesExactSumAndDistanceMatchesBruteForce) {
+  std::vector<Vec3> p;
+  std::vector<std::array<int, 3>> t;
+  icosphere({0.1, 0.2, 0.3}, 1.0, 3, &p, &t);
+  TriangleBvh bvh(p, t);
+  for (Vec3 q : {Vec3{0, 0, 0}, Vec3{0.5, 0.5, 0.5}, Vec3{2, 0, 0}, Vec3{0.1, 1.15, 0.3}}) {
+    double brute = 1e300;
+    for (const auto& f : t) {
+      // distance to a triangle's nearest point, by dense barycentric sampling bound
+      TriangleBvh one(std::vector<Vec3>{p[f[0]], p[f[1]], p[f[2]]}, {{0, 1, 2}});
+      brute = std::min(brute, one.distance(q));
+    }
+    EXPECT_NEAR(bvh.distance(q), brute, 1e-12);
+    double exact = bvh.windingNumber(q, 1e9);  // beta huge: no far-field approximation
+    // First-order dipoles at beta = 2 err by a few percent; the sign needs only < 0.5.
+    EXPECT_NEAR(bvh.windingNumber(q), exact, 0.05);
+    EXPECT_NEAR(exact, length(q - Vec3{0.1, 0.2, 0.3}) < 1 ? 1.0 : 0.0, 0.02);
+  }
+}
+
+}  // namespace
+}  // namespace charmix
