@@ -1,12 +1,3 @@
-target_sources(charmix PRIVATE
-  character_reader.cpp
-  correspondence_edits.cpp
-  correspondence_json.cpp
-  file_bytes.cpp
-  gltf_reader.cpp
-  image_file.cpp
-  vdb_parts.cpp
-  json_fields.cpp
-  ply.cpp
-  rig_json.cpp
-  rignet_reader.cpp)
+# Every reader and writer in this folder (one .cpp per file format or concern).
+file(GLOB CHARMIX_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+target_sources(charmix PRIVATE ${CHARMIX_IO_SOURCES})
