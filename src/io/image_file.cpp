@@ -1,29 +1,43 @@
 #include "io/image_file.h"
 
+#include <png.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
 #include <cstdio>
 #include <filesystem>
 
 #include "core/errors.h"
 
+// libpng rather than OpenImageIO here: OpenImageIO drags some 250 shared libraries into
+// every process that links it, a third of a second of start-up for a tool that writes
+// one small PNG.
 namespace charmix {
 
 void writeImage8(const std::string& path, const Rgb8Image& img) {
   namespace fs = std::filesystem;
   fs::path p(path);
-  fs::path tmp = p.parent_path() /
-                 ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string());
-  auto out = OIIO::ImageOutput::create(tmp.string());
-  if (!out) throw IoError(path, "no image writer for this extension");
-  OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
-  spec.attribute("Software", "charmix");
-  if (!out->open(tmp.string(), spec) ||
-      !out->write_image(OIIO::TypeDesc::UINT8, img.pixels.data()) || !out->close()) {
-    std::string err = out->geterror();
+  if (p.extension() != ".png") throw IoError(path, "only .png images are written here");
+  fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()));
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw IoError(path, "cannot create");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  bool ok = png && info;
+  if (ok && setjmp(png_jmpbuf(png))) ok = false;
+  if (ok) {
+    png_init_io(png, f);
+    png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (int y = 0; y < img.height; ++y)
+      png_write_row(png, const_cast<png_bytep>(&img.pixels[size_t(y) * img.width * 3]));
+    png_write_end(png, nullptr);
+  }
+  png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
+  if (std::fclose(f) != 0) ok = false;
+  if (!ok) {
     std::remove(tmp.c_str());
-    throw IoError(path, "image write failed: " + err);
+    throw IoError(path, "PNG write failed");
   }
   std::error_code ec;
   fs::rename(tmp, p, ec);

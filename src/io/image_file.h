@@ -1,5 +1,5 @@
 /// @file image_file.h
-/// @brief 8-bit image writing through OpenImageIO (format from the extension: .png, .jpg).
+/// @brief 8-bit RGB PNG writing (libpng).
 #pragma once
 
 #include <cstdint>
