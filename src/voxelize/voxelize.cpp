@@ -81,19 +81,42 @@ PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, dou
   std::vector<int> nearestTri(total, -1);  // -1: unknown
   std::vector<int8_t> sign(total, 0);
   const double band = s.exactBand * h;
+  // Distances first; the winding number only where the surface may lie within one voxel
+  // step. Farther out, every 26-neighbour lies inside the surface-free ball about the voxel
+  // (radius u > sqrt(3) h), so the sign is a neighbour's.
+  const double signReach = std::sqrt(3.0) * h * 1.01;
+  std::vector<uint8_t> needsWinding(cand.size(), 0);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size(), 256), [&](const auto& r) {
     for (size_t n = r.begin(); n != r.end(); ++n) {
       size_t c = cand[n];
       int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-      Vec3 q = world(i, j, k);
       int tri;
-      double u = bvh.distance(q, &tri);
+      double u = bvh.distance(world(i, j, k), &tri);
       if (u > band) continue;
       dist[c] = static_cast<float>(u);
       nearestTri[c] = tri;
-      sign[c] = bvh.windingNumber(q) >= 0.5 ? -1 : 1;
+      if (u <= signReach) {
+        sign[c] = bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1;
+      } else {
+        needsWinding[n] = 1;  // resolved below from a neighbour
+      }
     }
   });
+  std::vector<size_t> rest;
+  for (size_t n = 0; n < cand.size(); ++n)
+    if (needsWinding[n]) rest.push_back(cand[n]);
+  std::sort(rest.begin(), rest.end(), [&](size_t a, size_t b) { return dist[a] < dist[b]; });
+  for (size_t c : rest) {  // nearest first, so a signed neighbour is always found
+    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+    for (int di = -1; di <= 1 && !sign[c]; ++di)
+      for (int dj = -1; dj <= 1 && !sign[c]; ++dj)
+        for (int dk = -1; dk <= 1 && !sign[c]; ++dk) {
+          int a = i + di, b = j + dj, cc = k + dk;
+          if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+          sign[c] = sign[at(a, b, cc)];
+        }
+    if (!sign[c]) sign[c] = bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1;
+  }
 
   // --- 2. extension by closest-triangle propagation
   std::vector<size_t> front;
