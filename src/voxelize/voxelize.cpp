@@ -62,15 +62,27 @@ PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, dou
   std::vector<uint8_t> near(total, 0);
   for (const auto& t : mesh.triangles) {
     Box tb;
-    for (int k = 0; k < 3; ++k) tb.extend(toLocal * (mesh.positions[t[k]] - bone.head) / h);
+    Vec3 v[3];
+    for (int k = 0; k < 3; ++k) {
+      v[k] = toLocal * (mesh.positions[t[k]] - bone.head) / h - Vec3{double(lo[0]), double(lo[1]), double(lo[2])};
+      tb.extend(v[k]);
+    }
+    // Within the triangle's padded box, only voxels near its plane (a large slanted
+    // triangle's box is mostly far from it).
+    Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
+    const double nl = length(n);
+    n = nl > 0 ? n / nl : Vec3{};
+    const double slab = nl > 0 ? s.exactBand + 1e-9 : 1e300;
     int a0[3], a1[3];
     for (int a = 0; a < 3; ++a) {
-      a0[a] = std::max(0, static_cast<int>(std::floor(tb.min[a] - s.exactBand)) - lo[a]);
-      a1[a] = std::min(dim[a] - 1, static_cast<int>(std::ceil(tb.max[a] + s.exactBand)) - lo[a]);
+      a0[a] = std::max(0, static_cast<int>(std::floor(tb.min[a] - s.exactBand)));
+      a1[a] = std::min(dim[a] - 1, static_cast<int>(std::ceil(tb.max[a] + s.exactBand)));
     }
     for (int i = a0[0]; i <= a1[0]; ++i)
       for (int j = a0[1]; j <= a1[1]; ++j)
-        for (int k = a0[2]; k <= a1[2]; ++k) near[at(i, j, k)] = 1;
+        for (int k = a0[2]; k <= a1[2]; ++k)
+          if (std::abs(dot(Vec3{double(i), double(j), double(k)} - v[0], n)) <= slab)
+            near[at(i, j, k)] = 1;
   }
   std::vector<size_t> cand;
   for (size_t c = 0; c < total; ++c)
