@@ -13,9 +13,12 @@ function(charmix_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-add_library(charmix_testkit STATIC testkit/procedural_gltf.cpp testkit/temp_dir.cpp)
+add_library(charmix_testkit STATIC testkit/procedural_gltf.cpp testkit/temp_dir.cpp testkit/pair_fixture.cpp)
 target_include_directories(charmix_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(charmix_testkit PUBLIC charmix GTest::gtest PRIVATE TinyGLTF::TinyGLTF)
+target_compile_definitions(charmix_testkit PRIVATE
+  CHARMIX_TEST_DATA="${CHARMIX_TEST_DATA}"
+  CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>")
 
 charmix_test(core_tests core/math_test.cpp core/sha256_test.cpp core/rig_builder_test.cpp core/cli_test.cpp)
 charmix_test(io_tests io/gltf_reader_test.cpp io/clip_sampler_test.cpp io/rignet_reader_test.cpp io/rig_json_test.cpp)

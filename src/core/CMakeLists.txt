@@ -1,6 +1,7 @@
 target_sources(charmix PRIVATE
   cli.cpp
   clip_sampler.cpp
+  pose.cpp
   math.cpp
   palette.cpp
   rig_builder.cpp

@@ -30,6 +30,11 @@ constexpr int kMaxInfluences = 8;
 struct SkinInfluences {
   std::array<int, kMaxInfluences> bone;
   std::array<float, kMaxInfluences> weight;
+  /// Where this influence alone puts the vertex at rest (its bind position through the
+  /// joint's rest skinning matrix), world units. Equal to the rest position for every
+  /// influence when the bind pose is the rest pose; kept apart so posing skins from the
+  /// bind pose exactly as glTF does, whatever the file's default transforms.
+  std::array<Vec3, kMaxInfluences> rest;
   SkinInfluences() {
     bone.fill(-1);
     weight.fill(0.f);

@@ -65,6 +65,27 @@ void writeFileAtomic(const std::string& path, const std::string& data) {
   f.commit();
 }
 
+std::string pathForFile(const std::string& target, const std::string& referencingFile) {
+  namespace fs = std::filesystem;
+  fs::path t(target);
+  if (t.is_absolute()) return target;
+  std::error_code ec;
+  fs::path base = fs::absolute(fs::path(referencingFile), ec).parent_path();
+  fs::path abs = fs::absolute(t, ec);
+  fs::path rel = fs::relative(abs, base, ec);
+  return ec || rel.empty() ? abs.string() : rel.string();
+}
+
+std::string resolvePath(const std::string& stored, const std::string& referencingFile) {
+  namespace fs = std::filesystem;
+  fs::path s(stored);
+  if (s.is_absolute()) return stored;
+  std::error_code ec;
+  fs::path beside = fs::path(referencingFile).parent_path() / s;
+  if (fs::exists(beside, ec)) return beside.lexically_normal().string();
+  return fs::exists(s, ec) ? stored : beside.lexically_normal().string();
+}
+
 void checkReplaceable(const std::string& path, const std::string& marker, bool force) {
   std::error_code ec;
   if (force || !std::filesystem::exists(path, ec)) return;

@@ -36,6 +36,15 @@ class AtomicFile {
 /// Writes `data` to `path` atomically. @throws IoError.
 void writeFileAtomic(const std::string& path, const std::string& data);
 
+/// How a file that references `target` stores its path: relative to the referencing file's
+/// folder (so a folder of stage outputs can move as one), absolute if `target` is.
+std::string pathForFile(const std::string& target, const std::string& referencingFile);
+
+/// The path a file stored with pathForFile(), resolved: relative paths against the
+/// referencing file's folder, falling back to the working folder for files written by
+/// hand relative to it.
+std::string resolvePath(const std::string& stored, const std::string& referencingFile);
+
 /// Refuses to replace a file a user made: an existing `path` may be replaced only when
 /// `force` is set or its first `probeBytes` bytes contain `marker` (a charmix format tag).
 /// @throws IoError naming the file otherwise.

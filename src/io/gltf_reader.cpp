@@ -364,16 +364,22 @@ Character readGltfCharacter(const std::string& path) {
   }
 
   // --- geometry
-  auto addInfluence = [](SkinInfluences& inf, std::vector<std::pair<int, double>>& acc) {
-    std::sort(acc.begin(), acc.end(), [](auto& a, auto& b) {
-      return a.second != b.second ? a.second > b.second : a.first < b.first;
+  struct Raw {
+    int bone;
+    double weight;
+    Vec3 rest;
+  };
+  auto addInfluence = [](SkinInfluences& inf, std::vector<Raw>& acc) {
+    std::sort(acc.begin(), acc.end(), [](const Raw& a, const Raw& b) {
+      return a.weight != b.weight ? a.weight > b.weight : a.bone < b.bone;
     });
     double sum = 0;
     int n = std::min<int>(kMaxInfluences, static_cast<int>(acc.size()));
-    for (int i = 0; i < n; ++i) sum += acc[i].second;
+    for (int i = 0; i < n; ++i) sum += acc[i].weight;
     for (int i = 0; i < n; ++i) {
-      inf.bone[i] = acc[i].first;
-      inf.weight[i] = static_cast<float>(acc[i].second / sum);
+      inf.bone[i] = acc[i].bone;
+      inf.weight[i] = static_cast<float>(acc[i].weight / sum);
+      inf.rest[i] = acc[i].rest;
     }
   };
   // Nearest joint at or above a node, as a bone index.
@@ -469,7 +475,7 @@ Character readGltfCharacter(const std::string& path) {
         Vec3 p{pos[v * 3], pos[v * 3 + 1], pos[v * 3 + 2]};
         SkinInfluences inf;
         if (skinned) {
-          std::vector<std::pair<int, double>> accum;
+          std::vector<Raw> accum;
           Mat4 blended;
           for (auto& c : blended.m) c = {0, 0, 0, 0};
           double wsum = 0;
@@ -488,18 +494,18 @@ Character readGltfCharacter(const std::string& path) {
               wsum += w;
               int bone = jointBone[j];
               auto it = std::find_if(accum.begin(), accum.end(),
-                                     [&](auto& e) { return e.first == bone; });
+                                     [&](const Raw& e) { return e.bone == bone; });
               if (it == accum.end())
-                accum.push_back({bone, w});
+                accum.push_back({bone, w, transformPoint(jointMatrices[j], p)});
               else
-                it->second += w;
+                it->weight += w;
             }
           }
           if (wsum <= 0) {
             // No weight at all (invalid, but seen in the wild): ride rigidly with the
             // skin's first joint.
-            accum.push_back({jointBone[0], 1.0});
-            mesh.positions.push_back(transformPoint(jointMatrices[0], p));
+            accum.push_back({jointBone[0], 1.0, transformPoint(jointMatrices[0], p)});
+            mesh.positions.push_back(accum.back().rest);
           } else {
             for (auto& c : blended.m)
               for (double& x : c) x /= wsum;  // renormalise
@@ -510,6 +516,7 @@ Character readGltfCharacter(const std::string& path) {
           inf.bone[0] = rigidBone;
           inf.weight[0] = 1.f;
           mesh.positions.push_back(transformPoint(world[ni], p));
+          inf.rest[0] = mesh.positions.back();
         }
         mesh.influences.push_back(inf);
       }

@@ -38,7 +38,7 @@ void writeRigJson(const std::string& path, const RigFile& r) {
   j["format"] = kRigFormat;
   j["charmix_version"] = kVersion;
   j["name"] = r.name;
-  j["source"] = {{"file", r.source.file},
+  j["source"] = {{"file", pathForFile(r.source.file, path)},
                  {"format", r.source.format},
                  {"sha256", r.source.sha256},
                  {"side_files", r.source.sideFiles}};
@@ -93,7 +93,7 @@ RigFile readRigJson(const std::string& path) {
   RigFile r;
   r.name = root["name"].string();
   JsonField src = root["source"];
-  r.source.file = src["file"].string();
+  r.source.file = resolvePath(src["file"].string(), path);
   r.source.format = src["format"].string();
   r.source.sha256 = src["sha256"].string();
   r.height = root["rest"]["height"].number(0, 1e30);

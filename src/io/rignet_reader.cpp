@@ -175,6 +175,7 @@ Character readRignetCharacter(const std::string& objPath) {
     for (int i = 0; i < n; ++i) {
       inf.bone[i] = acc[i].first;
       inf.weight[i] = static_cast<float>(acc[i].second / sum);
+      inf.rest[i] = mesh.positions[v];
     }
     mesh.influences.push_back(inf);
   }

@@ -1,0 +1,49 @@
+// charmix-blend --pose pose.json --t T -o frame.vdb [--mesh frame.ply]
+#include <cstdio>
+
+#include "blend/blend.h"
+#include "core/cli.h"
+#include "core/errors.h"
+
+int main(int argc, char** argv) {
+  using namespace charmix;
+  return guardedMain("charmix-blend", [&] {
+    CommandLine cli(
+        "charmix-blend",
+        "Blends the two characters' part SDFs around the posed unified skeleton (paper §7)\n"
+        "and writes the in-between character as a level set (grid 'surface') and a mesh.",
+        {},
+        {{"pose", "POSE.json", "", "pose from charmix-pose (required)"},
+         {"output", "FRAME.vdb", "", "level set output (required)"},
+         {"t", "T", "", "interpolation step (default: the unified skeleton's)"},
+         {"mesh", "FRAME.ply", "", "also write the surface mesh, coloured by unified bone"},
+         {"source-parts", "PARTS.vdb", "", "source part fields (default: beside its rig.json)"},
+         {"target-parts", "PARTS.vdb", "", "target part fields (default: beside its rig.json)"},
+         {"mode", "MODE", "rigid", "deformed parts: rigid (revoxelize, advect: not yet)"},
+         {"voxel-size", "H", "", "world voxel size (default: lerp of the parts' sizes); fix it "
+                                 "for a shot"},
+         {"force", "", "", "replace existing files that charmix did not write"},
+         {"quiet", "", "", "print nothing on success"}});
+    if (!cli.parse(argc, argv)) return 0;
+    if (!cli.given("pose")) throw ConfigError("--pose POSE.json is required");
+    if (!cli.given("output")) throw ConfigError("-o FRAME.vdb is required");
+    BlendSettings s;
+    s.posePath = cli.value("pose");
+    s.outputPath = cli.value("output");
+    s.meshPath = cli.value("mesh");
+    if (cli.given("t")) s.t = cli.number("t", 0, 1);
+    s.sourceParts = cli.value("source-parts");
+    s.targetParts = cli.value("target-parts");
+    s.mode = cli.value("mode");
+    if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-9, 1e9);
+    s.force = cli.flag("force");
+    BlendResult r = runBlend(s);
+    if (!cli.flag("quiet")) {
+      std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu triangles, %.2f s\nwrote %s\n",
+                  r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.meshTriangles, r.seconds,
+                  s.outputPath.c_str());
+      if (!s.meshPath.empty()) std::printf("wrote %s\n", s.meshPath.c_str());
+    }
+    return 0;
+  });
+}

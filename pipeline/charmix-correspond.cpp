@@ -1,0 +1,46 @@
+// charmix-correspond SRC/rig.json DST/rig.json -o correspondence.json: bone pairs (paper §4).
+#include <cstdio>
+
+#include "core/cli.h"
+#include "core/errors.h"
+#include "correspond/correspond.h"
+
+int main(int argc, char** argv) {
+  using namespace charmix;
+  return guardedMain("charmix-correspond", [&] {
+    CommandLine cli("charmix-correspond",
+                    "Matches the bones of two segmented characters (paper §4: hierarchical\n"
+                    "recursion with void, then 1-to-many grouping) and writes\n"
+                    "correspondence.json. Every bone of both skeletons is in exactly one pair.",
+                    {"SOURCE_RIG", "TARGET_RIG"},
+                    {{"output", "FILE", "", "correspondence.json to write (required)"},
+                     {"edit", "EDITS.json", "", "pairs forced by bone name (charmix.correspondence-edits/1)"},
+                     {"image", "PNG", "", "also draw both characters coloured by pair"},
+                     {"image-size", "N", "512", "pixels per character panel, 64-4096"},
+                     {"force", "", "", "replace files charmix did not write"},
+                     {"quiet", "", "", "print nothing on success"}});
+    if (!cli.parse(argc, argv)) return 0;
+    CorrespondSettings s;
+    s.sourceRig = cli.positional()[0];
+    s.targetRig = cli.positional()[1];
+    s.output = cli.value("output");
+    s.edits = cli.value("edit");
+    s.image = cli.value("image");
+    s.imageSize = cli.integer("image-size", 64, 4096);
+    s.force = cli.flag("force");
+    if (s.output.empty()) throw ConfigError("-o FILE is required");
+    CorrespondResult r = runCorrespond(s);
+    if (!cli.flag("quiet")) {
+      int ones = 0, many = 0, voids = 0;
+      for (const auto& p : r.correspondence.pairs)
+        (p.kind == "one_to_one" ? ones : p.kind == "one_to_many" ? many : voids)++;
+      std::printf("%s (%d bones) -> %s (%d bones): %d one_to_one, %d one_to_many, %d one_to_void\n",
+                  r.correspondence.source.name.c_str(), r.correspondence.source.bones,
+                  r.correspondence.target.name.c_str(), r.correspondence.target.bones, ones, many,
+                  voids);
+      if (!s.image.empty()) std::printf("wrote %s\n", s.image.c_str());
+      std::printf("wrote %s\n", s.output.c_str());
+    }
+    return 0;
+  });
+}

@@ -1,0 +1,276 @@
+#include "blend/blend.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "core/palette.h"
+#include "core/pose.h"
+#include "io/file_bytes.h"
+#include "io/ply.h"
+#include "io/pose_json.h"
+#include "io/rig_json.h"
+#include "io/unified_json.h"
+#include "io/vdb_parts.h"
+#include "io/vdb_surface.h"
+#include "pose/pose_transfer.h"
+#include "unify/unify.h"
+
+namespace charmix {
+namespace {
+
+constexpr int kHalfWidth = 3;  // voxels of narrow band written
+constexpr int kCoarse = 4;     // coarse-to-fine factor
+
+/// One unified bone, ready to evaluate.
+struct BoneField {
+  Mat4 worldToBone;  // posed
+  Box box;           // lerped, bone-local
+  Box padded;        // box grown by the band, for culling
+  int srcPart = -1, dstPart = -1;
+  Box srcBox, dstBox;
+  double weightDst = 0;  // lerp weight of the target side; 0 or 1 for one-sided bones
+};
+
+Vec3 mapBox(Vec3 p, const Box& from, const Box& to) {
+  Vec3 cf = from.center(), ct = to.center(), ef = from.extents(), et = to.extents();
+  Vec3 r;
+  for (int a = 0; a < 3; ++a) r[a] = ct[a] + (p[a] - cf[a]) * (ef[a] > 0 ? et[a] / ef[a] : 0);
+  return r;
+}
+
+struct Evaluator {
+  const PartFieldSet& src;
+  const PartFieldSet& dst;
+  std::vector<BoneField> bones;
+  double far = 1e30;
+
+  double bone(size_t k, Vec3 x) const {
+    const BoneField& b = bones[k];
+    Vec3 p = transformPoint(b.worldToBone, x);
+    if (p.x < b.padded.min.x || p.y < b.padded.min.y || p.z < b.padded.min.z ||
+        p.x > b.padded.max.x || p.y > b.padded.max.y || p.z > b.padded.max.z)
+      return far;
+    double vs = 0, vd = 0;
+    if (b.weightDst < 1) vs = src.sampleLocal(b.srcPart, mapBox(p, b.box, b.srcBox));
+    if (b.weightDst > 0) vd = dst.sampleLocal(b.dstPart, mapBox(p, b.box, b.dstBox));
+    return vs + (vd - vs) * b.weightDst;
+  }
+  double value(Vec3 x, int* arg = nullptr) const {
+    double v = far;
+    for (size_t k = 0; k < bones.size(); ++k) {
+      double u = bone(k, x);
+      if (u < v) {
+        v = u;
+        if (arg) *arg = static_cast<int>(k);
+      }
+    }
+    return v;
+  }
+};
+
+std::string besideRig(const std::string& rig) {
+  return (std::filesystem::path(rig).parent_path() / "parts.vdb").string();
+}
+
+}  // namespace
+
+struct BlendField::Impl {
+  PoseFile pose;
+  UnifiedFile uf;
+  PartFieldSet src, dst;
+  Evaluator ev;
+  std::vector<int> evBone;
+  double t = 0, h = 0;
+  Impl(PoseFile p, UnifiedFile u, PartFieldSet s, PartFieldSet d)
+      : pose(std::move(p)), uf(std::move(u)), src(std::move(s)), dst(std::move(d)), ev{src, dst, {}, 1e30} {}
+};
+
+BlendField::~BlendField() = default;
+double BlendField::t() const { return impl_->t; }
+double BlendField::voxelSize() const { return impl_->h; }
+double BlendField::value(Vec3 x, int* bone) const {
+  int arg = -1;
+  double v = impl_->ev.value(x, &arg);
+  if (bone) *bone = arg >= 0 ? impl_->evBone[arg] : -1;
+  return v;
+}
+
+BlendField::BlendField(const BlendSettings& s) {
+  if (s.mode == "revoxelize" || s.mode == "advect")
+    throw UnsupportedError(s.posePath, "--mode", "mode '" + s.mode + "' is not implemented yet (use rigid)");
+  if (s.mode != "rigid") throw ConfigError("--mode: expected rigid, revoxelize or advect");
+  if (s.t > 1) throw ConfigError("--t: outside [0, 1]");
+  PoseFile pose = readPoseJson(s.posePath);
+  UnifiedFile uf = readUnifiedJson(pose.unified);
+  const double t = s.t >= 0 ? s.t : uf.skeleton.t;
+  if (t != uf.skeleton.t) {  // same rig and pose, geometry at another step
+    UnifySettings us;
+    us.correspondencePath = uf.correspondence;
+    us.sourceRig = uf.sourceRig;
+    us.targetRig = uf.targetRig;
+    us.t = t;
+    uf.skeleton = makeUnified(us).skeleton;
+  }
+  const UnifiedSkeleton& U = uf.skeleton;
+  if (pose.unifiedSide.bones.size() != U.bones.size())
+    throw InputError(s.posePath, "unified_bones", "does not match " + pose.unified);
+  for (size_t i = 0; i < U.bones.size(); ++i)
+    if (pose.unifiedSide.bones[i] != U.bones[i].name)
+      throw InputError(s.posePath, "unified_bones[" + std::to_string(i) + "]", "names a different bone");
+
+  PartFieldSet srcParts =
+      PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts);
+  PartFieldSet dstParts =
+      PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts);
+  impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(srcParts),
+                                 std::move(dstParts));
+  const UnifiedFile& ufr = impl_->uf;
+  const PartFieldSet& src = impl_->src;
+  const PartFieldSet& dst = impl_->dst;
+  impl_->t = t;
+  const double h = s.voxelSize > 0 ? s.voxelSize
+                                   : src.info().voxelSize + (dst.info().voxelSize - src.info().voxelSize) * t;
+  impl_->h = h;
+
+  const UnifiedSkeleton& UU = ufr.skeleton;
+  std::vector<Mat4> posed = posedTransforms(asSkeleton(UU), impl_->pose.unifiedSide.deltas);
+  Evaluator& ev = impl_->ev;
+  std::vector<int>& evBone = impl_->evBone;  // evaluator bone -> unified bone
+  // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
+  // coarse cell the surface crosses still sees a finite value.
+  const double pad = (kHalfWidth + 1 + kCoarse * std::sqrt(3.0)) * h;
+  for (size_t k = 0; k < UU.bones.size(); ++k) {
+    const UnifiedBone& ub = UU.bones[k];
+    BoneField b;
+    b.srcPart = ub.source.empty() ? -1 : src.find(ufr.sourceBones[ub.source.bone]);
+    b.dstPart = ub.target.empty() ? -1 : dst.find(ufr.targetBones[ub.target.bone]);
+    if (b.srcPart < 0 && b.dstPart < 0) continue;  // no geometry on either side
+    Vec3 e = ub.box.extents();
+    if (ub.box.empty() || e.x <= 0 || e.y <= 0 || e.z <= 0) continue;  // shrunk away
+    b.worldToBone = inverseAffine(posed[k]);
+    b.box = ub.box;
+    b.padded = ub.box;
+    b.padded.min -= Vec3{pad, pad, pad};
+    b.padded.max += Vec3{pad, pad, pad};
+    b.srcBox = ub.sourceBox;
+    b.dstBox = ub.targetBox;
+    if (b.srcPart < 0) b.weightDst = 1;
+    else if (b.dstPart < 0) b.weightDst = 0;
+    else b.weightDst = t;
+    ev.bones.push_back(b);
+    evBone.push_back(static_cast<int>(k));
+  }
+  if (ev.bones.empty()) throw InputError(s.posePath, "", "no unified bone has geometry at this t");
+}
+
+BlendResult runBlend(const BlendSettings& s) {
+  auto t0 = std::chrono::steady_clock::now();
+  BlendField field(s);
+  const BlendField::Impl& F = *field.impl();
+  const Evaluator& ev = F.ev;
+  const std::vector<int>& evBone = F.evBone;
+  const UnifiedFile& uf = F.uf;
+  const PoseFile& pose = F.pose;
+  const double h = F.h;
+  BlendResult res;
+  res.t = F.t;
+  res.voxelSize = h;
+  if (!s.outputPath.empty()) checkReplaceable(s.outputPath, "surface", s.force);
+  if (!s.meshPath.empty()) checkReplaceable(s.meshPath, kPlyMarker, s.force);
+
+  // World lattice box of every posed, padded bone box.
+  Box world;
+  for (const BoneField& b : ev.bones) {
+    Mat4 toWorld = inverseAffine(b.worldToBone);
+    for (int c = 0; c < 8; ++c)
+      world.extend(transformPoint(toWorld, {c & 1 ? b.padded.max.x : b.padded.min.x,
+                                            c & 2 ? b.padded.max.y : b.padded.min.y,
+                                            c & 4 ? b.padded.max.z : b.padded.min.z}));
+  }
+  int lo[3], n[3];
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = static_cast<int>(std::floor(world.min[a] / h / kCoarse)) * kCoarse;
+    int hi = static_cast<int>(std::ceil(world.max[a] / h / kCoarse)) * kCoarse;
+    n[a] = (hi - lo[a]) / kCoarse + 1;  // coarse points
+  }
+  // Coarse pass, then the fine voxels of every coarse cell the surface may cross.
+  std::vector<float> coarse(size_t(n[0]) * n[1] * n[2]);
+  auto cidx = [&](int i, int j, int k) { return (size_t(i) * n[1] + j) * n[2] + k; };
+  tbb::parallel_for(0, n[0], [&](int i) {
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k)
+        coarse[cidx(i, j, k)] = static_cast<float>(ev.value(
+            Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse), double(lo[2] + k * kCoarse)} * h));
+  });
+  std::atomic<size_t> evaluated{coarse.size()};
+  // Bounding-box mapping stretches fields by up to e_s/e_k; allow for it generously.
+  const double reach = 2.0 * (kCoarse * std::sqrt(3.0) + kHalfWidth) * h;
+  struct Cell {
+    std::vector<std::array<int, 3>> ijk;
+    std::vector<float> v;
+  };
+  std::vector<Cell> slabs(n[0]);
+  tbb::parallel_for(0, n[0] - 1, [&](int i) {
+    Cell& out = slabs[i];
+    for (int j = 0; j + 1 < n[1]; ++j)
+      for (int k = 0; k + 1 < n[2]; ++k) {
+        float m = 1e30f;
+        for (int c = 0; c < 8; ++c)
+          m = std::min(m, std::abs(coarse[cidx(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1))]));
+        if (m > reach) continue;
+        for (int a = 0; a < kCoarse; ++a)
+          for (int b = 0; b < kCoarse; ++b)
+            for (int c = 0; c < kCoarse; ++c) {
+              std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
+              double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h);
+              ++evaluated;
+              if (std::abs(val) <= (kHalfWidth + 1) * h) {
+                out.ijk.push_back(v);
+                out.v.push_back(static_cast<float>(val));
+              }
+            }
+      }
+  });
+  SurfaceBand band;
+  band.voxelSize = h;
+  band.halfWidth = kHalfWidth;
+  for (Cell& c : slabs) {
+    band.ijk.insert(band.ijk.end(), c.ijk.begin(), c.ijk.end());
+    band.values.insert(band.values.end(), c.v.begin(), c.v.end());
+  }
+  if (band.ijk.empty()) throw InputError(s.posePath, "", "the blended surface is empty at this t");
+  res.evaluated = evaluated;
+  res.bandVoxels = band.ijk.size();
+
+  SurfaceMesh mesh;
+  char tbuf[32];
+  std::snprintf(tbuf, sizeof tbuf, "%.6g", res.t);
+  writeSurface(s.outputPath, band,
+               {{"t", tbuf}, {"frame", std::to_string(pose.frame)}, {"source", uf.sourceName},
+                {"target", uf.targetName}, {"mode", s.mode}, {"pose", s.posePath}},
+               s.meshPath.empty() ? nullptr : &mesh);
+  if (!s.meshPath.empty()) {
+    PlyMesh ply;
+    ply.positions = mesh.positions;
+    ply.triangles = mesh.triangles;
+    ply.labels.resize(mesh.positions.size());
+    tbb::parallel_for(size_t(0), mesh.positions.size(), [&](size_t v) {
+      int arg = 0;
+      ev.value(mesh.positions[v], &arg);
+      ply.labels[v] = evBone[arg];  // unified bone index: colours stay put across frames
+    });
+    for (int l : ply.labels) ply.colors.push_back(partColor(l));
+    writePly(s.meshPath, ply, "blended " + uf.sourceName + " -> " + uf.targetName + " t=" + tbuf);
+    res.meshTriangles = mesh.triangles.size();
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace charmix

@@ -1,0 +1,61 @@
+/// @file blend.h
+/// @brief The blend stage (paper §7): rig-aware interpolation of the two characters' part
+/// SDFs around the posed unified skeleton, union by min, written as a level set and a mesh.
+///
+/// For a world point x and unified bone k posed by P_k: p = P_k^-1 x in k's frame; bounding
+/// -box mapping (§7.1) takes p from k's lerped box into the source and target part boxes,
+/// p_s = c_s + (p - c_k) * e_s / e_k; the part fields are sampled there and lerped (§7.2).
+/// A virtual bone samples its one part through its shrinking box (no lerp: the box's
+/// collapse is what makes the part vanish); a pair whose one side has no geometry does the
+/// same. V(x) = min_k v_k(x).
+///
+/// Deformed parts (§7.3): mode `rigid` moves each part rigidly with its bone (sampling the
+/// rest-pose part fields in the posed bone frame). `revoxelize` and `advect` are not
+/// implemented yet and are refused (exit 3).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "core/math.h"
+
+namespace charmix {
+
+struct BlendSettings {
+  std::string posePath;
+  double t = -1;               ///< <0: the unified skeleton's own t
+  std::string sourceParts, targetParts;  ///< empty: parts.vdb beside each rig.json
+  std::string outputPath;      ///< frame.vdb
+  std::string meshPath;        ///< optional .ply
+  std::string mode = "rigid";
+  double voxelSize = 0;        ///< world units; 0: lerp of the two parts' voxel sizes
+  bool force = false;
+};
+
+struct BlendResult {
+  double t = 0, voxelSize = 0, seconds = 0;
+  size_t evaluated = 0, bandVoxels = 0, meshTriangles = 0;
+};
+
+/// The blended field V(x) of one frame, loaded from the settings' files.
+class BlendField {
+ public:
+  /// @throws InputError, UnsupportedError, ConfigError.
+  explicit BlendField(const BlendSettings& settings);
+  ~BlendField();
+  /// V at a world point, world units (negative inside); `bone` receives the unified bone
+  /// of the minimum.
+  double value(Vec3 world, int* bone = nullptr) const;
+  double t() const;
+  double voxelSize() const;  ///< of the output lattice
+  struct Impl;
+  const Impl* impl() const { return impl_.get(); }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// @throws InputError, UnsupportedError, ConfigError, IoError.
+BlendResult runBlend(const BlendSettings& settings);
+
+}  // namespace charmix

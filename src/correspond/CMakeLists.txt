@@ -1,0 +1,9 @@
+target_sources(charmix PRIVATE
+  assignment.cpp
+  bone_costs.cpp
+  chain_grouping.cpp
+  correspond.cpp
+  correspondence_image.cpp
+  edit_constraints.cpp
+  hierarchy_match.cpp
+  skeleton_correspondence.cpp)

@@ -1,0 +1,194 @@
+#include "correspond/bone_costs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace charmix {
+
+CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
+                               const NormaliseSettings& ns) {
+  CorrSkeleton c;
+  c.bones = sk.size();
+  c.nodes.resize(c.bones + 1);
+  std::vector<int> roots = sk.roots();
+  // Subtree sizes pick the reference root: the body tree, not an IK helper beside it.
+  std::vector<int> subtree(c.bones, 1);
+  for (int i = c.bones - 1; i >= 0; --i)
+    if (sk.bones[i].parent >= 0) subtree[sk.bones[i].parent] += subtree[i];
+  int ref = -1;
+  for (int r : roots)
+    if (ref < 0 || subtree[r] > subtree[ref]) ref = r;
+
+  // Bones without geometry above the body (a floor "master" bone, an armature joint)
+  // would put the centre on the floor for one rig and at the hips for another.
+  std::vector<int> geometry(c.bones, 0);  // part vertices in the subtree
+  for (int i = c.bones - 1; i >= 0; --i) {
+    geometry[i] += sk.bones[i].partVertices;
+    if (sk.bones[i].parent >= 0) geometry[sk.bones[i].parent] += geometry[i];
+  }
+  if (ns.skipHelperRoots && ref >= 0 && geometry[ref] > 0) {
+    while (sk.bones[ref].partVertices == 0 && !sk.bones[ref].children.empty()) {
+      int next = -1;
+      for (int ch : sk.bones[ref].children)
+        if (next < 0 || subtree[ch] > subtree[next]) next = ch;
+      if (geometry[next] == 0) break;
+      ref = next;
+    }
+  }
+  std::vector<int> level(c.bones, 0);
+  for (int i = 0; i < c.bones; ++i) {
+    int p = sk.bones[i].parent;
+    if (p < 0) continue;
+    level[i] = level[p] + (ns.levelCountsForks ? (sk.bones[p].children.size() >= 2 ? 1 : 0) : 1);
+  }
+  const int levelOrigin = ns.levelsFromBodyRoot && ref >= 0 ? level[ref] : 0;
+  if (height <= 0) {
+    Box b;
+    for (const Bone& bone : sk.bones) {
+      b.extend(bone.head);
+      b.extend(bone.tail);
+    }
+    height = b.empty() ? 1 : std::max({b.extents().x, b.extents().y, b.extents().z});
+    if (height <= 0) height = 1;
+  }
+  Vec3 origin = ref >= 0 ? sk.bones[ref].head : Vec3{};
+  if (ns.centreAtSkeletonBox) {
+    Box box;
+    for (const Bone& b : sk.bones) {
+      box.extend(b.head);
+      box.extend(b.tail);
+    }
+    if (!box.empty()) origin = box.center();
+  }
+  const Mat3 rootFrame = ref >= 0 ? sk.bones[ref].frame : Mat3{};
+  for (int i = 0; i < c.bones; ++i) {
+    const Bone& b = sk.bones[i];
+    CorrSkeleton::Node& n = c.nodes[i];
+    n.parent = b.parent >= 0 ? b.parent : c.bones;
+    n.children = b.children;
+    n.level = level[i] - levelOrigin;
+    n.head = (b.head - origin) / height;
+    n.headInRootFrame = transpose(rootFrame) * n.head;
+    n.length = b.length / height;
+    Vec3 dir = normalize(b.tail - b.head);
+    Mat3 parentFrame = b.parent >= 0 ? sk.bones[b.parent].frame : Mat3{};
+    n.direction = transpose(parentFrame) * dir;
+  }
+  // The spine frame: X stays left-right; Y points from the body root to the highest head.
+  Vec3 top{0, 1, 0};
+  double best = -1;
+  for (int i = 0; i < c.bones; ++i)
+    if (c.nodes[i].head.y > best) {
+      best = c.nodes[i].head.y;
+      top = c.nodes[i].head;
+    }
+  Vec3 up = normalize(Vec3{0, top.y, top.z});
+  if (up.y <= 0) up = {0, 1, 0};
+  const Vec3 forward{0, -up.z, up.y};  // X × up: right-handed with X and up
+  for (int i = 0; i < c.bones; ++i) {
+    Vec3 h = c.nodes[i].head;
+    c.nodes[i].headInSpineFrame = {h.x, dot(h, up), dot(h, forward)};
+  }
+  {
+    Box box;
+    for (const Bone& b : sk.bones) {
+      box.extend(b.head / height);
+      box.extend(b.tail / height);
+    }
+    if (!box.empty()) c.extent = box.extents();
+  }
+  CorrSkeleton::Node& v = c.nodes[c.bones];
+  v.parent = -1;
+  v.children = roots;
+  v.level = -1 - levelOrigin;
+  // Euler tour over the virtual tree for constant-time subtree tests.
+  c.enter.assign(c.bones + 1, 0);
+  c.leave.assign(c.bones + 1, 0);
+  int clock = 0;
+  std::function<void(int)> visit = [&](int i) {
+    c.enter[i] = clock++;
+    for (int ch : c.nodes[i].children) visit(ch);
+    c.leave[i] = clock;
+  };
+  visit(c.bones);
+  return c;
+}
+
+BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
+                     const CostSettings& s)
+    : src_(source), dst_(target), s_(s) {
+  const double ns = source.bones, nd = target.bones;
+  double alpha = s.c1 * std::min(ns, nd) + s.c2 * std::abs(ns - nd) + s.c3;  // supp. §1.3
+  switch (s.voidRule) {
+    case VoidRule::Paper: voidFactor_ = alpha; break;
+    case VoidRule::Rounded: voidFactor_ = std::round(alpha); break;
+    case VoidRule::Authors:
+      if (ns >= 30 && nd >= 30) alpha = 5;
+      voidFactor_ = 1 + std::round(alpha);
+      break;
+  }
+}
+
+double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
+  auto sign = [&](double x, double zone) { return x > zone ? 1 : (x < -zone ? -1 : 0); };
+  int mismatches = 0;
+  const bool perAxis = s_.deadZonePerAxis && s_.octantFrame == CostSettings::OctantFrame::World;
+  for (int k = 0; k < 3; ++k) {
+    double za = s_.octantDeadZone * (perAxis ? src_.extent[k] : 1.0);
+    double zb = s_.octantDeadZone * (perAxis ? dst_.extent[k] : 1.0);
+    int sa = sign(a[k], za), sb = sign(b[k], zb);
+    if (s_.octantRule == OctantRule::TernaryMismatches) {
+      mismatches += sa != sb;
+    } else if (sa != 0 && sb != 0 && sa != sb) {
+      ++mismatches;  // in the dead zone a coordinate is on neither side: no disagreement
+    }
+  }
+  if (s_.octantRule == OctantRule::DifferentOctant) return mismatches > 0 ? 1 : 0;
+  return mismatches;
+}
+
+double BoneCosts::leafToLeaf(int s, int d) const {
+  const CorrSkeleton::Node& a = src_.nodes[s];
+  const CorrSkeleton::Node& b = dst_.nodes[d];
+  double c = 0;  // supplement Eq. 1
+  if (s_.length) c += s_.lengthWeight * std::abs(a.length - b.length);
+  if (s_.position)
+    c += s_.positionWeight * (s_.positionInSpineFrame ? length(a.headInSpineFrame - b.headInSpineFrame)
+                                                      : length(a.head - b.head));
+  if (s_.level) c += s_.levelWeight * std::abs(a.level - b.level);
+  if (s_.octant) {
+    using F = CostSettings::OctantFrame;
+    double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame)
+               : s_.octantFrame == F::Spine  ? octantTerm(a.headInSpineFrame, b.headInSpineFrame)
+                                             : octantTerm(a.head, b.head);
+    c += s_.octantWeight * o;
+  }
+  if (s_.parentDirection) {
+    double la = length(a.direction), lb = length(b.direction);
+    if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);
+  }
+  return c;
+}
+
+double BoneCosts::leafToVoid(int node, bool fromSource) const {
+  const CorrSkeleton& sk = fromSource ? src_ : dst_;
+  return voidFactor_ * sk.nodes[node].length;
+}
+
+double BoneCosts::branchTerm(int s, int d) const {
+  if (!s_.branchTerm) return 0;
+  // w: from the bone's head to the root's head (supplement Eq. 2); heads are already
+  // relative to the root head, so w = −head.
+  Vec3 ws = -src_.nodes[s].head, wd = -dst_.nodes[d].head;
+  double ls = length(ws), ld = length(wd);
+  double cosine = ls > 1e-9 && ld > 1e-9 ? dot(ws, wd) / (ls * ld) : 0;
+  switch (s_.branchSign) {
+    case BranchSign::PlusCosine: return cosine;
+    case BranchSign::MinusCosine: return -cosine;
+    case BranchSign::CosineDistance: return 1 - cosine;
+  }
+  return 0;
+}
+
+}  // namespace charmix

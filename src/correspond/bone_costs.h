@@ -1,0 +1,180 @@
+/// @file bone_costs.h
+/// @brief The cost heuristics of CharacterMixer's skeleton correspondence (supplement
+/// §1.2–1.4) on skeletons normalised per character, and the switches that select the
+/// paper's or the authors' variant of each term (DESIGN.md, "Deciding between the paper
+/// and the authors' code").
+#pragma once
+
+#include <vector>
+
+#include "core/skeleton.h"
+
+namespace charmix {
+
+/// A skeleton as the correspondence costs see it. Node i < bones is bone i of the input
+/// skeleton; node `bones` is a virtual root whose children are the input's roots, so a
+/// forest (the spider's IK roots, quadrupeds' foot roots) is matched as one tree.
+/// Positions and lengths are divided by the rest height and centred at the head of the
+/// body root (NormaliseSettings: the largest tree's root, stepped down past bones
+/// without geometry), so units, size and placement do not decide a match.
+struct CorrSkeleton {
+  struct Node {
+    int parent = -1;            ///< -1 for the virtual root
+    std::vector<int> children;  ///< node indices
+    int level = 0;              ///< hierarchy level (see NormaliseSettings)
+    Vec3 head;                  ///< normalised head, world axes, origin at the root head
+    Vec3 headInRootFrame;       ///< `head` in the body root's bone axes
+    /// `head` turned about the world X axis so that the direction from the body root to
+    /// the highest head (a head, for bipeds and quadrupeds alike) is +Y: a quadruped's
+    /// forelegs then sit on the same side (+Y) as a biped's arms.
+    Vec3 headInSpineFrame;
+    double length = 0;          ///< normalised length (length / height)
+    Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
+  };
+  std::vector<Node> nodes;  ///< bones + 1
+  /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
+  Vec3 extent{1, 1, 1};
+  int bones = 0;
+  int virtualRoot() const { return bones; }
+  bool isLeaf(int i) const { return nodes[i].children.empty(); }
+  /// Euler-tour interval: j is in the subtree of i iff enter[i] <= enter[j] < leave[i].
+  std::vector<int> enter, leave;
+  bool inSubtree(int j, int i) const { return enter[i] <= enter[j] && enter[j] < leave[i]; }
+};
+
+/// How the centre (the "root head" of supplement §1.2) and level origin are chosen.
+struct NormaliseSettings {
+  /// Descend from the largest tree's root through bones with no part geometry (floor
+  /// "master" bones of game rigs, glTF armature joints), following the largest subtree,
+  /// to the first bone that is a body part. Off: the root itself. Measured: on 13/21
+  /// pairs (90.8%), off 9/21 (82.4%): a floor root puts a biped's legs above the centre.
+  bool skipHelperRoots = true;
+  /// Count hierarchy levels from that body root (bones above it get negative levels).
+  /// Measured: on 13/21 (90.8%), off 11/21 (86.8%).
+  bool levelsFromBodyRoot = true;
+  /// Count only forks (bones with two or more children) among the ancestors, so a neck
+  /// of three bones and a neck of one put the head at the same level. Measured: 12/21
+  /// (89.4%) against 13/21 (90.8%) for the paper's plain level, so off by default.
+  bool levelCountsForks = false;
+  /// Centre positions at the middle of the box around all heads and tails instead of
+  /// the body root's head (rigs put that joint anywhere from the floor to the belly).
+  /// Measured: 11/21 (88.0%), so off (DESIGN.md's root head stays).
+  bool centreAtSkeletonBox = false;
+};
+
+/// Builds the normalised view of `skeleton`. `height` is the rest height in world units
+/// (RigFile::height); when <= 0 the skeleton's own extent is used.
+CorrSkeleton normaliseSkeleton(const Skeleton& skeleton, double height,
+                               const NormaliseSettings& settings = {});
+
+/// Sign of the branch-to-branch direction term (supplement Eq. 2).
+enum class BranchSign {
+  PlusCosine,         ///< the paper as printed: + cos(w_s, w_d)
+  MinusCosine,        ///< the authors' code: cosine distance − 1 = − cos
+  CosineDistance,     ///< 1 − cos
+};
+
+/// How the octant term of supplement Eq. 1 is counted.
+enum class OctantRule {
+  AxisMismatches,     ///< the authors' code: number of axes (0–3) whose signs differ
+  DifferentOctant,    ///< 1 when the octants differ (the paper's intent)
+  /// Like AxisMismatches, but the dead zone is a third side: a bone on the midline
+  /// (a tail, a head) disagrees with one off to the left or right.
+  TernaryMismatches,
+};
+
+/// How the leaf-to-void factor is formed from α (supplement §1.3).
+enum class VoidRule {
+  Paper,              ///< α · L
+  Rounded,            ///< round(α) · L
+  Authors,            ///< (1 + round(α)) · L, α = 5 when both skeletons have ≥ 30 bones
+};
+
+/// Every default below was decided by measurement on the labelled set (tests/data/labels,
+/// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
+/// at a time from the defaults, which reach 13/21 pairs fully right, 90.8% of bones).
+struct CostSettings {
+  // Terms of supplement Eq. 1, each weighted 1 when on (Table 1's ablation switches).
+  bool length = true, position = true, level = true, octant = true;
+  /// Weights of the terms when on. The paper weights all four by 1.
+  double lengthWeight = 1, positionWeight = 1, levelWeight = 1, octantWeight = 1;
+  bool branchTerm = true;  ///< supplement Eq. 2
+  /// The authors' extra leaf-to-leaf term: cosine distance of the bone directions in
+  /// their parents' frames. Measured: on 13/21 pairs (90.8% bones), off 12/21 (88.0%).
+  bool parentDirection = true;
+  /// Measured: the paper's +cos 0/21 pairs (62.0% bones), it rewards bones whose
+  /// directions to the root disagree; the authors' −cos 13/21 (90.8%); 1 − cos 10/21.
+  /// −cos is negative, so every branch pair lowers the cost: see the report on chains.
+  BranchSign branchSign = BranchSign::MinusCosine;
+  /// Measured: ternary 13/21 (90.8%); the authors' two-sided count and the paper's
+  /// "octants differ" indicator both 12/21 (87.7%): with them a midline tail costs
+  /// nothing against a side leg.
+  OctantRule octantRule = OctantRule::TernaryMismatches;
+  /// Coordinates within this normalised distance (rest-height units) of the centre
+  /// count as sign 0 on that axis. Measured: 0 gives 12/21 (87.4%), the authors' 0.05
+  /// 12/21 (90.8%), 0.1 13/21 (90.8%); a tie in bones, one pair apart, so weak evidence.
+  double octantDeadZone = 0.1;
+  /// Scale the dead zone on each axis by the skeleton's extent along it, so a narrow
+  /// animal's legs (x = ±0.09 height) are not taken for its midline.
+  bool deadZonePerAxis = false;
+  /// Axes of the octant term: the paper's root-bone axes, world axes, or the spine frame
+  /// (CorrSkeleton::Node::headInSpineFrame). Measured: world 13/21 (90.8%), root bone
+  /// 13/21 (89.6%), spine 12/21 (91.0%). The shared rigs' root bones point wherever
+  /// the mean of their children lies (down for the knight, back for the robot), so
+  /// their axes carry no meaning; glTF's Y-up world does.
+  enum class OctantFrame { RootBone, World, Spine } octantFrame = OctantFrame::World;
+  /// The position term also compares heads in the spine frame.
+  bool positionInSpineFrame = false;
+  /// Measured: α·L 12/21 (90.6%), round(α)·L 12/21 (90.5%) — rounding alone changes
+  /// nothing measurable — and the authors' (1 + round α)·L with α = 5 for two large
+  /// skeletons 13/21 (90.8%). With the paper's α, two 28-bone rigs get α = 0.1 and
+  /// voiding a bone is nearly free.
+  VoidRule voidRule = VoidRule::Authors;
+  double c1 = -0.05, c2 = 0.15, c3 = 1.5;  ///< supplement §1.3 regression
+  /// Lets a leaf pair 1-to-1 with a branch, whose children then go to void; Xu et al.'s
+  /// recursion has no such case (a leaf only ever meets a branch's children).
+  /// Measured: on 13/21 (90.8%), off 9/21 (85.7%).
+  bool leafBranchPair = true;
+  /// Lets a child set include the children of a fork below a child (the bones skipped go
+  /// to void at α·L each); see HierarchyMatcher::assignChildren. Measured: on 13/21
+  /// (88.5%), off 13/21 (90.8%): off.
+  bool flattenForks = false;
+  /// A branch bone skipped by the recursion (it goes to void while its children are
+  /// matched) costs α·L of its own, like a leaf; in Xu et al. skipping is free, which
+  /// lets a chain drop its top bone to save a level difference. Measured: on 13/21
+  /// (90.8%), off 9/21 (87.2%).
+  bool chargeSkippedBranches = true;
+  /// Post-processing: void runs between two pairs join the parent's pair (see
+  /// groupVoidChains).
+  bool absorbInteriorRuns = true;
+  /// Two branches may pair while all their children go to void (Xu et al. forbid it:
+  /// their children's assignment must hold a real pair). Measured: on 12/21 (83.8%),
+  /// off 13/21 (90.8%). Subtrees a user forced wholly to void are exempt either way.
+  bool pairWithAllChildrenVoid = false;
+  NormaliseSettings normalise;
+};
+
+/// Cost terms between two normalised skeletons.
+class BoneCosts {
+ public:
+  BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target, const CostSettings& s);
+
+  /// Supplement Eq. 1 (+ the optional parent-direction term) for nodes s, d.
+  double leafToLeaf(int s, int d) const;
+  /// α(S,D) · L for a source (fromSource) or target leaf, per `voidRule`.
+  double leafToVoid(int node, bool fromSource) const;
+  /// Supplement Eq. 2 with the chosen sign; 0 when either bone sits at its root head.
+  double branchTerm(int s, int d) const;
+  /// The factor multiplying a leaf's normalised length when it goes to void.
+  double voidFactor() const { return voidFactor_; }
+  const CostSettings& settings() const { return s_; }
+
+ private:
+  double octantTerm(Vec3 a, Vec3 b) const;
+  const CorrSkeleton& src_;
+  const CorrSkeleton& dst_;
+  CostSettings s_;
+  double voidFactor_ = 1;
+};
+
+}  // namespace charmix

@@ -1,0 +1,128 @@
+#include "correspond/chain_grouping.h"
+
+#include <algorithm>
+
+#include "correspond/assignment.h"
+
+namespace charmix {
+namespace {
+
+/// The void chains hanging directly under `node`: each starts at a void child and
+/// continues while the current bone has exactly one child that is void too (Algorithm 1,
+/// line 5: "each bone can have at most one child").
+std::vector<std::vector<int>> voidChains(const CorrSkeleton& sk, int node,
+                                         const std::vector<char>& isVoid) {
+  std::vector<std::vector<int>> chains;
+  for (int c : sk.nodes[node].children) {
+    if (!isVoid[c]) continue;
+    std::vector<int> chain{c};
+    int cur = c;
+    while (sk.nodes[cur].children.size() == 1 && isVoid[sk.nodes[cur].children[0]]) {
+      cur = sk.nodes[cur].children[0];
+      chain.push_back(cur);
+    }
+    chains.push_back(chain);
+  }
+  return chains;
+}
+
+}  // namespace
+
+std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleton& dst,
+                                      const std::vector<std::pair<int, int>>& initial,
+                                      const std::vector<double>& initialCost,
+                                      const std::function<double(int, int)>& chainCost,
+                                      const std::vector<int>& keepVoidSource,
+                                      const std::vector<int>& keepVoidTarget,
+                                      bool absorbInteriorRuns) {
+  // isVoid marks bones still free to group; the virtual roots are a 1-to-1 pair so that
+  // void roots of a forest are grouped too.
+  std::vector<char> voidS(src.bones + 1, 1), voidD(dst.bones + 1, 1);
+  voidS[src.bones] = voidD[dst.bones] = 0;
+  for (auto [s, d] : initial) voidS[s] = voidD[d] = 0;
+  std::vector<char> keepS(src.bones + 1, 0), keepD(dst.bones + 1, 0);
+  for (int s : keepVoidSource) keepS[s] = 1;
+  for (int d : keepVoidTarget) keepD[d] = 1;
+  // A kept-void bone is not free: it stops chains.
+  std::vector<char> freeS(voidS), freeD(voidD);
+  for (int i = 0; i < src.bones; ++i)
+    if (keepS[i]) freeS[i] = 0;
+  for (int i = 0; i < dst.bones; ++i)
+    if (keepD[i]) freeD[i] = 0;
+
+  std::vector<BonePair> ones, many;
+  std::vector<std::pair<int, int>> work{{src.bones, dst.bones}};
+  for (size_t k = 0; k < initial.size(); ++k) {
+    ones.push_back({{initial[k].first}, {initial[k].second}, initialCost[k]});
+    work.push_back(initial[k]);
+  }
+  for (size_t w = 0; w < work.size(); ++w) {  // grows: Algorithm 1 line 17 adds pairs
+    auto [s, d] = work[w];
+    auto sc = voidChains(src, s, freeS);
+    auto dc = voidChains(dst, d, freeD);
+    if (sc.empty() || dc.empty()) continue;
+    CostMatrix m(int(sc.size()), int(dc.size()));
+    for (size_t i = 0; i < sc.size(); ++i)
+      for (size_t j = 0; j < dc.size(); ++j) m.at(int(i), int(j)) = chainCost(sc[i][0], dc[j][0]);
+    std::vector<int> match = solveAssignment(m);  // line 8: linear_sum_assignment
+    for (size_t i = 0; i < sc.size(); ++i) {
+      if (match[i] < 0 || m.at(int(i), match[i]) >= kForbidden) continue;
+      std::vector<int> a = sc[i], b = dc[match[i]];
+      for (int x : a) freeS[x] = voidS[x] = 0;
+      for (int y : b) freeD[y] = voidD[y] = 0;
+      // Lines 15–19: leading 1-to-1 pairs until one side has a single bone left.
+      size_t n = std::min(a.size(), b.size()) - 1;
+      for (size_t t = 0; t < n; ++t) {
+        ones.push_back({{a[t]}, {b[t]}, -1});
+        work.push_back({a[t], b[t]});
+      }
+      a.erase(a.begin(), a.begin() + n);
+      b.erase(b.begin(), b.begin() + n);
+      if (a.size() == 1 && b.size() == 1) {
+        ones.push_back({a, b, -1});
+        work.push_back({a[0], b[0]});
+      } else {
+        many.push_back({a, b, -1});
+      }
+    }
+  }
+  std::vector<BonePair> out = ones;
+  out.insert(out.end(), many.begin(), many.end());
+  if (absorbInteriorRuns) {
+    auto absorb = [&](const CorrSkeleton& sk, std::vector<char>& isVoid, const std::vector<char>& keep,
+                      bool sourceSide) {
+      std::vector<int> pairOf(sk.bones, -1);
+      for (size_t k = 0; k < out.size(); ++k)
+        for (int b : sourceSide ? out[k].source : out[k].target) pairOf[b] = int(k);
+      for (int v = 0; v < sk.bones; ++v) {
+        int p = sk.nodes[v].parent;
+        if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || pairOf[p] < 0) continue;
+        BonePair& pair = out[pairOf[p]];
+        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
+        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
+        if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
+        std::vector<int> run{v};
+        int w = v;
+        while (sk.nodes[w].children.size() == 1 && isVoid[sk.nodes[w].children[0]] &&
+               !keep[sk.nodes[w].children[0]])
+          run.push_back(w = sk.nodes[w].children[0]);
+        if (sk.nodes[w].children.size() != 1) continue;  // ends in a leaf or a fork
+        if (sk.nodes[p].children.size() != 1) continue;  // a branch's side chain, not a run
+        for (int r : run) {
+          mine.push_back(r);
+          isVoid[r] = 0;
+        }
+        pair.cost = -1;
+      }
+    };
+    absorb(src, voidS, keepS, true);
+    absorb(dst, voidD, keepD, false);
+  }
+  for (int i = 0; i < src.bones; ++i)
+    if (voidS[i]) out.push_back({{i}, {}, -1});
+  for (int i = 0; i < dst.bones; ++i)
+    if (voidD[i]) out.push_back({{}, {i}, -1});
+  return out;
+}
+
+}  // namespace charmix

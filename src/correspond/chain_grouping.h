@@ -1,0 +1,38 @@
+/// @file chain_grouping.h
+/// @brief Supplement Algorithm 1: turns void chains hanging under 1-to-1 pairs into
+/// 1-to-1 and 1-to-many pairs, so a one-bone head can match a four-bone head (paper §4.2).
+#pragma once
+
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include "correspond/bone_costs.h"
+
+namespace charmix {
+
+/// A correspondence pair in input bone indices. One side empty means void; a side with
+/// several bones is a chain (top first) matched to a single bone on the other side.
+struct BonePair {
+  std::vector<int> source, target;
+  double cost = -1;  ///< the pair's cost when known (1-to-1 pairs), else -1
+};
+
+/// Groups void bones of `initial` (1-to-1 pairs from the recursion; every bone not in a
+/// pair is void). `chainCost(s, d)` is the branch-to-branch cost between the chains'
+/// top bones (supplement §1.5). Bones in `keepVoid` (user edits) are never grouped.
+/// `absorbInteriorRuns` (our extension): a run of void bones on one side *between* two
+/// paired bones (a three-bone neck against a one-bone neck) joins its parent's pair as a
+/// chain, since Algorithm 1 only groups chains that hang under a pair on both sides.
+/// Runs that end in a leaf (a tail, toes) stay void.
+/// Returns every bone of both skeletons in exactly one pair: 1-to-1 first, then
+/// 1-to-many, then 1-to-void.
+std::vector<BonePair> groupVoidChains(const CorrSkeleton& source, const CorrSkeleton& target,
+                                      const std::vector<std::pair<int, int>>& initial,
+                                      const std::vector<double>& initialCost,
+                                      const std::function<double(int, int)>& chainCost,
+                                      const std::vector<int>& keepVoidSource,
+                                      const std::vector<int>& keepVoidTarget,
+                                      bool absorbInteriorRuns = true);
+
+}  // namespace charmix

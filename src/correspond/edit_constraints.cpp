@@ -1,0 +1,66 @@
+#include "correspond/edit_constraints.h"
+
+#include <map>
+
+#include "core/errors.h"
+
+namespace charmix {
+namespace {
+
+bool isAncestor(const Skeleton& sk, int a, int b) {  // a strictly above b
+  for (int p = sk.bones[b].parent; p >= 0; p = sk.bones[p].parent)
+    if (p == a) return true;
+  return false;
+}
+
+}  // namespace
+
+MatchConstraints resolveEdits(const CorrespondenceEdits& edits, const Skeleton& source,
+                              const Skeleton& target) {
+  MatchConstraints c;
+  std::map<int, std::string> usedS, usedD;  // bone -> field that used it
+  std::vector<std::string> pairField;
+  for (const CorrespondenceEdit& e : edits.pairs) {
+    int s = -1, d = -1;
+    if (!e.source.empty()) {
+      s = source.find(e.source);
+      if (s < 0) throw InputError(edits.file, e.field + ".source", "no bone '" + e.source + "' in the source skeleton");
+      if (usedS.count(s))
+        throw InputError(edits.file, e.field + ".source",
+                         "bone '" + e.source + "' is already used by " + usedS[s]);
+      usedS[s] = e.field;
+    }
+    if (!e.target.empty()) {
+      d = target.find(e.target);
+      if (d < 0) throw InputError(edits.file, e.field + ".target", "no bone '" + e.target + "' in the target skeleton");
+      if (usedD.count(d))
+        throw InputError(edits.file, e.field + ".target",
+                         "bone '" + e.target + "' is already used by " + usedD[d]);
+      usedD[d] = e.field;
+    }
+    if (s >= 0 && d >= 0) {
+      c.pairs.push_back({s, d});
+      pairField.push_back(e.field);
+    } else if (s >= 0) {
+      c.sourceVoid.push_back(s);
+    } else {
+      c.targetVoid.push_back(d);
+    }
+  }
+  // A hierarchical correspondence keeps ancestry: pairs (s1, d1), (s2, d2) need
+  // s1 above s2 exactly when d1 is above d2.
+  for (size_t i = 0; i < c.pairs.size(); ++i)
+    for (size_t j = 0; j < c.pairs.size(); ++j) {
+      if (i == j) continue;
+      auto [s1, d1] = c.pairs[i];
+      auto [s2, d2] = c.pairs[j];
+      if (isAncestor(source, s1, s2) != isAncestor(target, d1, d2))
+        throw InputError(edits.file, pairField[j],
+                         "pair ('" + source.bones[s2].name + "', '" + target.bones[d2].name +
+                             "') breaks the hierarchy with " + pairField[i] + " ('" +
+                             source.bones[s1].name + "', '" + target.bones[d1].name + "')");
+    }
+  return c;
+}
+
+}  // namespace charmix

@@ -1,0 +1,34 @@
+/// @file correspondence_edits.h
+/// @brief User edits to a correspondence (paper Fig. 5), format
+/// "charmix.correspondence-edits/1": pairs forced by bone name before the rest is solved.
+///
+/// ```json
+/// {"format": "charmix.correspondence-edits/1",
+///  "pairs": [{"source": "b_Head_05", "target": "head"},
+///            {"source": "b_Tail01_012", "target": null}]}
+/// ```
+/// `null` (or `[]`) on one side forces the other bone to void.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace charmix {
+
+inline constexpr const char* kCorrespondenceEditsFormat = "charmix.correspondence-edits/1";
+
+struct CorrespondenceEdit {
+  std::string source, target;  ///< bone names; one may be empty (forced void)
+  std::string field;           ///< key path in the file ("pairs[2]"), for messages
+};
+
+struct CorrespondenceEdits {
+  std::string file;
+  std::vector<CorrespondenceEdit> pairs;
+};
+
+/// Reads the file's syntax (names are checked against the skeletons by the stage).
+/// @throws InputError naming the file and key path.
+CorrespondenceEdits readCorrespondenceEdits(const std::string& path);
+
+}  // namespace charmix

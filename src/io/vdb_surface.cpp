@@ -1,0 +1,85 @@
+#include "io/vdb_surface.h"
+
+#include <unistd.h>
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetTracker.h>
+#include <openvdb/tools/SignedFloodFill.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+
+#include "core/errors.h"
+#include "core/version.h"
+
+namespace charmix {
+
+void writeSurface(const std::string& path, const SurfaceBand& band,
+                  const std::vector<std::pair<std::string, std::string>>& metadata,
+                  SurfaceMesh* mesh) {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+  const float bg = static_cast<float>(band.halfWidth * band.voxelSize);
+  auto raw = openvdb::FloatGrid::create(bg);
+  raw->setTransform(openvdb::math::Transform::createLinearTransform(band.voxelSize));
+  raw->setGridClass(openvdb::GRID_LEVEL_SET);
+  {
+    auto acc = raw->getAccessor();
+    for (size_t i = 0; i < band.ijk.size(); ++i)
+      acc.setValue(openvdb::Coord(band.ijk[i][0], band.ijk[i][1], band.ijk[i][2]),
+                   std::max(-bg, std::min(bg, band.values[i])));
+  }
+  openvdb::tools::signedFloodFill(raw->tree());
+  // The union of lerped fields is no distance field away from its zero set: renormalise
+  // by reinitialisation, which keeps the zero crossing (a rebuild through a mesh moved it
+  // by up to a voxel on thin parts, measured on horse/cow).
+  openvdb::FloatGrid::Ptr grid = raw;
+  {
+    openvdb::tools::LevelSetTracker<openvdb::FloatGrid> tracker(*grid);
+    tracker.normalize();
+  }
+  grid->setName("surface");
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  for (const auto& [k, v] : metadata) grid->insertMeta(k, openvdb::StringMetadata(v));
+  grid->insertMeta("charmix_version", openvdb::StringMetadata(kVersion));
+
+  if (mesh) {
+    std::vector<openvdb::Vec3s> points;
+    std::vector<openvdb::Vec3I> tris;
+    std::vector<openvdb::Vec4I> quads;
+    openvdb::tools::volumeToMesh(*grid, points, tris, quads, 0.0, 0.0);
+    mesh->positions.clear();
+    mesh->triangles.clear();
+    for (const auto& p : points) mesh->positions.push_back({p.x(), p.y(), p.z()});
+    // OpenVDB's polygons wind clockwise seen from outside; flip to counter-clockwise.
+    for (const auto& t : tris) mesh->triangles.push_back({int(t[2]), int(t[1]), int(t[0])});
+    for (const auto& q : quads) {
+      mesh->triangles.push_back({int(q[2]), int(q[1]), int(q[0])});
+      mesh->triangles.push_back({int(q[3]), int(q[2]), int(q[0])});
+    }
+  }
+
+  namespace fs = std::filesystem;
+  fs::path p(path);
+  fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()));
+  try {
+    openvdb::io::File file(tmp.string());
+    file.setCompression(openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK);
+    openvdb::GridPtrVec grids{grid};
+    file.write(grids);
+    file.close();
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw IoError(path, std::string("cannot write: ") + e.what());
+  }
+  std::error_code ec;
+  fs::rename(tmp, p, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw IoError(path, "cannot move into place: " + ec.message());
+  }
+}
+
+}  // namespace charmix

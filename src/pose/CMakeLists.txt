@@ -1,0 +1,3 @@
+target_sources(charmix PRIVATE
+  pose_stage.cpp
+  pose_transfer.cpp)

@@ -1,0 +1,118 @@
+#include "pose/pose_transfer.h"
+
+#include <map>
+
+#include "core/pose.h"
+
+namespace charmix {
+
+Skeleton asSkeleton(const UnifiedSkeleton& U) {
+  Skeleton sk;
+  for (const UnifiedBone& k : U.bones) {
+    Bone b;
+    b.name = k.name;
+    b.parent = k.parent;
+    b.head = k.head;
+    b.tail = k.tail;
+    b.length = k.length;
+    b.frame = k.frame;
+    b.part = k.box;
+    if (b.parent >= 0) {
+      sk.bones[b.parent].children.push_back(sk.size());
+      b.level = sk.bones[b.parent].level + 1;
+    }
+    sk.bones.push_back(b);
+  }
+  return sk;
+}
+
+namespace {
+
+const BoneRef& refOf(const UnifiedBone& k, Side side) {
+  return side == Side::Source ? k.source : k.target;
+}
+
+Mat4 scaledTranslation(Mat4 m, double ratio) {
+  m.m[3][0] *= ratio;
+  m.m[3][1] *= ratio;
+  m.m[3][2] *= ratio;
+  return m;
+}
+
+double unifiedHeight(const TransferInput& in) {
+  return in.sourceHeight + (in.targetHeight - in.sourceHeight) * in.unified->t;
+}
+
+}  // namespace
+
+std::vector<Mat4> unifiedFromCharacter(const TransferInput& in, Side side,
+                                       const std::vector<Mat4>& d) {
+  const UnifiedSkeleton& U = *in.unified;
+  const double ratio =
+      unifiedHeight(in) / (side == Side::Source ? in.sourceHeight : in.targetHeight);
+  std::vector<Mat4> out(U.bones.size());
+  for (size_t i = 0; i < U.bones.size(); ++i) {
+    const BoneRef& r = refOf(U.bones[i], side);
+    if (r.empty() || r.from > 0) continue;  // other side only, or a later piece
+    out[i] = scaledTranslation(d[r.bone], ratio);
+  }
+  return out;
+}
+
+std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
+                                       const std::vector<Mat4>& u) {
+  const UnifiedSkeleton& U = *in.unified;
+  const Skeleton& C = side == Side::Source ? *in.source : *in.target;
+  const double ratio =
+      (side == Side::Source ? in.sourceHeight : in.targetHeight) / unifiedHeight(in);
+  std::map<int, std::vector<int>> pieces;  // character bone -> unified bones, in order
+  for (size_t i = 0; i < U.bones.size(); ++i) {
+    const BoneRef& r = refOf(U.bones[i], side);
+    if (!r.empty()) pieces[r.bone].push_back(static_cast<int>(i));
+  }
+  Skeleton US = asSkeleton(U);
+  std::vector<Mat4> posedU;  // computed once, only if a bone is split
+  std::vector<Mat4> out(C.bones.size());
+  for (auto& [bone, ks] : pieces) {
+    if (ks.size() == 1) {
+      out[bone] = scaledTranslation(u[ks[0]], ratio);
+      continue;
+    }
+    // A single bone against a chain: composed rotation, swung onto the posed chord.
+    if (posedU.empty()) posedU = posedTransforms(US, u);
+    Mat4 composed;
+    for (int k : ks) composed = composed * u[k];
+    const UnifiedBone& first = U.bones[ks.front()];
+    const UnifiedBone& last = U.bones[ks.back()];
+    Vec3 tip = transformPoint(posedU[ks.back()], Vec3{0, last.length, 0});
+    Vec3 root = posedU[ks.front()].translation();
+    // The first piece's frame before its own delta: parent posed * rest-local.
+    Mat4 base = posedU[ks.front()] * inverseAffine(u[ks.front()]);
+    Vec3 chord = transpose(base.linear()) * (tip - root);
+    Trs c = decompose(composed);
+    Mat3 rot = toMat3(c.rotation);
+    if (length(chord) > 1e-12 * (first.length + 1e-30)) {
+      Vec3 axis = rot * Vec3{0, 1, 0};
+      rot = minimalRotation(axis, normalize(chord), rot * Vec3{1, 0, 0}) * rot;
+    }
+    Trs d = decompose(u[ks.front()]);
+    d.rotation = toQuat(rot);
+    out[bone] = scaledTranslation(toMat4(d), ratio);
+  }
+  return out;
+}
+
+void removeRootMotion(const Skeleton& sk, std::vector<Mat4>& deltas) {
+  for (int i = 0; i < sk.size(); ++i) {
+    if (sk.bones[i].parent >= 0) continue;
+    Vec3 w = sk.bones[i].frame * deltas[i].translation();  // delta translation in world
+    w.x = 0;
+    w.z = 0;
+    Vec3 l = transpose(sk.bones[i].frame) * w;
+    deltas[i].m[3][0] = l.x;
+    deltas[i].m[3][1] = l.y;
+    deltas[i].m[3][2] = l.z;
+  }
+}
+
+}  // namespace charmix

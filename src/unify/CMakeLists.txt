@@ -1,0 +1,3 @@
+target_sources(charmix PRIVATE
+  unified_skeleton.cpp
+  unify.cpp)

@@ -1,0 +1,302 @@
+#include "unify/unified_skeleton.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "core/errors.h"
+#include "io/correspondence_json.h"
+#include "io/rig_json.h"
+
+namespace charmix {
+
+const char* unifiedTypeName(UnifiedType t) {
+  switch (t) {
+    case UnifiedType::Constrained: return "constrained";
+    case UnifiedType::Loose: return "loose";
+    default: return "virtual";
+  }
+}
+
+int UnifiedSkeleton::find(const std::string& name) const {
+  for (size_t i = 0; i < bones.size(); ++i)
+    if (bones[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+Box mappingBox(const Bone& b, double minExtent) {
+  Box box = b.part;
+  if (box.empty()) {  // no geometry: a thin box along the bone
+    box.min = {0, 0, 0};
+    box.max = {0, b.length, 0};
+  }
+  for (int a = 0; a < 3; ++a) {
+    double e = box.max[a] - box.min[a];
+    if (e < minExtent) {
+      double c = 0.5 * (box.max[a] + box.min[a]);
+      box.min[a] = c - 0.5 * minExtent;
+      box.max[a] = c + 0.5 * minExtent;
+    }
+  }
+  return box;
+}
+
+namespace {
+
+Box lerpBox(const Box& a, const Box& b, double t) {
+  Box r;
+  r.min = lerp(a.min, b.min, t);
+  r.max = lerp(a.max, b.max, t);
+  return r;
+}
+
+/// Geometry of a reference (bone or piece) in world space, and its box in the piece's
+/// own frame (origin at the piece's head).
+struct RefGeometry {
+  Vec3 head, tail;
+  Box ownBox;    // in the piece frame
+  Box boneBox;   // in the whole bone's frame
+};
+
+RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double minExtent) {
+  const Bone& b = sk.bones[r.bone];
+  Vec3 y = b.frame.col(1);
+  RefGeometry g;
+  g.head = b.head + y * (b.length * r.from);
+  g.tail = b.head + y * (b.length * r.to);
+  Box box = mappingBox(b, minExtent);
+  if (r.from > 0 || r.to < 1) {  // split the box along y in the same proportion
+    double y0 = box.min.y + (box.max.y - box.min.y) * r.from;
+    double y1 = box.min.y + (box.max.y - box.min.y) * r.to;
+    box.min.y = y0;
+    box.max.y = y1;
+  }
+  g.boneBox = box;
+  g.ownBox = box;
+  g.ownBox.min.y -= b.length * r.from;
+  g.ownBox.max.y -= b.length * r.from;
+  return g;
+}
+
+/// Per-axis bounding-box mapping of a world point from one bone box to another (§7.1).
+Vec3 mapThroughBoxes(Vec3 p, const Bone& from, const Box& fromBox, const Bone& to,
+                     const Box& toBox) {
+  Vec3 l = transpose(from.frame) * (p - from.head);
+  Vec3 cf = fromBox.center(), ct = toBox.center(), ef = fromBox.extents(), et = toBox.extents();
+  Vec3 m{ct.x + (l.x - cf.x) * et.x / ef.x, ct.y + (l.y - cf.y) * et.y / ef.y,
+         ct.z + (l.z - cf.z) * et.z / ef.z};
+  return to.head + to.frame * m;
+}
+
+Mat3 dampedTrack(const Mat3& parentFrame, Vec3 dir) {
+  Vec3 from = parentFrame.col(1);
+  Mat3 r = minimalRotation(from, dir, parentFrame.col(0)) * parentFrame;
+  Vec3 x = r.col(0) - dir * dot(r.col(0), dir);
+  x = normalize(length(x) > 1e-9 ? x : cross(dir, r.col(2)));
+  return Mat3::fromCols(x, dir, cross(x, dir));
+}
+
+}  // namespace
+
+UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& src,
+                                     const RigFile& dst, double t, const std::string& file) {
+  const Skeleton& S = src.skeleton;
+  const Skeleton& D = dst.skeleton;
+  const double minExtS = 1e-3 * std::max(src.height, 1e-12);
+  const double minExtD = 1e-3 * std::max(dst.height, 1e-12);
+
+  // --- 1. bones and references, in pair order
+  std::vector<UnifiedBone> made;
+  std::vector<int> groupFirst;  // per made bone: index of the first bone of its pair
+  std::set<std::string> used;
+  auto uniqueName = [&](const std::string& base, const char* prefix) {
+    std::string n = used.count(base) ? std::string(prefix) + base : base;
+    for (int k = 2; used.count(n); ++k) n = std::string(prefix) + base + "#" + std::to_string(k);
+    used.insert(n);
+    return n;
+  };
+  for (size_t pi = 0; pi < corr.pairs.size(); ++pi) {
+    const CorrespondencePair& p = corr.pairs[pi];
+    std::vector<int> s, d;
+    for (const auto& n : p.source) s.push_back(S.find(n));
+    for (const auto& n : p.target) d.push_back(D.find(n));
+    int first = static_cast<int>(made.size());
+    auto lengthsOf = [](const Skeleton& sk, const std::vector<int>& chain) {
+      std::vector<double> l;
+      double sum = 0;
+      for (int b : chain) sum += std::max(sk.bones[b].length, 1e-12);
+      for (int b : chain) l.push_back(std::max(sk.bones[b].length, 1e-12) / sum);
+      return l;
+    };
+    if (s.size() == 1 && d.size() == 1) {
+      UnifiedBone k;
+      k.type = UnifiedType::Constrained;
+      k.source.bone = s[0];
+      k.target.bone = d[0];
+      k.name = uniqueName(S.bones[s[0]].name, "target:");
+      made.push_back(k);
+    } else if (s.size() > 1 && d.size() == 1) {  // source chain, target split
+      std::vector<double> f = lengthsOf(S, s);
+      double acc = 0;
+      for (size_t i = 0; i < s.size(); ++i) {
+        UnifiedBone k;
+        k.type = UnifiedType::Loose;
+        k.source.bone = s[i];
+        k.target = {d[0], acc, acc + f[i]};
+        acc += f[i];
+        k.name = uniqueName(S.bones[s[i]].name, "target:");
+        made.push_back(k);
+      }
+      made.back().target.to = 1;
+    } else if (s.size() == 1 && d.size() > 1) {  // target chain, source split
+      std::vector<double> f = lengthsOf(D, d);
+      double acc = 0;
+      for (size_t i = 0; i < d.size(); ++i) {
+        UnifiedBone k;
+        k.type = UnifiedType::Loose;
+        k.source = {s[0], acc, acc + f[i]};
+        k.target.bone = d[i];
+        acc += f[i];
+        k.name = uniqueName(D.bones[d[i]].name, "target:");
+        made.push_back(k);
+      }
+      made.back().source.to = 1;
+    } else if (s.size() == 1 && d.empty()) {
+      UnifiedBone k;
+      k.type = UnifiedType::Virtual;
+      k.source.bone = s[0];
+      k.name = uniqueName(S.bones[s[0]].name, "target:");
+      made.push_back(k);
+    } else if (s.empty() && d.size() == 1) {
+      UnifiedBone k;
+      k.type = UnifiedType::Virtual;
+      k.target.bone = d[0];
+      k.name = uniqueName(D.bones[d[0]].name, "target:");
+      made.push_back(k);
+    } else {
+      throw InputError(file, "pairs[" + std::to_string(pi) + "]", "unsupported pair shape");
+    }
+    for (size_t i = first; i < made.size(); ++i) groupFirst.push_back(first);
+  }
+
+  // --- 2. parents: chains link in order; a group's first bone hangs from the unified
+  // bone that ends at its nearest referenced ancestor (source side first).
+  std::map<int, int> srcEnd, dstEnd;  // bone -> unified bone covering its tail
+  for (size_t i = 0; i < made.size(); ++i) {
+    const UnifiedBone& k = made[i];
+    if (!k.source.empty() && k.source.to >= 1) srcEnd[k.source.bone] = static_cast<int>(i);
+    if (!k.target.empty() && k.target.to >= 1) dstEnd[k.target.bone] = static_cast<int>(i);
+  }
+  for (size_t i = 0; i < made.size(); ++i) {
+    UnifiedBone& k = made[i];
+    if (groupFirst[i] != static_cast<int>(i)) {
+      k.parent = static_cast<int>(i) - 1;
+      continue;
+    }
+    k.parent = -1;
+    if (!k.source.empty()) {
+      for (int p = S.bones[k.source.bone].parent; p >= 0 && k.parent < 0; p = S.bones[p].parent)
+        if (srcEnd.count(p)) k.parent = srcEnd[p];
+    } else {
+      for (int p = D.bones[k.target.bone].parent; p >= 0 && k.parent < 0; p = D.bones[p].parent)
+        if (dstEnd.count(p)) k.parent = dstEnd[p];
+    }
+  }
+
+  // --- 3. order: depth-first from the roots, in pair order
+  std::vector<std::vector<int>> kids(made.size());
+  std::vector<int> roots;
+  for (size_t i = 0; i < made.size(); ++i)
+    (made[i].parent < 0 ? roots : kids[made[i].parent]).push_back(static_cast<int>(i));
+  std::vector<int> order, newIndex(made.size(), -1);
+  std::function<void(int)> visit = [&](int i) {
+    newIndex[i] = static_cast<int>(order.size());
+    order.push_back(i);
+    for (int c : kids[i]) visit(c);
+  };
+  for (int r : roots) visit(r);
+  if (order.size() != made.size())
+    throw InputError(file, "pairs", "the pairs do not form a hierarchy (a parent cycle)");
+
+  UnifiedSkeleton U;
+  U.t = t;
+  for (int i : order) {
+    UnifiedBone k = made[i];
+    k.parent = k.parent >= 0 ? newIndex[k.parent] : -1;
+    U.bones.push_back(k);
+  }
+
+  // --- 4. geometry at t
+  Vec3 cS = src.bounds.center(), cD = dst.bounds.center();
+  Vec3 eS = src.bounds.extents(), eD = dst.bounds.extents();
+  auto characterMap = [&](Vec3 p, bool toTarget) {
+    Vec3 r;
+    for (int a = 0; a < 3; ++a) {
+      double es = std::max(eS[a], minExtS), ed = std::max(eD[a], minExtD);
+      r[a] = toTarget ? cD[a] + (p[a] - cS[a]) * ed / es : cS[a] + (p[a] - cD[a]) * es / ed;
+    }
+    return r;
+  };
+  for (size_t i = 0; i < U.bones.size(); ++i) {
+    UnifiedBone& k = U.bones[i];
+    const UnifiedBone* parent = k.parent >= 0 ? &U.bones[k.parent] : nullptr;
+    Box ownS, ownD;
+    Vec3 hs, ts, hd, td;
+    if (!k.source.empty()) {
+      RefGeometry g = refGeometry(S, k.source, minExtS);
+      hs = g.head, ts = g.tail, ownS = g.ownBox, k.sourceBox = g.boneBox;
+    }
+    if (!k.target.empty()) {
+      RefGeometry g = refGeometry(D, k.target, minExtD);
+      hd = g.head, td = g.tail, ownD = g.ownBox, k.targetBox = g.boneBox;
+    }
+    Vec3 frameDir;  // the bone's direction, kept even where a virtual bone has shrunk to 0
+    if (k.type != UnifiedType::Virtual) {
+      k.head = lerp(hs, hd, t);
+      k.tail = lerp(ts, td, t);
+      k.box = lerpBox(ownS, ownD, t);
+      frameDir = k.tail - k.head;
+    } else {
+      // The missing side's head and tail: through the parent's box mapping onto the other
+      // character (DESIGN.md), or the whole characters' boxes without such a parent.
+      const bool hasSource = !k.source.empty();
+      Vec3 h = hasSource ? hs : hd, tl = hasSource ? ts : td, mh, mt;
+      const UnifiedBone* anchor = parent;
+      while (anchor && (anchor->source.empty() || anchor->target.empty()))
+        anchor = anchor->parent >= 0 ? &U.bones[anchor->parent] : nullptr;
+      if (anchor) {
+        const Bone& as = S.bones[anchor->source.bone];
+        const Bone& ad = D.bones[anchor->target.bone];
+        mh = hasSource ? mapThroughBoxes(h, as, anchor->sourceBox, ad, anchor->targetBox)
+                       : mapThroughBoxes(h, ad, anchor->targetBox, as, anchor->sourceBox);
+        mt = hasSource ? mapThroughBoxes(tl, as, anchor->sourceBox, ad, anchor->targetBox)
+                       : mapThroughBoxes(tl, ad, anchor->targetBox, as, anchor->sourceBox);
+      } else {
+        mh = characterMap(h, hasSource);
+        mt = characterMap(tl, hasSource);
+      }
+      // A virtual bone exists fully on its own side and shrinks to nothing on the other:
+      // the box shrinks about its own centre (paper: lerp to a zero box).
+      const double along = hasSource ? 1 - t : t;
+      Vec3 head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
+      Vec3 dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
+      double len = length(tl - h) * along;
+      k.head = head;
+      k.tail = head + normalize(dir) * len;
+      frameDir = dir;
+      const Box& own = hasSource ? ownS : ownD;
+      Vec3 c = own.center();
+      k.box.min = c + (own.min - c) * along;
+      k.box.max = c + (own.max - c) * along;
+    }
+    k.length = length(k.tail - k.head);
+    Mat3 base = parent ? parent->frame : Mat3{};
+    const double eps = 1e-9 * std::max(src.height, dst.height);
+    k.frame = length(frameDir) > eps ? dampedTrack(base, normalize(frameDir)) : base;
+  }
+  return U;
+}
+
+}  // namespace charmix

@@ -1,0 +1,1 @@
+charmix_test(blend_tests blend_test.cpp)

@@ -1,0 +1,143 @@
+// The blend stage end to end on real characters: endpoint fidelity, orientation, errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "blend/blend.h"
+#include "io/ply.h"
+#include "io/rig_json.h"
+#include "pose/pose_stage.h"
+#include "testkit/pair_fixture.h"
+#include "unify/unify.h"
+#include "voxelize/triangle_bvh.h"
+#include "voxelize/voxelize.h"
+
+namespace charmix {
+namespace {
+
+struct Pair {
+  testing::SegmentedPair* p;
+};
+
+testing::SegmentedPair& voxelized(testing::SegmentedPair* p) {
+  for (const std::string& rig : {p->sourceRig, p->targetRig}) {
+    VoxelizeSettings v;
+    v.rigPath = rig;
+    v.outputPath = rig.substr(0, rig.size() - std::string("rig.json").size()) + "parts.vdb";
+    runVoxelize(v);
+  }
+  return *p;
+}
+
+testing::SegmentedPair& horseCow() {
+  static auto& p = voxelized(testing::makeSegmentedPair("quaternius_horse/Horse.gltf", "quaternius_cow/Cow.gltf"));
+  return p;
+}
+
+testing::SegmentedPair& knightMannequin() {
+  static auto& p = voxelized(testing::makeSegmentedPair("kaykit_knight/Knight.glb",
+                                                        "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
+  return p;
+}
+
+/// Blends the rest pose at t; returns the mesh (and the settings used).
+PlyMesh blendRest(testing::SegmentedPair& p, double t, BlendResult* res = nullptr,
+                  BlendSettings* used = nullptr) {
+  std::string tag = std::to_string(t);
+  UnifySettings us;
+  us.correspondencePath = p.correspondence;
+  us.t = t;
+  us.outputPath = p.dir.file("u" + tag + ".json");
+  us.force = true;
+  runUnify(us);
+  PoseSettings ps;
+  ps.unifiedPath = us.outputPath;
+  ps.outputPath = p.dir.file("p" + tag + ".json");
+  ps.force = true;
+  runPose(ps);
+  BlendSettings bs;
+  bs.posePath = ps.outputPath;
+  bs.outputPath = p.dir.file("f" + tag + ".vdb");
+  bs.meshPath = p.dir.file("f" + tag + ".ply");
+  bs.force = true;
+  BlendResult r = runBlend(bs);
+  if (res) *res = r;
+  if (used) *used = bs;
+  return readPly(bs.meshPath);
+}
+
+/// Outer rest vertices of a rig (not buried inside another shell).
+std::vector<Vec3> outerVertices(const std::string& rigPath) {
+  RigFile rig = readRigJson(rigPath);
+  PlyMesh rest = readPly(rigMeshPath(rigPath, rig));
+  TriangleBvh all(rest.positions, rest.triangles);
+  std::vector<Vec3> out;
+  for (const Vec3& v : rest.positions)
+    if (all.windingNumber(v) < 1.0) out.push_back(v);
+  return out;
+}
+
+double p95(std::vector<double> d) {
+  std::sort(d.begin(), d.end());
+  return d[static_cast<size_t>(0.95 * (d.size() - 1))];
+}
+
+double signedVolume(const PlyMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles)
+    v += dot(m.positions[t[0]], cross(m.positions[t[1]], m.positions[t[2]])) / 6;
+  return v;
+}
+
+TEST(Blend, RestEndpointsMatchSourceAndTarget) {
+  for (testing::SegmentedPair* p : {&horseCow(), &knightMannequin()}) {
+    for (double t : {0.0, 1.0}) {
+      BlendResult r;
+      BlendSettings bs;
+      PlyMesh m = blendRest(*p, t, &r, &bs);
+      std::vector<Vec3> verts = outerVertices(t == 0 ? p->sourceRig : p->targetRig);
+      // The blended field's zero set (what the paper measures) and the written mesh.
+      BlendField field(bs);
+      TriangleBvh blended(m.positions, m.triangles);
+      std::vector<double> onField, onMesh;
+      for (const Vec3& v : verts) {
+        onField.push_back(std::abs(field.value(v)) / r.voxelSize);
+        onMesh.push_back(blended.distance(v) / r.voxelSize);
+      }
+      std::printf("[ endpoint ] %s t=%g: zero set p95 %.3f voxels, output mesh p95 %.3f voxels, "
+                  "%zu triangles, %.2f s\n",
+                  p->correspondence.c_str(), t, p95(onField), p95(onMesh), m.triangles.size(), r.seconds);
+      EXPECT_LE(p95(onField), 1.0);
+      // Resampling onto the world lattice loses sub-voxel tips (ears, horns): reported.
+      EXPECT_LE(p95(onMesh), 3.0);
+      EXPECT_GT(signedVolume(m), 0) << "outward-facing triangles";
+    }
+  }
+}
+
+TEST(Blend, InBetweenLiesBetweenTheEndpoints) {
+  auto& p = horseCow();
+  double v0 = signedVolume(blendRest(p, 0)), v5 = signedVolume(blendRest(p, 0.5)),
+         v1 = signedVolume(blendRest(p, 1));
+  std::printf("[ volume   ] horse %.3f, t=0.5 %.3f, cow %.3f\n", v0, v5, v1);
+  EXPECT_GT(v5, std::min(v0, v1) * 0.9);
+  EXPECT_LT(v5, std::max(v0, v1) * 1.1);
+}
+
+TEST(BlendBadInput, MissingPoseUnknownModeAndUnimplementedModes) {
+  auto& p = horseCow();
+  blendRest(p, 0.5);
+  const std::string bin = std::string(CHARMIX_BIN_DIR) + "/charmix-blend ";
+  std::string err;
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + p.dir.file("none.json") + " -o " + p.dir.file("x.vdb"), nullptr, &err), 2);
+  EXPECT_NE(err.find("none.json"), std::string::npos) << err;
+  std::string pose = p.dir.file("p" + std::to_string(0.5) + ".json");
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --mode advect", nullptr, &err), 3);
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --mode magic", nullptr, &err), 2);
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --t 2", nullptr, &err), 2);
+  EXPECT_FALSE(std::ifstream(p.dir.file("x.vdb")).good());
+}
+
+}  // namespace
+}  // namespace charmix

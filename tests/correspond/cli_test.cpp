@@ -1,0 +1,133 @@
+// charmix-correspond end to end on segmented real characters: the file format, the
+// image, refusals with exit code 2 and no partial output, and no overwriting.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/errors.h"
+#include "io/correspondence_json.h"
+#include "io/rig_json.h"
+#include "testkit/temp_dir.h"
+
+namespace charmix::testing {
+namespace {
+
+const std::string kBin = CHARMIX_BIN_DIR;
+const std::string kData = CHARMIX_TEST_DATA;
+
+class CorrespondCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    for (auto [name, file] : {std::pair{"horse", "quaternius_horse/Horse.gltf"},
+                              std::pair{"fox", "fox/Fox.glb"}}) {
+      std::string err;
+      int rc = runCommand(kBin + "/charmix-segment " + kData + "/characters/" + file + " -o " +
+                              dir_->file(name) + " --no-preview --quiet",
+                          nullptr, &err);
+      ASSERT_EQ(rc, 0) << err;
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string run(const std::string& args, int* rc) {
+    std::string out, err;
+    *rc = runCommand(kBin + "/charmix-correspond " + args, &out, &err);
+    return err;
+  }
+  static TempDir* dir_;
+};
+TempDir* CorrespondCli::dir_ = nullptr;
+
+TEST_F(CorrespondCli, WritesEveryBoneOnceInTheDesignFormatAndAnImage) {
+  std::string out = dir_->file("fox_horse.json"), png = dir_->file("fox_horse.png");
+  int rc;
+  std::string err = run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " +
+                            out + " --image " + png + " --image-size 128 --quiet",
+                        &rc);
+  ASSERT_EQ(rc, 0) << err;
+  Correspondence c = readCorrespondenceJson(out);
+  EXPECT_EQ(c.source.bones, 24);
+  EXPECT_EQ(c.target.bones, 28);
+  RigFile fox = readRigJson(dir_->file("fox/rig.json"));
+  RigFile horse = readRigJson(dir_->file("horse/rig.json"));
+  EXPECT_NO_THROW(checkCovers(c, fox.skeleton, horse.skeleton, out));
+  std::string text = readText(out);
+  EXPECT_NE(text.find("\"format\": \"charmix.correspondence/1\""), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(png), 1000u);
+}
+
+TEST_F(CorrespondCli, BadEditIsRefusedWithExitTwoAndNoOutput) {
+  std::string edits = dir_->file("edits.json"), out = dir_->file("refused.json");
+  writeText(edits, R"({"format": "charmix.correspondence-edits/1",
+                       "pairs": [{"source": "b_Wing_99", "target": "Head"}]})");
+  int rc;
+  std::string err = run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " +
+                            out + " --edit " + edits + " --image " + dir_->file("refused.png"),
+                        &rc);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("edits.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("b_Wing_99"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir_->file("refused.png")));
+}
+
+TEST_F(CorrespondCli, EditForcesThePairInTheOutput) {
+  std::string edits = dir_->file("swap.json"), out = dir_->file("edited.json");
+  writeText(edits, R"({"format": "charmix.correspondence-edits/1",
+                       "pairs": [{"source": "b_Tail01_012", "target": null},
+                                 {"source": "b_Head_05", "target": "Head"}]})");
+  int rc;
+  std::string err = run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " +
+                            out + " --edit " + edits + " --quiet",
+                        &rc);
+  ASSERT_EQ(rc, 0) << err;
+  Correspondence c = readCorrespondenceJson(out);
+  bool headPair = false, tailVoid = false;
+  for (const CorrespondencePair& p : c.pairs) {
+    if (p.source == std::vector<std::string>{"b_Head_05"}) headPair = p.target == std::vector<std::string>{"Head"};
+    if (p.source == std::vector<std::string>{"b_Tail01_012"}) tailVoid = p.kind == "one_to_void";
+  }
+  EXPECT_TRUE(headPair);
+  EXPECT_TRUE(tailVoid);
+}
+
+TEST_F(CorrespondCli, DoesNotOverwriteAFileItDidNotWrite) {
+  std::string out = dir_->file("mine.json");
+  writeText(out, "{\"my\": \"notes\"}\n");
+  int rc;
+  std::string err =
+      run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " + out, &rc);
+  EXPECT_NE(rc, 0);
+  EXPECT_EQ(readText(out), "{\"my\": \"notes\"}\n");
+  run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " + out + " --force --quiet", &rc);
+  EXPECT_EQ(rc, 0);
+  EXPECT_NO_THROW(readCorrespondenceJson(out));
+}
+
+TEST(CorrespondenceJson, RoundTripsAndRejectsAKindThatContradictsItsSides) {
+  TempDir dir;
+  Correspondence c;
+  c.source = {"a", "a/rig.json", 3};
+  c.target = {"b", "b/rig.json", 2};
+  c.pairs = {{"one_to_one", {"x"}, {"p"}, 0.5},
+             {"one_to_many", {"y", "z"}, {"q"}, -1}};
+  writeCorrespondenceJson(dir.file("c.json"), c);
+  Correspondence r = readCorrespondenceJson(dir.file("c.json"));
+  ASSERT_EQ(r.pairs.size(), 2u);
+  EXPECT_EQ(r.pairs[1].source, (std::vector<std::string>{"y", "z"}));
+  EXPECT_DOUBLE_EQ(r.pairs[0].cost, 0.5);
+  EXPECT_LT(r.pairs[1].cost, 0);
+  std::string text = readText(dir.file("c.json"));
+  text.replace(text.find("one_to_many"), 11, "one_to_void");
+  writeText(dir.file("bad.json"), text);
+  try {
+    readCorrespondenceJson(dir.file("bad.json"));
+    FAIL() << "accepted a wrong kind";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pairs[1].kind"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace charmix::testing

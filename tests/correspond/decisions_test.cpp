@@ -1,0 +1,98 @@
+// The measurements behind each choice between the paper and the authors' code
+// (DESIGN.md): every variant differs from the defaults in one setting.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+
+#include "correspond/labelled_set.h"
+
+namespace charmix::testing {
+namespace {
+
+struct Variant {
+  const char* name;
+  std::function<void(CostSettings&)> change;
+};
+
+}  // namespace
+
+TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
+  auto set = loadLabelledSet();
+  std::vector<Variant> variants = {
+      {"defaults", [](CostSettings&) {}},
+      {"branch sign: +cos (paper)", [](CostSettings& c) { c.branchSign = BranchSign::PlusCosine; }},
+      {"branch sign: -cos (authors)", [](CostSettings& c) { c.branchSign = BranchSign::MinusCosine; }},
+      {"branch sign: 1-cos", [](CostSettings& c) { c.branchSign = BranchSign::CosineDistance; }},
+      {"octant dead zone 0", [](CostSettings& c) { c.octantDeadZone = 0; }},
+      {"octant dead zone 0.05", [](CostSettings& c) { c.octantDeadZone = 0.05; }},
+      {"octant dead zone 0.1", [](CostSettings& c) { c.octantDeadZone = 0.1; }},
+      {"octant: 1 if octants differ", [](CostSettings& c) { c.octantRule = OctantRule::DifferentOctant; }},
+      {"octant: axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::AxisMismatches; }},
+      {"octant: ternary axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::TernaryMismatches; }},
+      {"octant axes: world", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::World; }},
+      {"octant axes: root bone", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::RootBone; }},
+      {"octant axes: spine frame", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
+      {"octant + position: spine frame", [](CostSettings& c) {
+         c.octantFrame = CostSettings::OctantFrame::Spine;
+         c.positionInSpineFrame = true;
+       }},
+      {"void: alpha*L (paper)", [](CostSettings& c) { c.voidRule = VoidRule::Paper; }},
+      {"void: round(alpha)*L", [](CostSettings& c) { c.voidRule = VoidRule::Rounded; }},
+      {"void: (1+round alpha)*L, 5 if >=30 (authors)", [](CostSettings& c) { c.voidRule = VoidRule::Authors; }},
+      {"parent-direction term on", [](CostSettings& c) { c.parentDirection = true; }},
+      {"parent-direction term off", [](CostSettings& c) { c.parentDirection = false; }},
+      {"leaf-to-branch pair on", [](CostSettings& c) { c.leafBranchPair = true; }},
+      {"leaf-to-branch pair off", [](CostSettings& c) { c.leafBranchPair = false; }},
+      {"charge skipped branches on", [](CostSettings& c) { c.chargeSkippedBranches = true; }},
+      {"charge skipped branches off", [](CostSettings& c) { c.chargeSkippedBranches = false; }},
+      {"absorb interior void runs on", [](CostSettings& c) { c.absorbInteriorRuns = true; }},
+      {"absorb interior void runs off", [](CostSettings& c) { c.absorbInteriorRuns = false; }},
+      {"pair with all children void on", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
+      {"pair with all children void off", [](CostSettings& c) { c.pairWithAllChildrenVoid = false; }},
+      {"flatten forks on", [](CostSettings& c) { c.flattenForks = true; }},
+      {"flatten forks off", [](CostSettings& c) { c.flattenForks = false; }},
+      {"centre: skeleton box centre", [](CostSettings& c) { c.normalise.centreAtSkeletonBox = true; }},
+      {"centre: root head as stored", [](CostSettings& c) { c.normalise.skipHelperRoots = false; }},
+      {"levels: count forks only", [](CostSettings& c) { c.normalise.levelCountsForks = true; }},
+      {"levels: count every bone", [](CostSettings& c) { c.normalise.levelCountsForks = false; }},
+      {"levels: from the stored root", [](CostSettings& c) { c.normalise.levelsFromBodyRoot = false; }},
+  };
+  std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
+  SetScore defaults;
+  for (const Variant& v : variants) {
+    CostSettings c;
+    v.change(c);
+    SetScore s = scoreSet(set, c);
+    if (std::string(v.name) == "defaults") defaults = s;
+    std::printf("%-48s %3d/%-4d %5.1f%%\n", v.name, s.pairsRight, s.pairs, 100 * s.boneAccuracy());
+    EXPECT_GE(defaults.pairsRight, s.pairsRight) << v.name;
+  }
+}
+
+}  // namespace charmix::testing
+
+namespace charmix::testing {
+
+// Not a check: the search over combined choices used to pick the defaults. Run with
+// --gtest_also_run_disabled_tests --gtest_filter=Decisions.DISABLED_GridSearch.
+TEST(Decisions, DISABLED_GridSearch) {
+  auto set = loadLabelledSet();
+  for (double lw : {0.25, 0.5, 1.0})
+    for (double ow : {0.5, 1.0, 2.0})
+      for (double pw : {0.5, 1.0, 2.0, 4.0})
+        for (bool perAxis : {false, true})
+          for (double dz : {0.05, 0.1}) {
+            CostSettings c;
+            c.levelWeight = lw;
+            c.octantWeight = ow;
+            c.positionWeight = pw;
+            c.deadZonePerAxis = perAxis;
+            c.octantDeadZone = dz;
+            SetScore s = scoreSet(set, c);
+            std::printf("GRID %2d %5.1f lw%.2f ow%.1f pw%.1f axis%d dz%.2f\n", s.pairsRight,
+                        100 * s.boneAccuracy(), lw, ow, pw, perAxis, dz);
+          }
+}
+
+}  // namespace charmix::testing

@@ -1,0 +1,52 @@
+/// @file labelled_set.h
+/// @brief The labelled correspondence set (tests/data/labels, format
+/// "charmix.correspondence-labels/1") and its scoring: bone-level accuracy and the
+/// share of pairs whose every scored bone is right (supplement Table 1's measure).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "correspond/skeleton_correspondence.h"
+#include "io/rig_json.h"
+
+namespace charmix::testing {
+
+struct LabelGroup {
+  std::vector<std::string> bones;
+  std::vector<std::string> accept;  ///< groups of the other character a partner may lie in
+  bool voidOk = false;
+};
+
+struct LabelledPair {
+  std::string file, source, target;
+  bool identity = false;  ///< same skeleton: the answer is the identity by bone name
+  std::map<std::string, LabelGroup> sourceGroups, targetGroups;
+};
+
+/// Every labelled pair in CHARMIX_TEST_DATA/labels, sorted by file name.
+std::vector<LabelledPair> loadLabelledSet();
+
+/// The shared character `name` (a folder of CHARMIX_TEST_DATA/characters) as its
+/// segment stage would describe it; loaded once per process.
+const RigFile& characterRig(const std::string& name);
+
+struct PairScore {
+  int bonesRight = 0, bones = 0;
+  bool fullyRight() const { return bonesRight == bones; }
+  std::vector<std::string> wrong;  ///< "side:bone -> partners" for each wrong bone
+};
+
+PairScore scorePair(const LabelledPair& labels, const SkeletonCorrespondence& match);
+
+struct SetScore {
+  int pairsRight = 0, pairs = 0, bonesRight = 0, bones = 0;
+  std::vector<PairScore> perPair;
+  double pairAccuracy() const { return pairs ? double(pairsRight) / pairs : 0; }
+  double boneAccuracy() const { return bones ? double(bonesRight) / bones : 0; }
+};
+
+SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& settings);
+
+}  // namespace charmix::testing

@@ -1,0 +1,186 @@
+// Procedural skeletons whose correspondence is exact by construction, Algorithm 1 on the
+// supplement's example, and invariance to units, placement and names.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "correspond/chain_grouping.h"
+#include "correspond/labelled_set.h"
+#include "correspond/skeleton_correspondence.h"
+#include "correspond/test_skeletons.h"
+
+namespace charmix::testing {
+namespace {
+
+/// Pairs as "kind: a,b -> c,d" strings, sorted, for exact comparison.
+std::set<std::string> describe(const SkeletonCorrespondence& m, const Skeleton& s,
+                               const Skeleton& d) {
+  std::set<std::string> out;
+  for (const BonePair& p : m.pairs) {
+    std::string t;
+    for (int x : p.source) t += (t.empty() ? "" : ",") + s.bones[x].name;
+    t += " ->";
+    for (int y : p.target) t += " " + d.bones[y].name;
+    out.insert(t);
+  }
+  return out;
+}
+
+std::set<std::string> identity(const Skeleton& s) {
+  std::set<std::string> out;
+  for (const Bone& b : s.bones) out.insert(b.name + " -> " + b.name);
+  return out;
+}
+
+SkeletonCorrespondence match(const Skeleton& s, const Skeleton& d, CostSettings c = {}) {
+  return correspondSkeletons(s, 0, d, 0, c);
+}
+
+TEST(Procedural, SameSkeletonIsTheIdentity) {
+  for (const Skeleton& sk : {biped(), quadruped(true), biped(2, true)})
+    EXPECT_EQ(describe(match(sk, sk), sk, sk), identity(sk));
+}
+
+TEST(Procedural, SameTopologyDifferentProportionsIsTheIdentity) {
+  Skeleton a = quadruped(true);
+  Skeleton b = a;
+  for (Bone& bone : b.bones) {  // a taller, longer animal of the same build
+    bone.head = {bone.head.x * 1.2, bone.head.y * 1.4, bone.head.z * 0.8};
+    bone.tail = {bone.tail.x * 1.2, bone.tail.y * 1.4, bone.tail.z * 0.8};
+    bone.length = length(bone.tail - bone.head);
+  }
+  EXPECT_EQ(describe(match(a, b), a, b), identity(a));
+}
+
+TEST(Procedural, TailWithoutCounterpartGoesToVoid) {
+  Skeleton a = quadruped(true), b = quadruped(false);
+  std::set<std::string> expect = identity(b);
+  for (const char* t : {"tail1", "tail2", "tail3"}) expect.insert(std::string(t) + " ->");
+  EXPECT_EQ(describe(match(a, b), a, b), expect);
+}
+
+TEST(Procedural, LongerNeckBecomesOneToManyWhenLevelsCountForks) {
+  // With levels counted bone by bone (the default) the head of a one-bone neck is at the
+  // level of the second bone of a three-bone neck and pairs with it; counting forks only
+  // puts both heads at one level.
+  Skeleton a = biped(1), b = biped(3);
+  std::set<std::string> expect;
+  for (const Bone& bone : a.bones)
+    if (bone.name != "neck1") expect.insert(bone.name + " -> " + bone.name);
+  expect.insert("neck1 -> neck1 neck2 neck3");
+  CostSettings forks;
+  forks.normalise.levelCountsForks = true;
+  EXPECT_EQ(describe(match(a, b, forks), a, b), expect);
+}
+
+TEST(Procedural, ForestRootsArePairedUnderTheVirtualRoot) {
+  Skeleton a = biped(1, true), b = biped(1, true);
+  auto m = describe(match(a, b), a, b);
+  EXPECT_TRUE(m.count("footIK.L -> footIK.L"));
+  EXPECT_TRUE(m.count("footIK.R -> footIK.R"));
+  Skeleton c = biped(1, false);
+  std::set<std::string> expect = identity(c);
+  expect.insert("footIK.L ->");
+  expect.insert("footIK.R ->");
+  EXPECT_EQ(describe(match(a, c), a, c), expect);
+}
+
+TEST(Procedural, BipedLegsMatchQuadrupedHindLegs) {
+  // Hips to pelvis, spine to spine and legs to hind legs, side by side. (The arms do
+  // not reach the forelegs: a known gap, see the stage report.)
+  Skeleton a = biped(1), b = quadruped(false);
+  auto m = describe(match(a, b), a, b);
+  for (const char* p : {"hips -> pelvis", "spine -> spine", "thigh.L -> backleg.L",
+                        "shin.L -> backshin.L", "foot.L -> backfoot.L", "thigh.R -> backleg.R",
+                        "shin.R -> backshin.R", "foot.R -> backfoot.R"})
+    EXPECT_TRUE(m.count(p)) << p;
+}
+
+TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
+  // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
+  // give (3, 2) and ([4, 5, 6], 8).
+  SkeletonBuilder s, d;
+  s.bone("r", "", {0, 0, 0}, {0, 1, 0})
+      .bone("s3", "r", {0, 1, 0}, {0, 2, 0})
+      .bone("s4", "s3", {0, 2, 0}, {0, 3, 0})
+      .bone("s5", "s4", {0, 3, 0}, {0, 4, 0})
+      .bone("s6", "s5", {0, 4, 0}, {0, 5, 0});
+  d.bone("r", "", {0, 0, 0}, {0, 1, 0})
+      .bone("t2", "r", {0, 1, 0}, {0, 3, 0})
+      .bone("t8", "t2", {0, 3, 0}, {0, 5, 0});
+  CorrSkeleton cs = normaliseSkeleton(s.build(), 5), cd = normaliseSkeleton(d.build(), 5);
+  auto pairs = groupVoidChains(cs, cd, {{0, 0}}, {0.0}, [](int, int) { return 0.0; }, {}, {});
+  ASSERT_EQ(pairs.size(), 3u);
+  EXPECT_EQ(pairs[0].source, std::vector<int>{0});
+  EXPECT_EQ(pairs[1].source, std::vector<int>{1});
+  EXPECT_EQ(pairs[1].target, std::vector<int>{1});
+  EXPECT_EQ(pairs[2].source, (std::vector<int>{2, 3, 4}));
+  EXPECT_EQ(pairs[2].target, std::vector<int>{2});
+}
+
+// Pairs as bone-index lists (names may differ between the compared runs).
+std::vector<std::pair<std::vector<int>, std::vector<int>>> indices(const SkeletonCorrespondence& m) {
+  std::vector<std::pair<std::vector<int>, std::vector<int>>> v;
+  for (const BonePair& p : m.pairs) v.push_back({p.source, p.target});
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+class Invariance : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(Invariance, ScaleTranslationAndNamesDoNotChangeTheResult) {
+  const RigFile& s = characterRig(GetParam().first);
+  const RigFile& d = characterRig(GetParam().second);
+  CostSettings c;
+  auto base = indices(correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, c));
+  EXPECT_EQ(base, indices(correspondSkeletons(scaled(s.skeleton, 100), s.height * 100,
+                                              d.skeleton, d.height, c)));
+  EXPECT_EQ(base, indices(correspondSkeletons(s.skeleton, s.height,
+                                              scaled(d.skeleton, 0.01), d.height * 0.01, c)));
+  EXPECT_EQ(base, indices(correspondSkeletons(translated(s.skeleton, {10, -5, 3}), s.height,
+                                              d.skeleton, d.height, c)));
+  EXPECT_EQ(base, indices(correspondSkeletons(renamed(s.skeleton, "bone_"), s.height,
+                                              renamed(d.skeleton, "x"), d.height, c)));
+}
+
+INSTANTIATE_TEST_SUITE_P(RealPairs, Invariance,
+                         ::testing::Values(std::make_pair("fox", "cesium_man"),
+                                           std::make_pair("luanti_spider", "quaternius_horse"),
+                                           std::make_pair("robot_expressive", "kaykit_knight")));
+
+TEST(Coverage, EveryBoneOfEveryLabelledPairIsInExactlyOnePair) {
+  for (const LabelledPair& p : loadLabelledSet()) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    std::vector<int> cs(s.skeleton.size(), 0), cd(d.skeleton.size(), 0);
+    for (const BonePair& bp : m.pairs) {
+      EXPECT_FALSE(bp.source.empty() && bp.target.empty());
+      EXPECT_FALSE(bp.source.size() > 1 && bp.target.size() > 1) << p.file;
+      for (int x : bp.source) ++cs[x];
+      for (int y : bp.target) ++cd[y];
+    }
+    for (int c : cs) EXPECT_EQ(c, 1) << p.file;
+    for (int c : cd) EXPECT_EQ(c, 1) << p.file;
+  }
+}
+
+TEST(LabelledSet, SameTopologyPairsAreTheIdentity) {
+  int checked = 0;
+  for (const LabelledPair& p : loadLabelledSet()) {
+    if (!p.identity) continue;
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    EXPECT_EQ(describe(m, s.skeleton, d.skeleton), identity(s.skeleton)) << p.file;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+}  // namespace
+}  // namespace charmix::testing

@@ -1,0 +1,113 @@
+#include "correspond/test_skeletons.h"
+
+#include <stdexcept>
+
+namespace charmix::testing {
+
+SkeletonBuilder& SkeletonBuilder::bone(const std::string& name, const std::string& parent,
+                                       Vec3 head, Vec3 tail, int partVertices) {
+  Bone b;
+  b.name = name;
+  b.parent = parent.empty() ? -1 : sk_.find(parent);
+  if (!parent.empty() && b.parent < 0) throw std::logic_error("unknown parent " + parent);
+  b.head = head;
+  b.tail = tail;
+  b.length = length(tail - head);
+  b.level = b.parent < 0 ? 0 : sk_.bones[b.parent].level + 1;
+  Vec3 y = normalize(tail - head);
+  b.frame = b.length > 0 ? minimalRotation({0, 1, 0}, y, {1, 0, 0})
+                         : (b.parent >= 0 ? sk_.bones[b.parent].frame : Mat3{});
+  b.partVertices = partVertices;
+  if (partVertices > 0) {
+    b.part.extend({-0.02, 0, -0.02});
+    b.part.extend({0.02, b.length, 0.02});
+  }
+  int index = sk_.size();
+  sk_.bones.push_back(b);
+  if (b.parent >= 0) sk_.bones[b.parent].children.push_back(index);
+  return *this;
+}
+
+Skeleton biped(int neckBones, bool ikFeet) {
+  SkeletonBuilder s;
+  s.bone("hips", "", {0, 1.0, 0}, {0, 1.1, 0})
+      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0})
+      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0});
+  std::string parent = "chest";
+  for (int i = 0; i < neckBones; ++i) {
+    double y0 = 1.5 + 0.1 * i / neckBones, y1 = 1.5 + 0.1 * (i + 1) / neckBones;
+    std::string name = "neck" + std::to_string(i + 1);
+    s.bone(name, parent, {0, y0, 0}, {0, y1, 0});
+    parent = name;
+  }
+  s.bone("head", parent, {0, 1.6, 0}, {0, 1.85, 0});
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = side;
+    s.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.4 * x, 1.45, 0})
+        .bone("forearm" + k, "upperarm" + k, {0.4 * x, 1.45, 0}, {0.65 * x, 1.45, 0})
+        .bone("hand" + k, "forearm" + k, {0.65 * x, 1.45, 0}, {0.75 * x, 1.45, 0})
+        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
+        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
+        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
+  }
+  if (ikFeet)
+    for (int side : {1, -1})
+      s.bone(std::string("footIK") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0, 0},
+             {0.1 * side, 0, 0.1}, 0);
+  return s.build();
+}
+
+Skeleton quadruped(bool tail) {
+  SkeletonBuilder s;
+  s.bone("pelvis", "", {0, 1.0, -0.5}, {0, 1.0, 0})
+      .bone("spine", "pelvis", {0, 1.0, 0}, {0, 1.05, 0.5})
+      .bone("neck", "spine", {0, 1.05, 0.5}, {0, 1.35, 0.8})
+      .bone("head", "neck", {0, 1.35, 0.8}, {0, 1.5, 1.1});
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = 0.15 * side;
+    s.bone("frontleg" + k, "spine", {x, 1.0, 0.5}, {x, 0.55, 0.5})
+        .bone("frontshin" + k, "frontleg" + k, {x, 0.55, 0.5}, {x, 0.1, 0.5})
+        .bone("frontfoot" + k, "frontshin" + k, {x, 0.1, 0.5}, {x, 0.0, 0.6})
+        .bone("backleg" + k, "pelvis", {x, 1.0, -0.5}, {x, 0.55, -0.5})
+        .bone("backshin" + k, "backleg" + k, {x, 0.55, -0.5}, {x, 0.1, -0.5})
+        .bone("backfoot" + k, "backshin" + k, {x, 0.1, -0.5}, {x, 0.0, -0.4});
+  }
+  if (tail)
+    s.bone("tail1", "pelvis", {0, 1.05, -0.55}, {0, 0.95, -0.8})
+        .bone("tail2", "tail1", {0, 0.95, -0.8}, {0, 0.8, -1.0})
+        .bone("tail3", "tail2", {0, 0.8, -1.0}, {0, 0.6, -1.1});
+  return s.build();
+}
+
+Skeleton scaled(const Skeleton& sk, double s) {
+  Skeleton r = sk;
+  for (Bone& b : r.bones) {
+    b.head = b.head * s;
+    b.tail = b.tail * s;
+    b.length *= s;
+    if (!b.part.empty()) {
+      b.part.min = b.part.min * s;
+      b.part.max = b.part.max * s;
+    }
+  }
+  return r;
+}
+
+Skeleton translated(const Skeleton& sk, Vec3 offset) {
+  Skeleton r = sk;
+  for (Bone& b : r.bones) {
+    b.head += offset;
+    b.tail += offset;
+  }
+  return r;
+}
+
+Skeleton renamed(const Skeleton& sk, const std::string& prefix) {
+  Skeleton r = sk;
+  for (size_t i = 0; i < r.bones.size(); ++i) r.bones[i].name = prefix + std::to_string(i);
+  return r;
+}
+
+}  // namespace charmix::testing

@@ -1,0 +1,1 @@
+charmix_test(pose_tests pose_test.cpp)

@@ -1,0 +1,1 @@
+charmix_test(unify_tests unify_test.cpp)

@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "core/errors.h"
+#include "io/correspondence_json.h"
+#include "io/gltf_reader.h"
+#include "io/rig_json.h"
+#include "segment/segment.h"
+#include "testkit/pair_fixture.h"
+#include "testkit/procedural_gltf.h"
+#include "testkit/temp_dir.h"
+#include "unify/unify.h"
+
+namespace charmix {
+namespace {
+
+using testing::TempDir;
+
+testing::SegmentedPair& foxToMan() {
+  static auto* p = testing::makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
+  return *p;
+}
+
+UnifiedFile unifyAt(const testing::SegmentedPair& p, double t) {
+  UnifySettings s;
+  s.correspondencePath = p.correspondence;
+  s.t = t;
+  return makeUnified(s);
+}
+
+/// World head and tail of a (piece of a) bone.
+void refEnds(const Skeleton& sk, const BoneRef& r, Vec3* head, Vec3* tail) {
+  const Bone& b = sk.bones[r.bone];
+  *head = b.head + b.frame.col(1) * (b.length * r.from);
+  *tail = b.head + b.frame.col(1) * (b.length * r.to);
+}
+
+void expectEndpointsOnCharacters(const testing::SegmentedPair& p) {
+  RigFile src = readRigJson(p.sourceRig), dst = readRigJson(p.targetRig);
+  UnifiedFile u0 = unifyAt(p, 0), u1 = unifyAt(p, 1);
+  int checked = 0;
+  for (size_t i = 0; i < u0.skeleton.bones.size(); ++i) {
+    const UnifiedBone& a = u0.skeleton.bones[i];
+    const UnifiedBone& b = u1.skeleton.bones[i];
+    if (a.type == UnifiedType::Virtual) continue;
+    Vec3 h, t;
+    refEnds(src.skeleton, a.source, &h, &t);
+    EXPECT_LE(length(a.head - h), 1e-5 * src.height) << a.name;
+    EXPECT_LE(length(a.tail - t), 1e-5 * src.height) << a.name;
+    refEnds(dst.skeleton, b.target, &h, &t);
+    EXPECT_LE(length(b.head - h), 1e-5 * dst.height) << b.name;
+    EXPECT_LE(length(b.tail - t), 1e-5 * dst.height) << b.name;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST(Unify, TopologyIsTheSameForEveryT) {
+  const auto& p = foxToMan();
+  UnifiedFile ref = unifyAt(p, 0);
+  RigFile src = readRigJson(p.sourceRig), dst = readRigJson(p.targetRig);
+  // Every bone of both characters is referenced.
+  std::vector<int> srcUse(src.skeleton.size(), 0), dstUse(dst.skeleton.size(), 0);
+  for (const UnifiedBone& k : ref.skeleton.bones) {
+    if (!k.source.empty()) srcUse[k.source.bone]++;
+    if (!k.target.empty()) dstUse[k.target.bone]++;
+  }
+  for (int u : srcUse) EXPECT_GE(u, 1);
+  for (int u : dstUse) EXPECT_GE(u, 1);
+  for (int i = 1; i <= 100; ++i) {
+    UnifiedFile u = unifyAt(p, i / 100.0);
+    ASSERT_EQ(u.skeleton.bones.size(), ref.skeleton.bones.size());
+    for (size_t b = 0; b < u.skeleton.bones.size(); ++b) {
+      EXPECT_EQ(u.skeleton.bones[b].name, ref.skeleton.bones[b].name);
+      EXPECT_EQ(u.skeleton.bones[b].parent, ref.skeleton.bones[b].parent);
+      EXPECT_EQ(u.skeleton.bones[b].type, ref.skeleton.bones[b].type);
+    }
+  }
+  for (size_t b = 0; b < ref.skeleton.bones.size(); ++b)
+    if (ref.skeleton.bones[b].parent >= 0) EXPECT_LT(ref.skeleton.bones[b].parent, int(b));
+}
+
+TEST(Unify, EndpointsSitOnSourceAtZeroAndTargetAtOne) { expectEndpointsOnCharacters(foxToMan()); }
+
+TEST(Unify, VirtualBonesShrinkAwayOnTheMissingSide) {
+  UnifiedFile u0 = unifyAt(foxToMan(), 0), u1 = unifyAt(foxToMan(), 1);
+  int virtuals = 0;
+  for (size_t i = 0; i < u0.skeleton.bones.size(); ++i) {
+    const UnifiedBone& a = u0.skeleton.bones[i];
+    if (a.type != UnifiedType::Virtual) continue;
+    ++virtuals;
+    EXPECT_NEAR(u1.skeleton.bones[i].length, 0, 1e-9) << a.name;  // fox-only: gone at t=1
+    Vec3 e = u1.skeleton.bones[i].box.extents();
+    EXPECT_NEAR(e.x + e.y + e.z, 0, 1e-9) << a.name;
+  }
+  EXPECT_GE(virtuals, 3);  // at least the fox's three tail bones
+}
+
+// A chain of three against a two-bone character: the correspondence is written by hand so
+// the 1-to-many pair is known exactly.
+TEST(Unify, LooseBonesSplitTheSingleBoneInProportion) {
+  TempDir d;
+  testing::ProcCharacter two;
+  two.joints = {{"a", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}}, {"b", 0, Trs{{0, 1, 0}, {}, {1, 1, 1}}}};
+  two.parts = {{{0, 0, 0}, {0, 1, 0}, 0.1, 0, 0}, {{0, 1, 0}, {0, 2.6, 0}, 0.2, 1, 0}};
+  testing::writeProceduralGltf(testing::threeJointChain(), d.file("three.gltf"));
+  testing::writeProceduralGltf(two, d.file("two.gltf"));
+  for (const char* n : {"three", "two"}) {
+    SegmentSettings s;
+    s.input = d.file(std::string(n) + ".gltf");
+    s.outputDir = d.file(n);
+    s.preview = false;
+    runSegment(s);
+  }
+  Correspondence c;
+  c.source = {"three", d.file("three/rig.json"), 3};
+  c.target = {"two", d.file("two/rig.json"), 2};
+  c.pairs = {{"one_to_one", {"j0"}, {"a"}, -1}, {"one_to_many", {"j1", "j2"}, {"b"}, -1}};
+  writeCorrespondenceJson(d.file("corr.json"), c);
+  testing::SegmentedPair p;
+  p.correspondence = d.file("corr.json");
+  p.sourceRig = c.source.file;
+  p.targetRig = c.target.file;
+  UnifiedFile u1 = unifyAt(p, 1);
+  ASSERT_EQ(u1.skeleton.bones.size(), 3u);
+  const UnifiedBone& k1 = u1.skeleton.bones[1];
+  const UnifiedBone& k2 = u1.skeleton.bones[2];
+  EXPECT_EQ(k1.type, UnifiedType::Loose);
+  EXPECT_EQ(k1.name, "j1");
+  EXPECT_EQ(k2.parent, 1);
+  // b (1.6 long) split 1.0 : 0.6 like j1 : j2.
+  EXPECT_NEAR(k1.target.to, 0.625, 1e-6);  // float positions in the glTF
+  EXPECT_NEAR(k1.head.y, 1.0, 1e-6);
+  EXPECT_NEAR(k1.tail.y, 2.0, 1e-6);
+  EXPECT_NEAR(k2.tail.y, 2.6, 1e-6);
+  // b's box (y 0..1.6, radius 0.2) split along y likewise, each in its piece's frame.
+  EXPECT_NEAR(k1.box.max.y - k1.box.min.y, 1.0, 1e-6);
+  EXPECT_NEAR(k2.box.max.y - k2.box.min.y, 0.6, 1e-6);
+  EXPECT_NEAR(k2.box.min.y, 0.0, 1e-6);
+  EXPECT_NEAR(k1.box.max.x, 0.2, 1e-6);
+  expectEndpointsOnCharacters(p);
+}
+
+TEST(Unify, ExportedRigReadsBackWithTheSameHierarchy) {
+  const auto& p = foxToMan();
+  TempDir d;
+  UnifySettings s;
+  s.correspondencePath = p.correspondence;
+  s.t = 0.5;
+  s.outputPath = d.file("unified.json");
+  s.exportRig = d.file("rig.glb");
+  UnifiedFile u = runUnify(s);
+  Character rig = readGltfCharacter(s.exportRig);
+  ASSERT_EQ(rig.skeleton.size(), static_cast<int>(u.skeleton.bones.size()));
+  for (int i = 0; i < rig.skeleton.size(); ++i) {
+    const Bone& b = rig.skeleton.bones[i];
+    int k = u.skeleton.find(b.name);
+    ASSERT_GE(k, 0) << b.name;
+    const UnifiedBone& ub = u.skeleton.bones[k];
+    EXPECT_EQ(b.parent >= 0 ? rig.skeleton.bones[b.parent].name : "", ub.parent >= 0 ? u.skeleton.bones[ub.parent].name : "");
+    EXPECT_LE(length(b.head - ub.head), 1e-5 * readRigJson(p.sourceRig).height);
+  }
+  EXPECT_GT(rig.mesh.positions.size(), 8u * 10);
+  // And the unified.json reads back identically.
+  UnifiedFile back = readUnifiedJson(s.outputPath);
+  ASSERT_EQ(back.skeleton.bones.size(), u.skeleton.bones.size());
+  EXPECT_EQ(back.skeleton.bones[3].name, u.skeleton.bones[3].name);
+  EXPECT_DOUBLE_EQ(back.skeleton.bones[3].head.x, u.skeleton.bones[3].head.x);
+}
+
+TEST(UnifyBadInput, RejectsBadTAndIncompleteCorrespondence) {
+  const auto& p = foxToMan();
+  TempDir d;
+  const std::string bin = std::string(CHARMIX_BIN_DIR) + "/charmix-unify ";
+  std::string err;
+  EXPECT_EQ(testing::runCommand(bin + p.correspondence + " --t 1.5 -o " + d.file("u.json"), nullptr, &err), 2);
+  EXPECT_NE(err.find("--t"), std::string::npos) << err;
+  Correspondence c = readCorrespondenceJson(p.correspondence);
+  c.pairs.pop_back();  // a bone goes missing
+  writeCorrespondenceJson(d.file("missing.json"), c);
+  EXPECT_EQ(testing::runCommand(bin + d.file("missing.json") + " -o " + d.file("u.json"), nullptr, &err), 2);
+  EXPECT_NE(err.find("missing.json"), std::string::npos) << err;
+  c = readCorrespondenceJson(p.correspondence);
+  c.pairs[0].source = {"no_such_bone"};
+  writeCorrespondenceJson(d.file("unknown.json"), c);
+  EXPECT_EQ(testing::runCommand(bin + d.file("unknown.json") + " -o " + d.file("u.json"), nullptr, &err), 2);
+  EXPECT_NE(err.find("no_such_bone"), std::string::npos) << err;
+  EXPECT_FALSE(std::ifstream(d.file("u.json")).good());
+}
+
+}  // namespace
+}  // namespace charmix
