@@ -28,7 +28,11 @@ std::vector<unsigned char> readFileBytes(const std::string& path) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   static std::atomic<int> counter{0};
-  temp_ = path_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  // A hidden sibling that keeps the extension, for libraries that pick the format by it.
+  std::filesystem::path p(path_);
+  temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
+                              std::to_string(counter++) + p.extension().string()))
+              .string();
 }
 
 AtomicFile::~AtomicFile() {

@@ -12,8 +12,10 @@ namespace charmix {
 /// The bytes of `path`. @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
-/// A file being written: `tempPath()` is a unique sibling of `path`; commit() flushes it
-/// and renames it over `path`; the destructor removes the temporary if not committed.
+/// A file being written: `tempPath()` is a unique hidden sibling of `path` with the same
+/// extension (write it yourself, or with write()); commit() renames it over `path`; the
+/// destructor removes the temporary if not committed, so a failed or interrupted writer
+/// leaves the old file or none.
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 #include "core/version.h"
 
 namespace charmix {
@@ -123,20 +124,11 @@ void writeRigGlb(const std::string& path, const RigExport& rig) {
   m.scenes.push_back(scene);
   m.defaultScene = 0;
 
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  fs::path tmp = p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + ".glb");
+  AtomicFile out(path);
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&m, tmp.string(), true, true, false, true)) {
-    std::remove(tmp.c_str());
+  if (!writer.WriteGltfSceneToFile(&m, out.tempPath(), true, true, false, true))
     throw IoError(path, "cannot write glTF");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot move into place: " + ec.message());
-  }
+  out.commit();
 }
 
 }  // namespace charmix

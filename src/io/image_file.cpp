@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 
 // libpng rather than OpenImageIO here: OpenImageIO drags some 250 shared libraries into
 // every process that links it, a third of a second of start-up for a tool that writes
@@ -14,11 +15,10 @@
 namespace charmix {
 
 void writeImage8(const std::string& path, const Rgb8Image& img) {
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  if (p.extension() != ".png") throw IoError(path, "only .png images are written here");
-  fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()));
-  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (std::filesystem::path(path).extension() != ".png")
+    throw IoError(path, "only .png images are written here");
+  AtomicFile out(path);
+  FILE* f = std::fopen(out.tempPath().c_str(), "wb");
   if (!f) throw IoError(path, "cannot create");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -35,16 +35,8 @@ void writeImage8(const std::string& path, const Rgb8Image& img) {
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
   if (std::fclose(f) != 0) ok = false;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "PNG write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot move into place: " + ec.message());
-  }
+  if (!ok) throw IoError(path, "PNG write failed");
+  out.commit();
 }
 
 }  // namespace charmix

@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 #include "core/version.h"
 
 namespace charmix {
@@ -61,25 +62,17 @@ void writeSurface(const std::string& path, const SurfaceBand& band,
     }
   }
 
-  namespace fs = std::filesystem;
-  fs::path p(path);
-  fs::path tmp = p.parent_path() / ("." + p.filename().string() + ".tmp" + std::to_string(::getpid()));
+  AtomicFile out(path);
   try {
-    openvdb::io::File file(tmp.string());
+    openvdb::io::File file(out.tempPath());
     file.setCompression(openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK);
     openvdb::GridPtrVec grids{grid};
     file.write(grids);
     file.close();
   } catch (const std::exception& e) {
-    std::remove(tmp.c_str());
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
-  std::error_code ec;
-  fs::rename(tmp, p, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw IoError(path, "cannot move into place: " + ec.message());
-  }
+  out.commit();
 }
 
 }  // namespace charmix

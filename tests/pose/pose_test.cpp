@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 
 #include "core/clip_sampler.h"
 #include "core/pose.h"
@@ -130,30 +131,11 @@ TEST(Pose, ConstrainedBonesShareTheirRotationAndRestIsIdentity) {
 
 TEST(Pose, SingleBoneOfALoosePairKeepsItsOwnClipExactly) {
   // two (a, b) drives a unified rig whose b is split against a three-bone chain.
-  TempDir d;
-  testing::ProcCharacter two;
-  two.joints = {{"a", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}}, {"b", 0, Trs{{0, 1, 0}, {}, {1, 1, 1}}}};
-  two.parts = {{{0, 0, 0}, {0, 1, 0}, 0.1, 0, 0}, {{0, 1, 0}, {0, 2.6, 0}, 0.2, 1, 0}};
-  double s45 = std::sin(M_PI / 8), c45 = std::cos(M_PI / 8);
-  two.channels = {{1, "rotation", "LINEAR", {{0.f, {0, 0, 0, 1}}, {1.f, {float(s45), 0, 0, float(c45)}}}},
-                  {0, "rotation", "LINEAR", {{0.f, {0, 0, 0, 1}}, {1.f, {0, 0, float(s45), float(c45)}}}}};
-  testing::writeProceduralGltf(testing::threeJointChain(), d.file("three.gltf"));
-  testing::writeProceduralGltf(two, d.file("two.gltf"));
-  for (const char* n : {"three", "two"}) {
-    SegmentSettings s;
-    s.input = d.file(std::string(n) + ".gltf");
-    s.outputDir = d.file(n);
-    s.preview = false;
-    runSegment(s);
-  }
-  Correspondence c;
-  c.source = {"three", d.file("three/rig.json"), 3};
-  c.target = {"two", d.file("two/rig.json"), 2};
-  c.pairs = {{"one_to_one", {"j0"}, {"a"}, -1}, {"one_to_many", {"j1", "j2"}, {"b"}, -1}};
-  writeCorrespondenceJson(d.file("corr.json"), c);
+  std::unique_ptr<testing::SegmentedPair> pair(testing::makeChainAgainstSingleBone(true));
+  const TempDir& d = pair->dir;
   for (double t : {0.0, 0.5, 1.0}) {
     UnifySettings us;
-    us.correspondencePath = d.file("corr.json");
+    us.correspondencePath = pair->correspondence;
     us.t = t;
     us.outputPath = d.file("u.json");
     us.force = true;

@@ -1,7 +1,12 @@
 #include "testkit/pair_fixture.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+
+#include "io/correspondence_json.h"
+#include "segment/segment.h"
+#include "testkit/procedural_gltf.h"
 
 namespace charmix::testing {
 
@@ -21,6 +26,36 @@ SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::strin
   run(bin + "/charmix-segment " + data + sourceFile + " -o " + p->dir.file("source") + " --no-preview");
   run(bin + "/charmix-segment " + data + targetFile + " -o " + p->dir.file("target") + " --no-preview");
   run(bin + "/charmix-correspond " + p->sourceRig + " " + p->targetRig + " -o " + p->correspondence);
+  return p;
+}
+
+SegmentedPair* makeChainAgainstSingleBone(bool animate) {
+  auto* p = new SegmentedPair();
+  ProcCharacter two;
+  two.joints = {{"a", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}}, {"b", 0, Trs{{0, 1, 0}, {}, {1, 1, 1}}}};
+  two.parts = {{{0, 0, 0}, {0, 1, 0}, 0.1, 0, 0}, {{0, 1, 0}, {0, 2.6, 0}, 0.2, 1, 0}};
+  if (animate) {
+    float s = float(std::sin(M_PI / 8)), c = float(std::cos(M_PI / 8));
+    two.channels = {{1, "rotation", "LINEAR", {{0.f, {0, 0, 0, 1}}, {1.f, {s, 0, 0, c}}}},
+                    {0, "rotation", "LINEAR", {{0.f, {0, 0, 0, 1}}, {1.f, {0, 0, s, c}}}}};
+  }
+  writeProceduralGltf(threeJointChain(), p->dir.file("three.gltf"));
+  writeProceduralGltf(two, p->dir.file("two.gltf"));
+  for (const char* n : {"three", "two"}) {
+    SegmentSettings s;
+    s.input = p->dir.file(std::string(n) + ".gltf");
+    s.outputDir = p->dir.file(n);
+    s.preview = false;
+    runSegment(s);
+  }
+  p->sourceRig = p->dir.file("three/rig.json");
+  p->targetRig = p->dir.file("two/rig.json");
+  p->correspondence = p->dir.file("corr.json");
+  Correspondence c;
+  c.source = {"three", p->sourceRig, 3};
+  c.target = {"two", p->targetRig, 2};
+  c.pairs = {{"one_to_one", {"j0"}, {"a"}, -1}, {"one_to_many", {"j1", "j2"}, {"b"}, -1}};
+  writeCorrespondenceJson(p->correspondence, c);
   return p;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 
 #include "core/errors.h"
 #include "io/correspondence_json.h"
@@ -101,28 +102,8 @@ TEST(Unify, VirtualBonesShrinkAwayOnTheMissingSide) {
 // A chain of three against a two-bone character: the correspondence is written by hand so
 // the 1-to-many pair is known exactly.
 TEST(Unify, LooseBonesSplitTheSingleBoneInProportion) {
-  TempDir d;
-  testing::ProcCharacter two;
-  two.joints = {{"a", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}}, {"b", 0, Trs{{0, 1, 0}, {}, {1, 1, 1}}}};
-  two.parts = {{{0, 0, 0}, {0, 1, 0}, 0.1, 0, 0}, {{0, 1, 0}, {0, 2.6, 0}, 0.2, 1, 0}};
-  testing::writeProceduralGltf(testing::threeJointChain(), d.file("three.gltf"));
-  testing::writeProceduralGltf(two, d.file("two.gltf"));
-  for (const char* n : {"three", "two"}) {
-    SegmentSettings s;
-    s.input = d.file(std::string(n) + ".gltf");
-    s.outputDir = d.file(n);
-    s.preview = false;
-    runSegment(s);
-  }
-  Correspondence c;
-  c.source = {"three", d.file("three/rig.json"), 3};
-  c.target = {"two", d.file("two/rig.json"), 2};
-  c.pairs = {{"one_to_one", {"j0"}, {"a"}, -1}, {"one_to_many", {"j1", "j2"}, {"b"}, -1}};
-  writeCorrespondenceJson(d.file("corr.json"), c);
-  testing::SegmentedPair p;
-  p.correspondence = d.file("corr.json");
-  p.sourceRig = c.source.file;
-  p.targetRig = c.target.file;
+  std::unique_ptr<testing::SegmentedPair> pair(testing::makeChainAgainstSingleBone(false));
+  testing::SegmentedPair& p = *pair;
   UnifiedFile u1 = unifyAt(p, 1);
   ASSERT_EQ(u1.skeleton.bones.size(), 3u);
   const UnifiedBone& k1 = u1.skeleton.bones[1];

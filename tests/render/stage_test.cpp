@@ -1,0 +1,188 @@
+// charmix-render as a user runs it: bad input gives one line naming the file and field,
+// exit 2 (bad input) or 4 (write failed), and no EXR, not even a temporary one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "io/exr_file.h"
+#include "testkit/temp_dir.h"
+#include "vdb_fixtures.h"
+
+namespace charmix {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+const std::string kRender = std::string(CHARMIX_BIN_DIR) + "/charmix-render";
+const std::string kFox = std::string(CHARMIX_GOLDEN_DIR) + "/fox_parts/input.ply";
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+Outcome render(const std::string& args) {
+  Outcome o;
+  o.code = testing::runCommand(kRender + " " + args, &o.out, &o.err);
+  return o;
+}
+
+// Exit code, a single line naming `file` and `field`, and an output folder with no EXR.
+void expectRejected(const Outcome& o, int code, const std::string& file, const std::string& field,
+                    const TempDir& dir) {
+  EXPECT_EQ(o.code, code) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_NE(o.err.find(file), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(field), std::string::npos) << o.err;
+  for (const auto& e : fs::recursive_directory_iterator(dir.path()))
+    if (e.is_regular_file()) {
+      EXPECT_NE(e.path().extension(), ".exr") << e.path();
+    }
+}
+
+TEST(RenderStage, WritesAFrameFromALevelSet) {
+  TempDir dir;
+  testing::writeLevelSetSphere(dir.file("s.vdb"), {0, 1, 0}, 1, 0.1);
+  Outcome o = render("'" + dir.file("s.vdb") + "' -o '" + dir.file("f.####.exr") +
+                     "' --width 48 --height 32 --spp 4 --frame 7 --t 0.25 --source fox --target "
+                     "cesium_man --quiet --report '" + dir.file("r.json") + "'");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(testing::readText(dir.file("r.json")).find("\"triangles\""), std::string::npos);
+  EXPECT_TRUE(o.out.empty());
+  ExrFrame f = readExr(dir.file("f.0007.exr"));
+  EXPECT_EQ(f.frame, 7);
+  EXPECT_DOUBLE_EQ(f.t, 0.25);
+  EXPECT_EQ(f.source, "fox");
+  EXPECT_EQ(f.rgba[((16 * 48) + 24) * 4 + 3], 1.f);  // auto framing puts the sphere centre in view
+  // The header's worldToNDC takes the sphere centre (where the camera looks) to mid-image,
+  // and worldToCamera puts it straight ahead.
+  const Mat4& m = f.worldToNdc;
+  double x = m.m[1][0] + m.m[3][0], y = m.m[1][1] + m.m[3][1], w = m.m[1][3] + m.m[3][3];
+  EXPECT_NEAR(x / w, 0.5, 0.01);
+  EXPECT_NEAR(y / w, 0.5, 0.01);
+  Vec3 ahead = transformPoint(f.worldToCamera, {0, 1, 0});
+  EXPECT_NEAR(ahead.x, 0, 0.01);
+  EXPECT_GT(ahead.z, 1);
+}
+
+TEST(RenderStage, RejectsAnEmptyLevelSet) {
+  TempDir dir;
+  testing::writeEmptyLevelSet(dir.file("empty.vdb"));
+  expectRejected(render("'" + dir.file("empty.vdb") + "' -o '" + dir.file("f.exr") + "'"), 2,
+                 "empty.vdb", "grid surface", dir);
+}
+
+TEST(RenderStage, RejectsAMeshWithNaNs) {
+  TempDir dir;
+  // Binary little-endian, as charmix writes PLY; vertex 1 has a NaN y.
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float "
+      "y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, std::nanf(""), 0, 0, 1, 0};
+  ply.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const unsigned char count = 3;
+  const int face[3] = {0, 1, 2};
+  ply.append(reinterpret_cast<const char*>(&count), 1);
+  ply.append(reinterpret_cast<const char*>(face), sizeof face);
+  testing::writeText(dir.file("nan.ply"), ply);
+  expectRejected(render("'" + dir.file("nan.ply") + "' -o '" + dir.file("f.exr") + "'"), 2,
+                 "nan.ply", "vertex[1]", dir);
+}
+
+TEST(RenderStage, RejectsAZeroSizeImageFromFlagsOrYaml) {
+  TempDir dir;
+  expectRejected(render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --width 0"), 2, "--width",
+                 "0", dir);
+  testing::writeText(dir.file("cam.yaml"), "version: 1\nimage:\n  width: 64\n  height: 0\n");
+  expectRejected(render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --config '" +
+                        dir.file("cam.yaml") + "'"),
+                 2, "cam.yaml", "image.height", dir);
+}
+
+TEST(RenderStage, RejectsUnknownYamlKeysWithTheirPath) {
+  TempDir dir;
+  testing::writeText(dir.file("cam.yaml"), "version: 1\ncamera:\n  fovv: 30\n");
+  Outcome o = render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --config '" +
+                     dir.file("cam.yaml") + "'");
+  expectRejected(o, 2, "cam.yaml", "camera.fovv", dir);
+  EXPECT_NE(o.err.find("line 3"), std::string::npos) << o.err;
+}
+
+TEST(RenderStage, UnwritableOutputFailsWithExitFourBeforeRendering) {
+  TempDir dir;
+  expectRejected(render("'" + kFox + "' -o '" + dir.file("no/such/folder/f.exr") + "'"), 4,
+                 "no/such/folder/f.exr", "folder", dir);
+  fs::create_directory(dir.file("taken.exr"));
+  expectRejected(render("'" + kFox + "' -o '" + dir.file("taken.exr") + "'"), 4, "taken.exr",
+                 "folder", dir);
+}
+
+TEST(RenderStage, RejectsConflictingCameraFlags) {
+  TempDir dir;
+  Outcome o = render("'" + kFox + "' -o '" + dir.file("f.exr") +
+                     "' --camera-position 0,0,100 --look-at 0,0,0 --turntable 24");
+  expectRejected(o, 2, "--camera-position", "--turntable", dir);
+}
+
+}  // namespace
+}  // namespace charmix
+
+namespace charmix {
+namespace {
+
+const std::string kScripts = std::string(CHARMIX_GOLDEN_DIR) + "/../../scripts";
+
+TEST(RenderScripts, SequenceBecomesAnMp4AndALabelledSheet) {
+  TempDir dir;
+  std::string err;
+  for (int frame : {0, 1, 2})
+    ASSERT_EQ(testing::runCommand(kRender + " '" + kFox + "' -o '" + dir.file("f.####.exr") +
+                                      "' --turntable 3 --frame " + std::to_string(frame) +
+                                      " --width 64 --height 36 --spp 1 --quiet",
+                                  nullptr, &err),
+              0)
+        << err;
+  const std::string frames = dir.file("f.0000.exr") + "' '" + dir.file("f.0001.exr") + "' '" +
+                             dir.file("f.0002.exr");
+  ASSERT_EQ(testing::runCommand(kScripts + "/contact-sheet --columns 3 --width 64 -l first '" +
+                                    frames + "' -o '" + dir.file("sheet.png") + "'",
+                                nullptr, &err),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(dir.file("sheet.png")));
+  if (testing::runCommand("command -v ffmpeg", nullptr, nullptr) != 0)
+    GTEST_SKIP() << "ffmpeg not installed (scripts/setup installs it)";
+  ASSERT_EQ(testing::runCommand(kScripts + "/exr-to-mp4 --fps 12 '" + dir.file("t.mp4") + "' '" +
+                                    frames + "'",
+                                nullptr, &err),
+            0)
+      << err;
+  std::string out;
+  ASSERT_EQ(testing::runCommand("ffprobe -v error -show_entries stream=nb_frames,r_frame_rate -of "
+                                "csv=p=0 '" + dir.file("t.mp4") + "'",
+                                &out, nullptr),
+            0);
+  EXPECT_NE(out.find("12/1"), std::string::npos) << out;
+  EXPECT_NE(out.find(",3"), std::string::npos) << out;
+}
+
+TEST(RenderScripts, TurntableOfALevelSet) {
+  if (testing::runCommand("command -v ffmpeg", nullptr, nullptr) != 0)
+    GTEST_SKIP() << "ffmpeg not installed (scripts/setup installs it)";
+  TempDir dir;
+  testing::writeLevelSetSphere(dir.file("blob.vdb"), {0, 1, 0}, 1, 0.1);
+  std::string err;
+  ASSERT_EQ(testing::runCommand("CHARMIX_RENDER='" + kRender + "' " + kScripts +
+                                    "/turntable --frames 2 --size 48x28 --spp 1 '" +
+                                    dir.file("blob.vdb") + "' '" + dir.file("tt") + "'",
+                                nullptr, &err),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(dir.file("tt/turntable.0001.exr")));
+  EXPECT_TRUE(fs::exists(dir.file("tt/turntable.mp4")));
+}
+
+}  // namespace
+}  // namespace charmix
