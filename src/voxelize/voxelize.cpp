@@ -134,9 +134,9 @@ PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, dou
   std::vector<size_t> front;
   for (size_t c : cand)
     if (nearestTri[c] >= 0) front.push_back(c);
+  std::vector<uint8_t> queued(total, 0);  // a voxel joins at most one layer
   for (int layer = 0; layer < out.extension; ++layer) {
     std::vector<size_t> next;
-    std::vector<uint8_t> queued(total, 0);
     for (size_t c : front) {
       int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
       for (int di = -1; di <= 1; ++di)
