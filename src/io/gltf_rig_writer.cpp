@@ -68,7 +68,7 @@ void writeRigGlb(const std::string& path, const RigExport& rig) {
   tinygltf::Skin skin;
   skin.name = "rig";
   for (int j = 0; j < nj; ++j) skin.joints.push_back(1 + j);
-  skin.skeleton = 1;
+  skin.skeleton = 0;  // the armature node: a common root even when the joints form a forest
   skin.inverseBindMatrices =
       addAccessor(m, addView(m, ibm.data(), ibm.size() * 4, 0), nj, TINYGLTF_TYPE_MAT4,
                   TINYGLTF_COMPONENT_TYPE_FLOAT);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "core/errors.h"
 #include "io/correspondence_json.h"
@@ -149,6 +150,54 @@ TEST(Unify, ExportedRigReadsBackWithTheSameHierarchy) {
   ASSERT_EQ(back.skeleton.bones.size(), u.skeleton.bones.size());
   EXPECT_EQ(back.skeleton.bones[3].name, u.skeleton.bones[3].name);
   EXPECT_DOUBLE_EQ(back.skeleton.bones[3].head.x, u.skeleton.bones[3].head.x);
+}
+
+/// The repository root, from the test data folder.
+std::string repoRoot() { return std::string(CHARMIX_TEST_DATA) + "/../.."; }
+
+UnifiedFile exportRig(const testing::SegmentedPair& p, const TempDir& d) {
+  UnifySettings s;
+  s.correspondencePath = p.correspondence;
+  s.t = 0.5;
+  s.outputPath = d.file("unified.json");
+  s.exportRig = d.file("rig.glb");
+  return runUnify(s);
+}
+
+// The Khronos validator is installed by scripts/setup; without it this fails, not skips.
+TEST(UnifyExport, RigPassesTheKhronosValidator) {
+  TempDir d;
+  exportRig(foxToMan(), d);
+  std::string out, err;
+  int code = testing::runCommand(repoRoot() + "/scripts/gltf-validate " + d.file("rig.glb"), &out, &err);
+  EXPECT_EQ(code, 0) << out << err;
+  EXPECT_NE(out.find("errors 0 warnings 0"), std::string::npos) << out << err;
+}
+
+// Headless Blender (installed by scripts/setup) imports the rig with the same bones,
+// parents and heads; without Blender this fails, not skips.
+TEST(UnifyExport, RigImportsInBlenderWithTheSameHierarchy) {
+  TempDir d;
+  UnifiedFile u = exportRig(foxToMan(), d);
+  std::string out, err;
+  int code = testing::runCommand("blender -b --factory-startup --python-exit-code 1 --python " +
+                                     repoRoot() + "/scripts/blender-rig-check.py -- " +
+                                     d.file("rig.glb") + " " + d.file("bones.json"),
+                                 &out, &err);
+  ASSERT_EQ(code, 0) << "blender missing or failed: " << err.substr(0, 2000);
+  nlohmann::json j = nlohmann::json::parse(testing::readText(d.file("bones.json")));
+  ASSERT_EQ(j["bones"].size(), u.skeleton.bones.size());
+  const double h = readRigJson(foxToMan().sourceRig).height;
+  for (const auto& b : j["bones"]) {
+    int k = u.skeleton.find(b["name"].get<std::string>());
+    ASSERT_GE(k, 0) << b["name"];
+    const UnifiedBone& ub = u.skeleton.bones[k];
+    std::string parent = ub.parent >= 0 ? u.skeleton.bones[ub.parent].name : "";
+    EXPECT_EQ(b["parent"].is_null() ? "" : b["parent"].get<std::string>(), parent) << ub.name;
+    Vec3 head{b["head"][0], b["head"][1], b["head"][2]};
+    EXPECT_LE(length(head - ub.head), 1e-4 * h) << ub.name;
+  }
+  EXPECT_EQ(j["meshes"].size(), 1u);
 }
 
 TEST(UnifyBadInput, RejectsBadTAndIncompleteCorrespondence) {
