@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include <cmath>
 #include <fstream>
@@ -156,6 +157,93 @@ TEST(Pose, SingleBoneOfALoosePairKeepsItsOwnClipExactly) {
     EXPECT_NEAR(std::abs(q1.x), std::sin(M_PI / 16), 1e-6);
     EXPECT_NEAR(std::abs(q2.w), 1, 1e-9);
   }
+}
+
+// An animator's clip made on the exported unified rig (paper Fig. 9) drives both sides.
+TEST(Pose, ClipAnimatedOnTheExportedRigDrivesBothCharacters) {
+  auto& p = foxToMan();
+  TempDir d;
+  UnifySettings us;
+  us.correspondencePath = p.correspondence;
+  us.t = 0.5;
+  us.outputPath = d.file("unified.json");
+  us.exportRig = d.file("rig.glb");
+  UnifiedFile u = runUnify(us);
+  // Animate the exported rig: bend the first constrained bone's node 30 degrees about x.
+  tinygltf::Model m;
+  tinygltf::TinyGLTF io;
+  std::string err, warn;
+  ASSERT_TRUE(io.LoadBinaryFromFile(&m, &err, &warn, us.exportRig)) << err;
+  int k = -1;
+  for (size_t i = 0; i < u.skeleton.bones.size() && k < 0; ++i)
+    if (u.skeleton.bones[i].type == UnifiedType::Constrained && u.skeleton.bones[i].parent >= 0)
+      k = static_cast<int>(i);
+  ASSERT_GE(k, 0);
+  int node = -1;
+  for (size_t n = 0; n < m.nodes.size(); ++n)
+    if (m.nodes[n].name == u.skeleton.bones[k].name) node = static_cast<int>(n);
+  ASSERT_GE(node, 0);
+  Quat rest{m.nodes[node].rotation[0], m.nodes[node].rotation[1], m.nodes[node].rotation[2],
+            m.nodes[node].rotation[3]};
+  Quat bend{std::sin(M_PI / 12), 0, 0, std::cos(M_PI / 12)};
+  Quat posedQ = rest * bend;
+  std::vector<float> times{0.f, 1.f};
+  std::vector<float> values{float(rest.x), float(rest.y), float(rest.z), float(rest.w),
+                            float(posedQ.x), float(posedQ.y), float(posedQ.z), float(posedQ.w)};
+  auto addView = [&](const void* data, size_t bytes) {
+    auto& buf = m.buffers[0].data;
+    while (buf.size() % 4) buf.push_back(0);
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = buf.size();
+    v.byteLength = bytes;
+    buf.insert(buf.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + bytes);
+    m.bufferViews.push_back(v);
+    return static_cast<int>(m.bufferViews.size()) - 1;
+  };
+  tinygltf::Accessor in, out;
+  in.bufferView = addView(times.data(), 8);
+  in.count = 2;
+  in.type = TINYGLTF_TYPE_SCALAR;
+  in.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  in.minValues = {0};
+  in.maxValues = {1};
+  m.accessors.push_back(in);
+  out.bufferView = addView(values.data(), 32);
+  out.count = 2;
+  out.type = TINYGLTF_TYPE_VEC4;
+  out.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  m.accessors.push_back(out);
+  tinygltf::Animation anim;
+  anim.name = "Bend";
+  tinygltf::AnimationSampler smp;
+  smp.input = static_cast<int>(m.accessors.size()) - 2;
+  smp.output = static_cast<int>(m.accessors.size()) - 1;
+  smp.interpolation = "LINEAR";
+  anim.samplers.push_back(smp);
+  tinygltf::AnimationChannel ch;
+  ch.sampler = 0;
+  ch.target_node = node;
+  ch.target_path = "rotation";
+  anim.channels.push_back(ch);
+  m.animations.push_back(anim);
+  ASSERT_TRUE(io.WriteGltfSceneToFile(&m, d.file("anim.glb"), true, true, false, true));
+
+  PoseSettings ps;
+  ps.unifiedPath = us.outputPath;
+  ps.clip = "rig:" + d.file("anim.glb") + ":Bend";
+  ps.frame = 30;  // 1 s at 30 fps: the full bend
+  ps.loop = false;
+  PoseFile pose = computePose(ps);
+  const UnifiedBone& ub = u.skeleton.bones[k];
+  for (const Mat4* delta : {&pose.unifiedSide.deltas[k], &pose.source.deltas[ub.source.bone],
+                            &pose.target.deltas[ub.target.bone]}) {
+    Quat q = toQuat(delta->linear());
+    // 30 degrees about some axis, the same on every side.
+    EXPECT_NEAR(std::abs(q.w), std::cos(M_PI / 12), 1e-4);
+  }
+  for (size_t i = 0; i < u.skeleton.bones.size(); ++i)
+    if (static_cast<int>(i) != k) EXPECT_NEAR(std::abs(toQuat(pose.unifiedSide.deltas[i].linear()).w), 1.0, 1e-6);
 }
 
 TEST(PoseBadInput, MissingClipAndBadSpecExitTwo) {
