@@ -13,7 +13,7 @@ function(charmix_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-add_library(charmix_testkit STATIC testkit/procedural_gltf.cpp testkit/temp_dir.cpp testkit/pair_fixture.cpp)
+add_library(charmix_testkit STATIC testkit/procedural_gltf.cpp testkit/temp_dir.cpp testkit/pair_fixture.cpp testkit/procedural_mesh.cpp)
 target_include_directories(charmix_testkit PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(charmix_testkit PUBLIC charmix GTest::gtest PRIVATE TinyGLTF::TinyGLTF)
 target_compile_definitions(charmix_testkit PRIVATE

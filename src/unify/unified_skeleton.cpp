@@ -278,7 +278,8 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
         mt = characterMap(tl, hasSource);
       }
       // A virtual bone exists fully on its own side and shrinks to nothing on the other:
-      // the box shrinks about its own centre (paper: lerp to a zero box).
+      // the box is lerped to a zero box at the bone's head (paper: lerp_box(b, b_0, t)),
+      // so a shrinking tail stays attached to its joint instead of floating free.
       const double along = hasSource ? 1 - t : t;
       Vec3 head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
       Vec3 dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
@@ -287,9 +288,8 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.tail = head + normalize(dir) * len;
       frameDir = dir;
       const Box& own = hasSource ? ownS : ownD;
-      Vec3 c = own.center();
-      k.box.min = c + (own.min - c) * along;
-      k.box.max = c + (own.max - c) * along;
+      k.box.min = own.min * along;
+      k.box.max = own.max * along;
     }
     k.length = length(k.tail - k.head);
     Mat3 base = parent ? parent->frame : Mat3{};

@@ -11,6 +11,7 @@
 #include "io/rig_json.h"
 #include "segment/segment.h"
 #include "testkit/procedural_gltf.h"
+#include "testkit/procedural_mesh.h"
 #include "testkit/temp_dir.h"
 #include "voxelize/part_mesh.h"
 #include "voxelize/triangle_bvh.h"
@@ -20,40 +21,7 @@
 namespace charmix {
 namespace {
 
-/// An icosphere of radius r about c, subdivided `levels` times.
-void icosphere(Vec3 c, double r, int levels, std::vector<Vec3>* pos,
-               std::vector<std::array<int, 3>>* tris) {
-  const double g = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> p = {{-1, g, 0}, {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
-                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (auto& v : p) v = normalize(v);
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto m = [&](int a, int b) {
-      auto key = std::make_pair(std::min(a, b), std::max(a, b));
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      p.push_back(normalize(p[a] + p[b]));
-      return mid[key] = static_cast<int>(p.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> nf;
-    for (auto& t : f) {
-      int a = m(t[0], t[1]), b = m(t[1], t[2]), cc = m(t[2], t[0]);
-      nf.push_back({t[0], a, cc});
-      nf.push_back({t[1], b, a});
-      nf.push_back({t[2], cc, b});
-      nf.push_back({a, b, cc});
-    }
-    f = nf;
-  }
-  int base = static_cast<int>(pos->size());
-  for (auto& v : p) pos->push_back(c + v * r);
-  for (auto& t : f) tris->push_back({base + t[0], base + t[1], base + t[2]});
-}
+using testing::icosphere;
 
 /// Writes a one-bone sphere character (rig.json + rest.ply) and voxelizes it.
 struct SphereCase {

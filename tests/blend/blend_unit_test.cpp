@@ -1,0 +1,138 @@
+// Blending shapes whose in-betweens are known exactly: spheres, boxes, a vanishing part.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "blend/blend.h"
+#include "io/correspondence_json.h"
+#include "io/ply.h"
+#include "pose/pose_stage.h"
+#include "testkit/procedural_mesh.h"
+#include "testkit/temp_dir.h"
+#include "unify/unify.h"
+#include "voxelize/voxelize.h"
+
+namespace charmix {
+namespace {
+
+using testing::PartSpec;
+using testing::TempDir;
+
+/// Voxelizes both characters under `dir`, writes the given pairs, and blends the rest
+/// pose at each t; returns the meshes.
+std::vector<PlyMesh> blendAt(const TempDir& dir, const std::vector<CorrespondencePair>& pairs,
+                             const std::vector<double>& ts, double* voxel) {
+  for (const char* c : {"a", "b"}) {
+    VoxelizeSettings v;
+    v.rigPath = dir.file(std::string(c) + "/rig.json");
+    v.outputPath = dir.file(std::string(c) + "/parts.vdb");
+    v.resolution = 64;
+    *voxel = runVoxelize(v).voxelSize;
+  }
+  Correspondence c;
+  c.source = {"a", dir.file("a/rig.json"), 0};
+  c.target = {"b", dir.file("b/rig.json"), 0};
+  c.pairs = pairs;
+  writeCorrespondenceJson(dir.file("corr.json"), c);
+  std::vector<PlyMesh> out;
+  for (double t : ts) {
+    UnifySettings us;
+    us.correspondencePath = dir.file("corr.json");
+    us.t = t;
+    us.outputPath = dir.file("u.json");
+    us.force = true;
+    runUnify(us);
+    PoseSettings ps;
+    ps.unifiedPath = us.outputPath;
+    ps.outputPath = dir.file("p.json");
+    ps.force = true;
+    runPose(ps);
+    BlendSettings bs;
+    bs.posePath = ps.outputPath;
+    bs.outputPath = dir.file("f.vdb");
+    bs.meshPath = dir.file("f.ply");
+    bs.force = true;
+    BlendResult r = runBlend(bs);
+    *voxel = r.voxelSize;
+    out.push_back(readPly(bs.meshPath));
+  }
+  return out;
+}
+
+PartSpec sphere(const char* name, double r) {
+  PartSpec p;
+  p.name = name;
+  p.head = {0, -r, 0};  // the bone runs up through the sphere
+  testing::icosphere({0, 0, 0}, r, 4, &p.positions, &p.triangles);
+  return p;
+}
+
+TEST(BlendExact, SpheresBlendToTheLerpedRadius) {
+  TempDir d;
+  testing::writeRigidCharacter(d.file("a"), "a", {sphere("ball", 1.0)});
+  testing::writeRigidCharacter(d.file("b"), "b", {sphere("ball", 2.0)});
+  double h = 0;
+  std::vector<double> ts{0.0, 0.25, 0.5, 1.0};
+  std::vector<PlyMesh> m = blendAt(d, {{"one_to_one", {"ball"}, {"ball"}, -1}}, ts, &h);
+  for (size_t i = 0; i < ts.size(); ++i) {
+    double r = 1.0 + ts[i];
+    double worst = 0;
+    for (const Vec3& v : m[i].positions) worst = std::max(worst, std::abs(length(v) - r));
+    EXPECT_LT(worst, 1.0 * h) << "t " << ts[i];  // within a voxel everywhere
+    EXPECT_GT(m[i].positions.size(), 500u);
+  }
+}
+
+PartSpec box(const char* name, Vec3 lo, Vec3 hi, int parent = -1) {
+  PartSpec p;
+  p.name = name;
+  p.parent = parent;
+  p.head = {0.5 * (lo.x + hi.x), lo.y, 0.5 * (lo.z + hi.z)};
+  testing::boxMesh(lo, hi, &p.positions, &p.triangles);
+  return p;
+}
+
+TEST(BlendExact, BoxMapsOntoTheLerpedBox) {
+  TempDir d;
+  testing::writeRigidCharacter(d.file("a"), "a", {box("body", {-0.5, 0, -0.25}, {0.5, 2, 0.25})});
+  testing::writeRigidCharacter(d.file("b"), "b", {box("body", {-1, 0, -1}, {1, 1, 1})});
+  double h = 0;
+  std::vector<PlyMesh> m = blendAt(d, {{"one_to_one", {"body"}, {"body"}, -1}}, {0.5}, &h);
+  Box got;
+  for (const Vec3& v : m[0].positions) got.extend(v);
+  const Vec3 lo{-0.75, 0, -0.625}, hi{0.75, 1.5, 0.625};
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(got.min[a], lo[a], 0.75 * h) << a;
+    EXPECT_NEAR(got.max[a], hi[a], 0.75 * h) << a;
+  }
+}
+
+TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
+  TempDir d;
+  // a: a body with a tail along +y above it; b: the body alone.
+  testing::writeRigidCharacter(d.file("a"), "a",
+                               {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5}),
+                                box("tail", {-0.1, 1, -0.1}, {0.1, 2, 0.1}, 0)});
+  testing::writeRigidCharacter(d.file("b"), "b", {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5})});
+  double h = 0;
+  std::vector<double> ts{0.0, 0.5, 1.0};
+  std::vector<PlyMesh> m = blendAt(
+      d, {{"one_to_one", {"body"}, {"body"}, -1}, {"one_to_void", {"tail"}, {}, -1}}, ts, &h);
+  auto tailTop = [](const PlyMesh& mesh) {
+    double top = -1e9;
+    for (const Vec3& v : mesh.positions) top = std::max(top, v.y);
+    return top;
+  };
+  EXPECT_NEAR(tailTop(m[0]), 2.0, 0.75 * h);   // the whole tail
+  EXPECT_NEAR(tailTop(m[1]), 1.5, 0.75 * h);   // half as long, still on its joint
+  EXPECT_NEAR(tailTop(m[2]), 1.0, 0.75 * h);   // gone: only the body's top remains
+  // Attached while it shrinks: the tail's surface starts right at the body's top
+  // (shrinking about its centre would leave a gap and a floating tail).
+  double lowest = 1e9;
+  for (const Vec3& v : m[1].positions)
+    if (v.y > 1.0 + 0.5 * h && std::abs(v.x) < 0.15 && std::abs(v.z) < 0.15) lowest = std::min(lowest, v.y);
+  EXPECT_LT(lowest, 1.0 + 2 * h);
+}
+
+}  // namespace
+}  // namespace charmix
