@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/palette.h"
+#include "core/triangle_raster.h"
 
 namespace charmix {
 namespace {
@@ -81,27 +82,14 @@ void drawCharacter(const ImageCharacter& ch, const View& view, int size, int x0,
     panel.project(a, &X[0], &Y[0], &Z[0]);
     panel.project(b, &X[1], &Y[1], &Z[1]);
     panel.project(c, &X[2], &Y[2], &Z[2]);
-    double area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-    if (std::abs(area) < 1e-12) continue;
-    int minx = std::max(x0, int(std::floor(std::min({X[0], X[1], X[2]}))));
-    int maxx = std::min(x0 + size - 1, int(std::ceil(std::max({X[0], X[1], X[2]}))));
-    int miny = std::max(0, int(std::floor(std::min({Y[0], Y[1], Y[2]}))));
-    int maxy = std::min(size - 1, int(std::ceil(std::max({Y[0], Y[1], Y[2]}))));
-    for (int py = miny; py <= maxy; ++py)
-      for (int px = minx; px <= maxx; ++px) {
-        double sx = px + 0.5, sy = py + 0.5;
-        double w0 = ((X[1] - sx) * (Y[2] - sy) - (X[2] - sx) * (Y[1] - sy)) / area;
-        double w1 = ((X[2] - sx) * (Y[0] - sy) - (X[0] - sx) * (Y[2] - sy)) / area;
-        double w2 = 1 - w0 - w1;
-        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-        double z = w0 * Z[0] + w1 * Z[1] + w2 * Z[2];
-        double& zb = zbuf[size_t(py) * size + (px - x0)];
-        if (z <= zb) continue;
-        zb = z;
-        std::array<uint8_t, 3> shaded;
-        for (int k = 0; k < 3; ++k) shaded[k] = uint8_t(std::min(255.0, col[k] * shade));
-        setPixel(img, px, py, shaded);
-      }
+    rasterizeTriangle(X, Y, Z, x0, x0 + size - 1, 0, size - 1, [&](int px, int py, double z) {
+      double& zb = zbuf[size_t(py) * size + (px - x0)];
+      if (z <= zb) return;
+      zb = z;
+      std::array<uint8_t, 3> shaded;
+      for (int k = 0; k < 3; ++k) shaded[k] = uint8_t(std::min(255.0, col[k] * shade));
+      setPixel(img, px, py, shaded);
+    });
   }
   // Skeleton on top: a dark outline, then the pair colour, then a white joint dot.
   for (const Bone& b : sk.bones) {
