@@ -23,10 +23,7 @@ namespace {
 
 using testing::TempDir;
 
-testing::SegmentedPair& foxToMan() {
-  static auto* p = testing::makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
-  return *p;
-}
+using testing::foxToMan;
 
 std::string unifiedAt(testing::SegmentedPair& p, double t) {
   std::string path = p.dir.file("unified_" + std::to_string(t) + ".json");

@@ -29,6 +29,11 @@ SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::strin
   return p;
 }
 
+SegmentedPair& foxToMan() {
+  static SegmentedPair* p = makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
+  return *p;
+}
+
 SegmentedPair* makeChainAgainstSingleBone(bool animate) {
   auto* p = new SegmentedPair();
   ProcCharacter two;

@@ -18,6 +18,9 @@ struct SegmentedPair {
 /// charmix-correspond on them. Aborts the test binary on failure (fixture, not a test).
 SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile);
 
+/// The fox -> CesiumMan pair, made once per test binary.
+SegmentedPair& foxToMan();
+
 /// A procedural pair whose 1-to-many answer is known: source `three` (threeJointChain:
 /// j0, j1, j2 up +y) against target `two` (a at 0, b at 1 with its part to y = 2.6), paired
 /// j0-a and [j1, j2]-b by a hand-written correspondence. With `animate`, two has a clip

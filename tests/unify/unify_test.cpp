@@ -20,10 +20,7 @@ namespace {
 
 using testing::TempDir;
 
-testing::SegmentedPair& foxToMan() {
-  static auto* p = testing::makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
-  return *p;
-}
+using testing::foxToMan;
 
 UnifiedFile unifyAt(const testing::SegmentedPair& p, double t) {
   UnifySettings s;
