@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "blend/blend.h"
+#include "core/pose.h"
+#include "io/character_reader.h"
 #include "io/ply.h"
 #include "io/rig_json.h"
 #include "pose/pose_stage.h"
@@ -113,6 +115,36 @@ TEST(Blend, RestEndpointsMatchSourceAndTarget) {
       EXPECT_LE(p95(onMesh), 3.0);
       EXPECT_GT(signedVolume(m), 0) << "outward-facing triangles";
     }
+  }
+}
+
+// Posed by its own clip at t=0, the blend (rigid parts) follows the skinned source.
+TEST(Blend, PosedAtZeroFollowsTheSkinnedSource) {
+  auto& p = horseCow();
+  UnifySettings us;
+  us.correspondencePath = p.correspondence;
+  us.t = 0;
+  us.outputPath = p.dir.file("u_posed.json");
+  us.force = true;
+  runUnify(us);
+  Character horse = loadCharacter(readRigJson(p.sourceRig).source.file);
+  for (int frame : {0, 20, 40}) {
+    PoseSettings ps;
+    ps.unifiedPath = us.outputPath;
+    ps.clip = "source:Walk";
+    ps.frame = frame;
+    ps.outputPath = p.dir.file("p_posed.json");
+    ps.force = true;
+    PoseFile pose = runPose(ps);
+    BlendSettings bs;
+    bs.posePath = ps.outputPath;
+    BlendField field(bs);
+    std::vector<double> err;
+    for (const Vec3& v : skinMesh(horse, pose.source.world))
+      err.push_back(std::abs(field.value(v)) / field.voxelSize());
+    std::printf("[ posed    ] horse Walk frame %d at t=0 (rigid): p95 %.3f voxels from the skinned mesh\n",
+                frame, p95(err));
+    EXPECT_LE(p95(err), 1.5) << "frame " << frame;
   }
 }
 
