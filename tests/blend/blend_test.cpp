@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <set>
 
 #include "blend/blend.h"
 #include "core/pose.h"
@@ -146,6 +149,72 @@ TEST(Blend, PosedAtZeroFollowsTheSkinnedSource) {
                 frame, p95(err));
     EXPECT_LE(p95(err), 1.5) << "frame " << frame;
   }
+}
+
+/// Connected components of a mesh (shared vertices; volumeToMesh welds its output), split
+/// into solid pieces (positive enclosed volume) and sealed inner pockets (negative).
+struct MeshPieces {
+  int solids = 0, pockets = 0;
+};
+
+MeshPieces meshComponents(const PlyMesh& m) {
+  std::vector<int> parent(m.positions.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  std::function<int(int)> root = [&](int x) { return parent[x] == x ? x : parent[x] = root(parent[x]); };
+  for (const auto& t : m.triangles) {
+    parent[root(t[1])] = root(t[0]);
+    parent[root(t[2])] = root(t[0]);
+  }
+  std::map<int, double> volume;
+  for (const auto& t : m.triangles)
+    volume[root(t[0])] += dot(m.positions[t[0]], cross(m.positions[t[1]], m.positions[t[2]])) / 6;
+  MeshPieces p;
+  for (auto& [r, v] : volume) (v > 0 ? p.solids : p.pockets) += 1;
+  return p;
+}
+
+double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
+  TriangleBvh ta(a.positions, a.triangles), tb(b.positions, b.triangles);
+  double s = 0;
+  for (const Vec3& v : a.positions) s += tb.distance(v);
+  for (const Vec3& v : b.positions) s += ta.distance(v);
+  return s / static_cast<double>(a.positions.size() + b.positions.size());
+}
+
+// 21 steps of t in rest pose: volume and shape change smoothly, and nothing floats off.
+TEST(Blend, TwentyOneStepsOfTChangeSmoothly) {
+  auto& p = horseCow();
+  std::vector<PlyMesh> m;
+  double h = 0;
+  for (int i = 0; i <= 20; ++i) {
+    BlendResult r;
+    m.push_back(blendRest(p, i / 20.0, &r));
+    h = r.voxelSize;
+  }
+  std::vector<double> dv, dc;
+  int worstSolids = 0, worstPockets = 0;
+  for (int i = 0; i <= 20; ++i) {
+    MeshPieces pieces = meshComponents(m[i]);
+    worstSolids = std::max(worstSolids, pieces.solids);
+    worstPockets = std::max(worstPockets, pieces.pockets);
+    if (i == 0) continue;
+    dv.push_back(std::abs(signedVolume(m[i]) - signedVolume(m[i - 1])));
+    dc.push_back(meanChamfer(m[i], m[i - 1]) / h);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  double maxV = *std::max_element(dv.begin(), dv.end()), maxC = *std::max_element(dc.begin(), dc.end());
+  std::printf("[ smooth   ] horse->cow, 21 steps: volume step max/median %.2f, Chamfer step max/median "
+              "%.2f (median %.3f voxels), most solid pieces %d, most sealed inner pockets %d\n",
+              maxV / median(dv), maxC / median(dc), median(dc), worstSolids, worstPockets);
+  EXPECT_LE(maxV, 3 * median(dv));
+  EXPECT_LE(maxC, 3 * median(dc));
+  // Both inputs are single shells. Solid pieces: that + the floaters the issue allows (1)
+  // + the cow's horn tips thinner than a voxel (2, as in the voxelize test). Sealed inner
+  // pockets between capped parts are reported, not bounded: they are invisible but real.
+  EXPECT_LE(worstSolids, 4);
 }
 
 TEST(Blend, InBetweenLiesBetweenTheEndpoints) {

@@ -1,0 +1,60 @@
+/// @file shot_file.h
+/// @brief A shot: two characters, a correspondence, a clip, a frame range, a curve for t, a
+/// camera and render settings, read from a `version: 1` YAML file with strict validation.
+///
+/// Every error is an InputError reading "SHOT.yaml: key.path (line N): problem" (or
+/// "(from --set)" for an override), so a user can find the mistake. Unknown keys are errors.
+/// Input paths in the file are relative to the shot file's folder; outputs
+/// (`build/<name>/`, `renders/<name>/`) are relative to the folder the planner runs in.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "shot/t_curve.h"
+
+namespace charmix {
+
+struct ShotCamera {
+  enum Kind { Auto, Turntable, Fixed } kind = Auto;
+  int turntableFrames = 0;            ///< frames per revolution (Turntable)
+  double azimuth = 35, elevation = 12;  ///< degrees (Auto, Turntable)
+  std::array<double, 3> position{}, lookAt{};  ///< world, metres as given (Fixed)
+  double fov = 30;                    ///< vertical, degrees (Fixed)
+};
+
+struct Shot {
+  std::string file;        ///< the shot file as given
+  std::string name;        ///< [A-Za-z0-9_.-]+: names build/<name>/ and renders/<name>/
+  std::string source, target;  ///< character files, absolute
+  std::string correspondence;  ///< absolute path of a correspondence.json; empty: auto
+  std::string edits;           ///< absolute path of an edits file; empty: none
+  // animation
+  std::string clip;        ///< stage spec (source:NAME|#N, target:..., rig:/abs/FILE.glb[:NAME]); empty: rest pose
+  std::string clipFile;    ///< the rig: clip's file (absolute), an input of every pose edge
+  bool loop = true;
+  double fps = 30;         ///< frames per second of the shot
+  std::string rootMotion = "keep";
+  int poseFrame = -1;      ///< >= 0: every frame holds the clip's pose at this frame (a turntable of one pose)
+  int frameStart = 0, frameEnd = 0;  ///< inclusive
+  TCurve t;
+  int voxelResolution = 128;  ///< voxels across a character's largest rest extent
+  std::string blendMode = "rigid";
+  double blendVoxelSize = 0;  ///< world units; 0: the blend stage's default
+  ShotCamera camera;
+  int width = 960, height = 540, spp = 16;
+  std::string material = "parts";
+  bool preview = false;       ///< also write beauty.####.png beside each EXR
+  std::string output;         ///< EXR pattern with a run of '#', relative to the run folder
+
+  /// The output path of one frame: the '#' run replaced by the zero-padded frame number.
+  std::string framePath(int frame, const std::string& extension = ".exr") const;
+};
+
+/// Reads and validates a shot. `overrides` are "key.path=VALUE" strings (--set), VALUE read
+/// as YAML and validated like the file. @throws InputError (exit 2) naming the file, key path
+/// and line.
+Shot loadShot(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace charmix
