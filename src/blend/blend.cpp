@@ -35,6 +35,7 @@ struct BoneField {
   int srcPart = -1, dstPart = -1;
   Box srcBox, dstBox;
   double weightDst = 0;  // lerp weight of the target side; 0 or 1 for one-sided bones
+  double srcScale = 1, dstScale = 1;  // unified-box size / part-box size (diagonals)
 };
 
 Vec3 mapBox(Vec3 p, const Box& from, const Box& to) {
@@ -56,9 +57,13 @@ struct Evaluator {
     if (p.x < b.padded.min.x || p.y < b.padded.min.y || p.z < b.padded.min.z ||
         p.x > b.padded.max.x || p.y > b.padded.max.y || p.z > b.padded.max.z)
       return far;
+    // Each side's distance is measured in its own character's units; scale it into the
+    // unified bone's by the box ratio before lerping, or a centimetre fox outweighs a
+    // metre man whatever t says (and two spheres lerp to a true distance, not just the
+    // right zero set).
     double vs = 0, vd = 0;
-    if (b.weightDst < 1) vs = src.sampleLocal(b.srcPart, mapBox(p, b.box, b.srcBox));
-    if (b.weightDst > 0) vd = dst.sampleLocal(b.dstPart, mapBox(p, b.box, b.dstBox));
+    if (b.weightDst < 1) vs = b.srcScale * src.sampleLocal(b.srcPart, mapBox(p, b.box, b.srcBox));
+    if (b.weightDst > 0) vd = b.dstScale * dst.sampleLocal(b.dstPart, mapBox(p, b.box, b.dstBox));
     return vs + (vd - vs) * b.weightDst;
   }
   double value(Vec3 x, int* arg = nullptr) const {
@@ -160,6 +165,9 @@ BlendField::BlendField(const BlendSettings& s) {
     b.padded.max += Vec3{pad, pad, pad};
     b.srcBox = ub.sourceBox;
     b.dstBox = ub.targetBox;
+    const double ek = length(ub.box.extents());
+    if (!b.srcBox.empty() && length(b.srcBox.extents()) > 0) b.srcScale = ek / length(b.srcBox.extents());
+    if (!b.dstBox.empty() && length(b.dstBox.extents()) > 0) b.dstScale = ek / length(b.dstBox.extents());
     if (b.srcPart < 0) b.weightDst = 1;
     else if (b.dstPart < 0) b.weightDst = 0;
     else b.weightDst = t;

@@ -4,7 +4,8 @@
 ///
 /// For a world point x and unified bone k posed by P_k: p = P_k^-1 x in k's frame; bounding
 /// -box mapping (§7.1) takes p from k's lerped box into the source and target part boxes,
-/// p_s = c_s + (p - c_k) * e_s / e_k; the part fields are sampled there and lerped (§7.2).
+/// p_s = c_s + (p - c_k) * e_s / e_k; the part fields are sampled there, scaled into the
+/// unified bone's units by |e_k| / |e_s|, and lerped (§7.2).
 /// A virtual bone samples its one part through its shrinking box (no lerp: the box's
 /// collapse is what makes the part vanish); a pair whose one side has no geometry does the
 /// same. V(x) = min_k v_k(x).
