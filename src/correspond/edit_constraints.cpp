@@ -20,24 +20,22 @@ MatchConstraints resolveEdits(const CorrespondenceEdits& edits, const Skeleton& 
   MatchConstraints c;
   std::map<int, std::string> usedS, usedD;  // bone -> field that used it
   std::vector<std::string> pairField;
+  // A named bone of one side, checked: it exists and no earlier edit used it.
+  auto resolve = [&](const std::string& name, const Skeleton& sk, std::map<int, std::string>& used,
+                     const std::string& editField, const std::string& side) {
+    if (name.empty()) return -1;
+    const std::string field = editField + "." + side;
+    int b = sk.find(name);
+    if (b < 0)
+      throw InputError(edits.file, field, "no bone '" + name + "' in the " + side + " skeleton");
+    if (used.count(b))
+      throw InputError(edits.file, field, "bone '" + name + "' is already used by " + used[b]);
+    used[b] = editField;
+    return b;
+  };
   for (const CorrespondenceEdit& e : edits.pairs) {
-    int s = -1, d = -1;
-    if (!e.source.empty()) {
-      s = source.find(e.source);
-      if (s < 0) throw InputError(edits.file, e.field + ".source", "no bone '" + e.source + "' in the source skeleton");
-      if (usedS.count(s))
-        throw InputError(edits.file, e.field + ".source",
-                         "bone '" + e.source + "' is already used by " + usedS[s]);
-      usedS[s] = e.field;
-    }
-    if (!e.target.empty()) {
-      d = target.find(e.target);
-      if (d < 0) throw InputError(edits.file, e.field + ".target", "no bone '" + e.target + "' in the target skeleton");
-      if (usedD.count(d))
-        throw InputError(edits.file, e.field + ".target",
-                         "bone '" + e.target + "' is already used by " + usedD[d]);
-      usedD[d] = e.field;
-    }
+    int s = resolve(e.source, source, usedS, e.field, "source");
+    int d = resolve(e.target, target, usedD, e.field, "target");
     if (s >= 0 && d >= 0) {
       c.pairs.push_back({s, d});
       pairField.push_back(e.field);
