@@ -29,6 +29,20 @@ SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::strin
   return p;
 }
 
+Voxelized segmentAndVoxelize(const std::string& input, const std::string& outDir) {
+  Voxelized v;
+  SegmentSettings seg;
+  seg.input = input;
+  seg.outputDir = outDir;
+  seg.preview = false;
+  v.segment = runSegment(seg);
+  VoxelizeSettings vs;
+  vs.rigPath = v.segment.rigPath;
+  vs.outputPath = v.parts = outDir + "/parts.vdb";
+  v.voxelize = runVoxelize(vs);
+  return v;
+}
+
 SegmentedPair& foxToMan() {
   static SegmentedPair* p = makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
   return *p;

@@ -5,7 +5,9 @@
 
 #include <string>
 
+#include "segment/segment.h"
 #include "testkit/temp_dir.h"
+#include "voxelize/voxelize.h"
 
 namespace charmix::testing {
 
@@ -17,6 +19,15 @@ struct SegmentedPair {
 /// Segments `sourceFile` and `targetFile` (paths under tests/data/characters) and runs
 /// charmix-correspond on them. Aborts the test binary on failure (fixture, not a test).
 SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile);
+
+/// Segments `input` into `outDir` (no preview) and voxelizes it to `outDir`/parts.vdb at
+/// the default resolution.
+struct Voxelized {
+  SegmentResult segment;
+  VoxelizeResult voxelize;
+  std::string parts;
+};
+Voxelized segmentAndVoxelize(const std::string& input, const std::string& outDir);
 
 /// The fox -> CesiumMan pair, made once per test binary.
 SegmentedPair& foxToMan();

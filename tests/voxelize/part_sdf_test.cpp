@@ -10,6 +10,7 @@
 #include "io/ply.h"
 #include "io/rig_json.h"
 #include "segment/segment.h"
+#include "testkit/pair_fixture.h"
 #include "testkit/procedural_gltf.h"
 #include "testkit/procedural_mesh.h"
 #include "testkit/temp_dir.h"
@@ -106,18 +107,11 @@ TEST(PartSdf, GridMetadataAndTransformMapWorldIntoThePart) {
 TEST(PartSdf, BonesWithoutGeometryGetNoGrid) {
   testing::TempDir dir;
   testing::writeProceduralGltf(testing::branchingBiped(), dir.file("b.gltf"));
-  SegmentSettings seg;
-  seg.input = dir.file("b.gltf");
-  seg.outputDir = dir.file("out");
-  seg.preview = false;
-  SegmentResult sr = runSegment(seg);
-  VoxelizeSettings vs;
-  vs.rigPath = sr.rigPath;
-  vs.outputPath = dir.file("parts.vdb");
-  VoxelizeResult vr = runVoxelize(vs);
-  EXPECT_EQ(vr.grids, 6);
-  EXPECT_EQ(vr.partsWithoutGeometry, 1);
-  PartFieldSet set = PartFieldSet::read(vs.outputPath);
+  testing::Voxelized v = testing::segmentAndVoxelize(dir.file("b.gltf"), dir.file("out"));
+  const SegmentResult& sr = v.segment;
+  EXPECT_EQ(v.voxelize.grids, 6);
+  EXPECT_EQ(v.voxelize.partsWithoutGeometry, 1);
+  PartFieldSet set = PartFieldSet::read(v.parts);
   EXPECT_EQ(set.find("neck_end"), -1);
   ASSERT_EQ(set.info().bonesWithoutGeometry.size(), 1u);
   EXPECT_EQ(set.info().bonesWithoutGeometry[0], "neck_end");

@@ -10,6 +10,7 @@
 
 #include "io/character_reader.h"
 #include "segment/segment.h"
+#include "testkit/pair_fixture.h"
 #include "testkit/temp_dir.h"
 #include "voxelize/triangle_bvh.h"
 #include "voxelize/voxelize.h"
@@ -141,16 +142,11 @@ class VoxelizeReal : public ::testing::TestWithParam<Case> {};
 TEST_P(VoxelizeReal, UnionOfPartsMatchesRestMesh) {
   const Case& c = GetParam();
   testing::TempDir dir;
-  SegmentSettings seg;
-  seg.input = std::string(CHARMIX_TEST_DATA) + "/characters/" + c.folder + "/" + c.file;
-  seg.outputDir = dir.path();
-  seg.preview = false;
-  SegmentResult sr = runSegment(seg);
-  VoxelizeSettings vs;
-  vs.rigPath = sr.rigPath;
-  vs.outputPath = dir.file("parts.vdb");
-  VoxelizeResult vr = runVoxelize(vs);
-  PartFieldSet set = PartFieldSet::read(vs.outputPath);
+  testing::Voxelized v = testing::segmentAndVoxelize(
+      std::string(CHARMIX_TEST_DATA) + "/characters/" + c.folder + "/" + c.file, dir.path());
+  const SegmentResult& sr = v.segment;
+  const VoxelizeResult& vr = v.voxelize;
+  PartFieldSet set = PartFieldSet::read(v.parts);
   RigFile rig = readRigJson(sr.rigPath);
   PlyMesh mesh = readPly(sr.meshPath);
 
