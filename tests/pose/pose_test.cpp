@@ -240,7 +240,9 @@ TEST(Pose, ClipAnimatedOnTheExportedRigDrivesBothCharacters) {
     EXPECT_NEAR(std::abs(q.w), std::cos(M_PI / 12), 1e-4);
   }
   for (size_t i = 0; i < u.skeleton.bones.size(); ++i)
-    if (static_cast<int>(i) != k) EXPECT_NEAR(std::abs(toQuat(pose.unifiedSide.deltas[i].linear()).w), 1.0, 1e-6);
+    if (static_cast<int>(i) != k) {
+      EXPECT_NEAR(std::abs(toQuat(pose.unifiedSide.deltas[i].linear()).w), 1.0, 1e-6);
+    }
 }
 
 TEST(PoseBadInput, MissingClipAndBadSpecExitTwo) {

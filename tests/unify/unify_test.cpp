@@ -78,7 +78,9 @@ TEST(Unify, TopologyIsTheSameForEveryT) {
     }
   }
   for (size_t b = 0; b < ref.skeleton.bones.size(); ++b)
-    if (ref.skeleton.bones[b].parent >= 0) EXPECT_LT(ref.skeleton.bones[b].parent, int(b));
+    if (ref.skeleton.bones[b].parent >= 0) {
+      EXPECT_LT(ref.skeleton.bones[b].parent, int(b));
+    }
 }
 
 TEST(Unify, EndpointsSitOnSourceAtZeroAndTargetAtOne) { expectEndpointsOnCharacters(foxToMan()); }
