@@ -4,6 +4,7 @@
 #include "blend/blend.h"
 #include "core/cli.h"
 #include "core/errors.h"
+#include "core/voxel_budget.h"
 
 int main(int argc, char** argv) {
   using namespace charmix;
@@ -19,9 +20,12 @@ int main(int argc, char** argv) {
          {"mesh", "FRAME.ply", "", "also write the surface mesh, coloured by unified bone"},
          {"source-parts", "PARTS.vdb", "", "source part fields (default: beside its rig.json)"},
          {"target-parts", "PARTS.vdb", "", "target part fields (default: beside its rig.json)"},
-         {"mode", "MODE", "rigid", "deformed parts: rigid (revoxelize, advect: not yet)"},
+         {"mode", "MODE", "advect", "deformed parts: rigid, revoxelize (skinned parts voxelized "
+                                  "again) or advect (query points moved by skinning)"},
+         {"smooth-union", "K", "0", "smooth union of parts at joints, radius K output voxels"},
          {"voxel-size", "H", "", "world voxel size (default: lerp of the parts' sizes); fix it "
                                  "for a shot"},
+         {"voxel-budget", "N", "", voxelBudgetHelp()},
          {"force", "", "", "replace existing files that charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -35,7 +39,10 @@ int main(int argc, char** argv) {
     s.sourceParts = cli.value("source-parts");
     s.targetParts = cli.value("target-parts");
     s.mode = cli.value("mode");
+    if (cli.given("smooth-union")) s.smoothUnion = cli.number("smooth-union", 0, 64);
     if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-9, 1e9);
+    s.voxelBudget = cli.given("voxel-budget") ? cli.number("voxel-budget", 1, 1e18)
+                                              : defaultVoxelBudget();
     s.force = cli.flag("force");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {

@@ -1,2 +1,3 @@
 target_sources(charmix PRIVATE
-  blend.cpp)
+  blend.cpp
+  deformed_parts.cpp)

@@ -1,5 +1,7 @@
 #include "blend/blend.h"
 
+#include "blend/deformed_parts.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "core/voxel_budget.h"
 #include "core/palette.h"
 #include "core/pose.h"
 #include "io/file_bytes.h"
@@ -45,11 +48,22 @@ Vec3 mapBox(Vec3 p, const Box& from, const Box& to) {
   return r;
 }
 
+/// Polynomial smooth minimum of radius k (k = 0: min): equal to min where |a - b| >= k,
+/// below both by at most k/4 where they meet.
+double smoothMin(double a, double b, double k) {
+  if (k <= 0) return std::min(a, b);
+  const double g = std::max(k - std::abs(a - b), 0.0) / k;
+  return std::min(a, b) - g * g * k * 0.25;
+}
+
 struct Evaluator {
   const PartFieldSet& src;
   const PartFieldSet& dst;
   std::vector<BoneField> bones;
   double far = 1e30;
+  const DeformedCharacter* srcAdvect = nullptr;  // mode advect: query points move instead
+  const DeformedCharacter* dstAdvect = nullptr;
+  double smooth = 0;  // smooth-union radius, world units
 
   double bone(size_t k, Vec3 x) const {
     const BoneField& b = bones[k];
@@ -62,20 +76,33 @@ struct Evaluator {
     // metre man whatever t says (and two spheres lerp to a true distance, not just the
     // right zero set).
     double vs = 0, vd = 0;
-    if (b.weightDst < 1) vs = b.srcScale * src.sampleLocal(b.srcPart, mapBox(p, b.box, b.srcBox));
-    if (b.weightDst > 0) vd = b.dstScale * dst.sampleLocal(b.dstPart, mapBox(p, b.box, b.dstBox));
+    if (b.weightDst < 1) {
+      Vec3 q = mapBox(p, b.box, b.srcBox);
+      if (srcAdvect) q = srcAdvect->advect(b.srcPart, q);
+      vs = b.srcScale * src.sampleLocal(b.srcPart, q);
+    }
+    if (b.weightDst > 0) {
+      Vec3 q = mapBox(p, b.box, b.dstBox);
+      if (dstAdvect) q = dstAdvect->advect(b.dstPart, q);
+      vd = b.dstScale * dst.sampleLocal(b.dstPart, q);
+    }
     return vs + (vd - vs) * b.weightDst;
   }
   double value(Vec3 x, int* arg = nullptr) const {
-    double v = far;
+    // The smooth union blends the two nearest parts only: iterating a two-argument smooth
+    // min over every bone would deepen by k/4 per overlapping part.
+    double v = far, second = far;
     for (size_t k = 0; k < bones.size(); ++k) {
       double u = bone(k, x);
       if (u < v) {
+        second = v;
         v = u;
         if (arg) *arg = static_cast<int>(k);
+      } else if (u < second) {
+        second = u;
       }
     }
-    return v;
+    return smooth > 0 && second < far ? smoothMin(v, second, smooth) : v;
   }
 };
 
@@ -89,6 +116,8 @@ struct BlendField::Impl {
   PoseFile pose;
   UnifiedFile uf;
   PartFieldSet src, dst;
+  std::unique_ptr<DeformedCharacter> srcDeformed, dstDeformed;  // mode advect
+  std::vector<Box> srcDeformedBox, dstDeformedBox;  // per part, bone-local (not rigid)
   Evaluator ev;
   std::vector<int> evBone;
   double t = 0, h = 0;
@@ -107,9 +136,9 @@ double BlendField::value(Vec3 x, int* bone) const {
 }
 
 BlendField::BlendField(const BlendSettings& s) {
-  if (s.mode == "revoxelize" || s.mode == "advect")
-    throw UnsupportedError(s.posePath, "--mode", "mode '" + s.mode + "' is not implemented yet (use rigid)");
-  if (s.mode != "rigid") throw ConfigError("--mode: expected rigid, revoxelize or advect");
+  if (s.mode != "rigid" && s.mode != "revoxelize" && s.mode != "advect")
+    throw ConfigError("--mode: expected rigid, revoxelize or advect");
+  if (!(s.smoothUnion >= 0)) throw ConfigError("--smooth-union: must be 0 or more voxels");
   if (s.t > 1) throw ConfigError("--t: outside [0, 1]");
   PoseFile pose = readPoseJson(s.posePath);
   UnifiedFile uf = readUnifiedJson(pose.unified);
@@ -133,8 +162,27 @@ BlendField::BlendField(const BlendSettings& s) {
       PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts);
   PartFieldSet dstParts =
       PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts);
-  impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(srcParts),
-                                 std::move(dstParts));
+  // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
+  // coarse cell the surface crosses still sees a finite value.
+  const double padVoxels = kHalfWidth + 1 + kCoarse * std::sqrt(3.0);
+  auto boxes = [](const DeformedCharacter& d, size_t parts) {
+    std::vector<Box> out;
+    for (size_t i = 0; i < parts; ++i) out.push_back(d.deformedBox(static_cast<int>(i)));
+    return out;
+  };
+  if (s.mode == "revoxelize") {
+    // Each side's parts voxelized again from its skinned mesh, in place of the rest parts.
+    DeformedCharacter ds(uf.sourceRig, pose.source.world, srcParts, padVoxels);
+    DeformedCharacter dd(uf.targetRig, pose.target.world, dstParts, padVoxels);
+    PartFieldSet a = ds.revoxelize(), b = dd.revoxelize();
+    std::vector<Box> sb = boxes(ds, a.parts().size()), db = boxes(dd, b.parts().size());
+    impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(a), std::move(b));
+    impl_->srcDeformedBox = std::move(sb);
+    impl_->dstDeformedBox = std::move(db);
+  } else {
+    impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(srcParts),
+                                   std::move(dstParts));
+  }
   const UnifiedFile& ufr = impl_->uf;
   const PartFieldSet& src = impl_->src;
   const PartFieldSet& dst = impl_->dst;
@@ -146,10 +194,21 @@ BlendField::BlendField(const BlendSettings& s) {
   const UnifiedSkeleton& UU = ufr.skeleton;
   std::vector<Mat4> posed = posedTransforms(asSkeleton(UU), impl_->pose.unifiedSide.deltas);
   Evaluator& ev = impl_->ev;
+  ev.smooth = s.smoothUnion * h;
   std::vector<int>& evBone = impl_->evBone;  // evaluator bone -> unified bone
-  // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
-  // coarse cell the surface crosses still sees a finite value.
-  const double pad = (kHalfWidth + 1 + kCoarse * std::sqrt(3.0)) * h;
+  const double pad = padVoxels * h;
+  // Deformed patches reach beyond their rest boxes near joints: the culling boxes take
+  // them in (mapped into the unified bone's box like any sample point).
+  if (s.mode == "advect") {
+    impl_->srcDeformed = std::make_unique<DeformedCharacter>(ufr.sourceRig, impl_->pose.source.world, src, padVoxels);
+    impl_->dstDeformed = std::make_unique<DeformedCharacter>(ufr.targetRig, impl_->pose.target.world, dst, padVoxels);
+    impl_->srcDeformed->prepareAdvection();
+    impl_->dstDeformed->prepareAdvection();
+    ev.srcAdvect = impl_->srcDeformed.get();
+    ev.dstAdvect = impl_->dstDeformed.get();
+    impl_->srcDeformedBox = boxes(*ev.srcAdvect, src.parts().size());
+    impl_->dstDeformedBox = boxes(*ev.dstAdvect, dst.parts().size());
+  }
   for (size_t k = 0; k < UU.bones.size(); ++k) {
     const UnifiedBone& ub = UU.bones[k];
     BoneField b;
@@ -161,10 +220,18 @@ BlendField::BlendField(const BlendSettings& s) {
     b.worldToBone = inverseAffine(posed[k]);
     b.box = ub.box;
     b.padded = ub.box;
-    b.padded.min -= Vec3{pad, pad, pad};
-    b.padded.max += Vec3{pad, pad, pad};
     b.srcBox = ub.sourceBox;
     b.dstBox = ub.targetBox;
+    // Revoxelized parts and advected queries both reach the deformed patch.
+    auto take = [&](int part, const std::vector<Box>& deformed, const Box& sideBox) {
+      if (part < 0 || deformed.empty() || sideBox.empty() || deformed[part].empty()) return;
+      b.padded.extend(mapBox(deformed[part].min, sideBox, ub.box));
+      b.padded.extend(mapBox(deformed[part].max, sideBox, ub.box));
+    };
+    take(b.srcPart, impl_->srcDeformedBox, b.srcBox);
+    take(b.dstPart, impl_->dstDeformedBox, b.dstBox);
+    b.padded.min -= Vec3{pad, pad, pad};
+    b.padded.max += Vec3{pad, pad, pad};
     const double ek = length(ub.box.extents());
     if (!b.srcBox.empty() && length(b.srcBox.extents()) > 0) b.srcScale = ek / length(b.srcBox.extents());
     if (!b.dstBox.empty() && length(b.dstBox.extents()) > 0) b.dstScale = ek / length(b.dstBox.extents());
@@ -201,6 +268,9 @@ BlendResult runBlend(const BlendSettings& s) {
                                             c & 2 ? b.padded.max.y : b.padded.min.y,
                                             c & 4 ? b.padded.max.z : b.padded.min.z}));
   }
+  checkVoxelBudget((world.max.x - world.min.x) / h * (world.max.y - world.min.y) / h *
+                       (world.max.z - world.min.z) / h,
+                   s.voxelBudget, s.posePath, "--voxel-size");
   int lo[3], n[3];
   for (int a = 0; a < 3; ++a) {
     lo[a] = static_cast<int>(std::floor(world.min[a] / h / kCoarse)) * kCoarse;

@@ -11,8 +11,10 @@
 /// same. V(x) = min_k v_k(x).
 ///
 /// Deformed parts (§7.3): mode `rigid` moves each part rigidly with its bone (sampling the
-/// rest-pose part fields in the posed bone frame). `revoxelize` and `advect` are not
-/// implemented yet and are refused (exit 3).
+/// rest-pose part fields in the posed bone frame); `revoxelize` voxelizes each side's
+/// skinned parts again for the frame; `advect` keeps the rest fields and moves the query
+/// points by each part's skinning displacement (blend/deformed_parts.h).
+/// Optional smooth union: V = smooth-min over bones of radius k (off by default).
 #pragma once
 
 #include <memory>
@@ -28,8 +30,10 @@ struct BlendSettings {
   std::string sourceParts, targetParts;  ///< empty: parts.vdb beside each rig.json
   std::string outputPath;      ///< frame.vdb
   std::string meshPath;        ///< optional .ply
-  std::string mode = "rigid";
+  std::string mode = "advect";
   double voxelSize = 0;        ///< world units; 0: lerp of the two parts' voxel sizes
+  double smoothUnion = 0;      ///< smooth-min radius at joints, output voxels; 0: hard min
+  double voxelBudget = 1073741824.0;  ///< max dense-equivalent lattice voxels (core/voxel_budget.h)
   bool force = false;
 };
 

@@ -6,4 +6,5 @@ target_sources(charmix PRIVATE
   palette.cpp
   rig_builder.cpp
   sha256.cpp
-  skeleton.cpp)
+  skeleton.cpp
+  voxel_budget.cpp)

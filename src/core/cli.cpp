@@ -5,9 +5,22 @@
 #include <new>
 #include <sstream>
 
+#include <tbb/global_control.h>
+
+#include <memory>
+
 #include "core/errors.h"
 
 namespace charmix {
+namespace {
+
+/// The process-wide TBB limit set by --threads; lives until exit.
+std::unique_ptr<tbb::global_control>& threadLimit() {
+  static std::unique_ptr<tbb::global_control> limit;
+  return limit;
+}
+
+}  // namespace
 
 CommandLine::CommandLine(std::string program, std::string summary,
                          std::vector<std::string> positionals, std::vector<OptionSpec> options)
@@ -15,6 +28,10 @@ CommandLine::CommandLine(std::string program, std::string summary,
       summary_(std::move(summary)),
       positionalNames_(std::move(positionals)),
       options_(std::move(options)) {
+  // Every executable takes --threads (render declares its own, with the same meaning).
+  bool hasThreads = false;
+  for (const OptionSpec& o : options_) hasThreads = hasThreads || o.name == "threads";
+  if (!hasThreads) options_.push_back({"threads", "N", "0", "worker threads, 0 = all cores"});
   options_.push_back({"help", "", "", "print this text and exit"});
 }
 
@@ -68,6 +85,10 @@ bool CommandLine::parse(int argc, const char* const* argv) {
     s << ", got " << positional_.size() << " (see --help)";
     throw ConfigError(s.str());
   }
+  const int threads = integer("threads", 0, 1024);
+  if (threads > 0)
+    threadLimit() = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
   return true;
 }
 

@@ -1,6 +1,8 @@
 /// @file cli.h
 /// @brief One table of options per executable that both parses `--x v` / `--x=v` and
 /// prints the usage text, and the guarded `main` wrapper that maps exceptions to exit codes.
+/// Every table also gets `--threads N` (0 = all cores): parse() caps TBB's worker count for
+/// the rest of the process.
 #pragma once
 
 #include <functional>

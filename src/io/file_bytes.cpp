@@ -1,11 +1,13 @@
 #include "io/file_bytes.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,10 +28,40 @@ std::vector<unsigned char> readFileBytes(const std::string& path) {
   return bytes;
 }
 
+namespace {
+
+/// Removes temporaries of `p` left by writers that were killed (SIGKILL, power loss): the
+/// siblings ".STEM.tmpPID-N.EXT" whose PID no longer runs. A live writer's are kept.
+void removeStaleTemps(const std::filesystem::path& p) {
+  namespace fs = std::filesystem;
+  const std::string prefix = "." + p.stem().string() + ".tmp", ext = p.extension().string();
+  std::error_code ec;
+  fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + ext.size() || name.rfind(prefix, 0) != 0 ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+      continue;
+    const std::string mid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    const size_t dash = mid.find('-');
+    if (dash == 0 || dash == std::string::npos ||
+        mid.find_first_not_of("0123456789-") != std::string::npos)
+      continue;
+    const long pid = std::strtol(mid.substr(0, dash).c_str(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove(it->path(), rm);
+    }
+  }
+}
+
+}  // namespace
+
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   static std::atomic<int> counter{0};
   // A hidden sibling that keeps the extension, for libraries that pick the format by it.
   std::filesystem::path p(path_);
+  removeStaleTemps(p);
   temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
                               std::to_string(counter++) + p.extension().string()))
               .string();
@@ -58,6 +90,14 @@ void AtomicFile::write(const std::string& data) {
 }
 
 void AtomicFile::commit() {
+  // Libraries (OpenVDB, OpenImageIO) close without fsync: flush before the rename, so
+  // the new name never points at blocks still in flight.
+  int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd < 0) throw IoError(path_, std::string("cannot reopen: ") + std::strerror(errno));
+  const bool synced = ::fsync(fd) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!synced) throw IoError(path_, std::string("flush failed: ") + std::strerror(err));
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw IoError(path_, std::string("cannot move into place: ") + std::strerror(errno));
   committed_ = true;

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "io/vdb_file_id.h"
 #include "core/version.h"
 
 namespace charmix {
@@ -54,7 +55,9 @@ struct PartGridWriter::Impl {
 PartGridWriter::PartGridWriter() : impl_(std::make_unique<Impl>()) { initVdb(); }
 PartGridWriter::~PartGridWriter() = default;
 
-void PartGridWriter::add(const PartBand& b) {
+namespace {
+
+openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
   const float background = static_cast<float>((b.exactBand + b.extension) * b.voxelSize);
   const Vec3 origin{double(b.indexOrigin[0]), double(b.indexOrigin[1]), double(b.indexOrigin[2])};
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
@@ -77,6 +80,13 @@ void PartGridWriter::add(const PartBand& b) {
   grid->insertMeta("extension_voxels", openvdb::Int32Metadata(b.extension));
   grid->insertMeta("index_origin", openvdb::Vec3DMetadata(toVdb(origin)));
   grid->pruneGrid();
+  return grid;
+}
+
+}  // namespace
+
+void PartGridWriter::add(const PartBand& b) {
+  openvdb::FloatGrid::Ptr grid = bandToGrid(b);
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->grids.push_back(grid);
 }
@@ -115,8 +125,37 @@ void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
   } catch (const std::exception& e) {
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
+  stampVdbFileId(out.tempPath());  // same grids, same bytes
   out.commit();
 }
+
+namespace {
+
+/// A stored part grid's description (transform and metadata as PartGridWriter wrote them).
+PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g) {
+  PartFieldSet::Part p;
+  p.bone = g->getName();
+  p.voxelSize = g->metaValue<double>("voxel_size");
+  p.part.min = fromVdb(g->metaValue<openvdb::Vec3d>("part_min"));
+  p.part.max = fromVdb(g->metaValue<openvdb::Vec3d>("part_max"));
+  const openvdb::math::Mat4d m = g->transform().baseMap()->getAffineMap()->getMat4();
+  p.frame = Mat3::fromCols(Vec3{m(0, 0), m(0, 1), m(0, 2)} / p.voxelSize,
+                           Vec3{m(1, 0), m(1, 1), m(1, 2)} / p.voxelSize,
+                           Vec3{m(2, 0), m(2, 1), m(2, 2)} / p.voxelSize);
+  p.indexOrigin = fromVdb(g->metaValue<openvdb::Vec3d>("index_origin"));
+  p.head = Vec3{m(3, 0), m(3, 1), m(3, 2)} - p.frame * (p.indexOrigin * p.voxelSize);
+  openvdb::CoordBBox bb = g->evalActiveVoxelBoundingBox();
+  p.activeLocal.min =
+      (Vec3{double(bb.min().x()), double(bb.min().y()), double(bb.min().z())} + p.indexOrigin) *
+      p.voxelSize;
+  p.activeLocal.max =
+      (Vec3{double(bb.max().x()), double(bb.max().y()), double(bb.max().z())} + p.indexOrigin) *
+      p.voxelSize;
+  p.background = g->background();
+  return p;
+}
+
+}  // namespace
 
 struct PartFieldSet::Impl {
   std::vector<openvdb::FloatGrid::Ptr> grids;
@@ -151,32 +190,25 @@ PartFieldSet PartFieldSet::read(const std::string& path) {
       auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
       if (!g || g->getGridClass() != openvdb::GRID_LEVEL_SET)
         throw InputError(path, "grid " + base->getName(), "not a float level set");
-      Part p;
-      p.bone = g->getName();
-      p.voxelSize = g->metaValue<double>("voxel_size");
-      p.part.min = fromVdb(g->metaValue<openvdb::Vec3d>("part_min"));
-      p.part.max = fromVdb(g->metaValue<openvdb::Vec3d>("part_max"));
-      const openvdb::math::Mat4d m = g->transform().baseMap()->getAffineMap()->getMat4();
-      p.frame = Mat3::fromCols(Vec3{m(0, 0), m(0, 1), m(0, 2)} / p.voxelSize,
-                               Vec3{m(1, 0), m(1, 1), m(1, 2)} / p.voxelSize,
-                               Vec3{m(2, 0), m(2, 1), m(2, 2)} / p.voxelSize);
-      p.indexOrigin = fromVdb(g->metaValue<openvdb::Vec3d>("index_origin"));
-      p.head = Vec3{m(3, 0), m(3, 1), m(3, 2)} - p.frame * (p.indexOrigin * p.voxelSize);
-      openvdb::CoordBBox bb = g->evalActiveVoxelBoundingBox();
-      p.activeLocal.min =
-          (Vec3{double(bb.min().x()), double(bb.min().y()), double(bb.min().z())} + p.indexOrigin) *
-          p.voxelSize;
-      p.activeLocal.max =
-          (Vec3{double(bb.max().x()), double(bb.max().y()), double(bb.max().z())} + p.indexOrigin) *
-          p.voxelSize;
-      p.background = g->background();
-      set.parts_.push_back(p);
+      set.parts_.push_back(describeGrid(g.get()));
       set.impl_->grids.push_back(g);
     }
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(path, "", std::string("not a readable VDB file: ") + e.what());
+  }
+  return set;
+}
+
+PartFieldSet PartFieldSet::fromBands(const std::vector<PartBand>& bands, const PartsFileInfo& info) {
+  initVdb();
+  PartFieldSet set;
+  set.info_ = info;
+  for (const PartBand& b : bands) {
+    openvdb::FloatGrid::Ptr g = bandToGrid(b);
+    set.parts_.push_back(describeGrid(g.get()));
+    set.impl_->grids.push_back(g);
   }
   return set;
 }
@@ -193,8 +225,11 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
   double outside = length(local - c);
   Vec3 idx = c / p.voxelSize - p.indexOrigin;
-  double v = openvdb::tools::BoxSampler::sample(impl_->grids[i]->tree(),
-                                                openvdb::Vec3R(idx.x, idx.y, idx.z));
+  // An accessor caches the path to the leaf, so the sampler's eight corner reads cost
+  // one tree descent rather than eight. Unregistered (IsSafe = false): registering with
+  // the tree locks a shared table on every construction; the grids are never modified.
+  openvdb::tree::ValueAccessor<const openvdb::FloatTree, false> acc(impl_->grids[i]->tree());
+  double v = openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(idx.x, idx.y, idx.z));
   return outside > 0 ? std::max(v, p.background) + outside : v;
 }
 

@@ -81,6 +81,9 @@ class PartFieldSet {
 
   /// @throws InputError naming the file (missing, corrupt, wrong format).
   static PartFieldSet read(const std::string& path);
+  /// Fields built in memory from bands (as PartGridWriter would store them), in the
+  /// bands' order; `info` describes them. For per-frame parts that never go to disk.
+  static PartFieldSet fromBands(const std::vector<PartBand>& bands, const PartsFileInfo& info);
   PartFieldSet(PartFieldSet&&) noexcept;
   ~PartFieldSet();
 

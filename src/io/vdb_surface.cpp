@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "io/vdb_file_id.h"
 #include "core/version.h"
 
 namespace charmix {
@@ -72,6 +73,7 @@ void writeSurface(const std::string& path, const SurfaceBand& band,
   } catch (const std::exception& e) {
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
+  stampVdbFileId(out.tempPath());  // same grids, same bytes
   out.commit();
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/errors.h"
+#include "core/voxel_budget.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
 #include "io/rig_json.h"
@@ -15,7 +16,30 @@
 #include "voxelize/triangle_bvh.h"
 
 namespace charmix {
-namespace {
+
+/// The dense block of voxels about one part, bone-local index space (doubles, so that a
+/// hostile size is measured before anything is allocated or cast).
+struct PartBlock {
+  int extension = 0;  ///< voxels of eikonal extension
+  double lo[3], dim[3];
+  double voxels() const { return dim[0] * dim[1] * dim[2]; }
+};
+
+PartBlock partBlock(const Bone& bone, const PartMesh& mesh, double h, const VoxelizeSettings& s) {
+  const Mat3 toLocal = transpose(bone.frame);
+  Box idx;
+  for (const Vec3& p : mesh.positions) idx.extend(toLocal * (p - bone.head) / h);
+  double extentVoxels = std::max({idx.extents().x, idx.extents().y, idx.extents().z});
+  PartBlock b;
+  b.extension = static_cast<int>(
+      std::clamp(std::round(0.25 * extentVoxels), double(s.minExtension), double(s.maxExtension)));
+  const int pad = s.exactBand + b.extension + 1;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = std::floor(idx.min[a]) - pad;
+    b.dim[a] = std::ceil(idx.max[a]) + pad - b.lo[a] + 1;
+  }
+  return b;
+}
 
 /// The field of one part on a dense block of voxels around it.
 ///
@@ -27,8 +51,8 @@ namespace {
 ///    from its neighbour without the band between them). This closest-feature
 ///    propagation is exact except where the nearest triangle lies beyond every
 ///    neighbour's nearest one, which at these distances is rare and errs by little.
-PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, double h,
-                      const VoxelizeSettings& s) {
+PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh, double h,
+                          const VoxelizeSettings& s) {
   PartBand out;
   out.bone = bone.name;
   out.boneIndex = boneIndex;
@@ -39,17 +63,12 @@ PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, dou
   out.exactBand = s.exactBand;
 
   const Mat3 toLocal = transpose(bone.frame);
-  // Bone-local index-space box of the closed part.
-  Box idx;
-  for (const Vec3& p : mesh.positions) idx.extend(toLocal * (p - bone.head) / h);
-  double extentVoxels = std::max({idx.extents().x, idx.extents().y, idx.extents().z});
-  out.extension = std::clamp(static_cast<int>(std::lround(0.25 * extentVoxels)), s.minExtension,
-                             s.maxExtension);
-  const int pad = s.exactBand + out.extension + 1;
+  const PartBlock block = partBlock(bone, mesh, h, s);
+  out.extension = block.extension;
   int lo[3], dim[3];
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<int>(std::floor(idx.min[a])) - pad;
-    dim[a] = static_cast<int>(std::ceil(idx.max[a])) + pad - lo[a] + 1;
+    lo[a] = static_cast<int>(block.lo[a]);
+    dim[a] = static_cast<int>(block.dim[a]);
   }
   out.indexOrigin = {lo[0], lo[1], lo[2]};
   const size_t total = size_t(dim[0]) * dim[1] * dim[2];
@@ -197,8 +216,6 @@ PartBand voxelizePart(const Bone& bone, int boneIndex, const PartMesh& mesh, dou
   return out;
 }
 
-}  // namespace
-
 VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
   auto t0 = std::chrono::steady_clock::now();
   if (s.resolution < 32 || s.resolution > 512)
@@ -237,11 +254,15 @@ VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
       res.cappedLoops += parts[b].boundaryLoops;
     }
   }
+  // Every part's dense block may be alive at once (parts run in parallel).
+  double denseVoxels = 0;
+  for (int b : withGeometry) denseVoxels += partBlock(sk.bones[b], parts[b], h, s).voxels();
+  checkVoxelBudget(denseVoxels, s.voxelBudget, s.rigPath, "--resolution");
   PartGridWriter writer;
   // Parts in parallel, each also parallel inside (TBB nests without oversubscribing).
   tbb::parallel_for(size_t(0), withGeometry.size(), [&](size_t i) {
     int b = withGeometry[i];
-    writer.add(voxelizePart(sk.bones[b], b, parts[b], h, s));
+    writer.add(voxelizePartMesh(sk.bones[b], b, parts[b], h, s));
   });
   writer.write(s.outputPath, info);
   res.grids = static_cast<int>(withGeometry.size());

@@ -11,6 +11,12 @@
 
 #include <string>
 
+#include "core/voxel_budget.h"
+
+#include "core/skeleton.h"
+#include "io/vdb_parts.h"
+#include "voxelize/part_mesh.h"
+
 namespace charmix {
 
 struct VoxelizeSettings {
@@ -21,6 +27,8 @@ struct VoxelizeSettings {
   /// Voxels of extension beyond the exact band: at least `minExtension`, and a quarter
   /// of the part's largest extent, at most `maxExtension`.
   int minExtension = 6, maxExtension = 32;
+  /// Refuse (InputError) when the parts' dense blocks would hold more voxels than this.
+  double voxelBudget = kDefaultVoxelBudget;
   bool force = false;
 };
 
@@ -32,6 +40,12 @@ struct VoxelizeResult {
   size_t memoryBytes = 0;      ///< of all grids
   double seconds = 0;
 };
+
+/// The field of one closed part (world positions) in `bone`'s rest frame at voxel size
+/// `h`: exact band, winding-number sign, extension (the stage's per-part step; the blend
+/// stage's `revoxelize` mode calls it on posed parts carried back into the rest frame).
+PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh, double h,
+                          const VoxelizeSettings& settings);
 
 /// Runs the stage. @throws InputError (bad rig.json / mesh), ConfigError, IoError.
 VoxelizeResult runVoxelize(const VoxelizeSettings& settings);

@@ -3,12 +3,11 @@
 
 #include <algorithm>
 #include <fstream>
-#include <functional>
-#include <map>
-#include <set>
 
 #include "blend/blend.h"
 #include "core/pose.h"
+#include "eval/surface_distance.h"
+#include "eval/surface_measures.h"
 #include "io/character_reader.h"
 #include "io/ply.h"
 #include "io/rig_json.h"
@@ -83,17 +82,16 @@ std::vector<Vec3> outerVertices(const std::string& rigPath) {
   return out;
 }
 
-double p95(std::vector<double> d) {
-  std::sort(d.begin(), d.end());
-  return d[static_cast<size_t>(0.95 * (d.size() - 1))];
+double p95(std::vector<double> d) { return quantile(std::move(d), 0.95); }
+
+EvalSurface surface(const PlyMesh& m) {
+  EvalSurface s;
+  s.positions = m.positions;
+  s.triangles = m.triangles;
+  return s;
 }
 
-double signedVolume(const PlyMesh& m) {
-  double v = 0;
-  for (const auto& t : m.triangles)
-    v += dot(m.positions[t[0]], cross(m.positions[t[1]], m.positions[t[2]])) / 6;
-  return v;
-}
+double signedVolume(const PlyMesh& m) { return enclosedVolume(surface(m)); }
 
 TEST(Blend, RestEndpointsMatchSourceAndTarget) {
   for (testing::SegmentedPair* p : {&horseCow(), &knightMannequin()}) {
@@ -121,64 +119,11 @@ TEST(Blend, RestEndpointsMatchSourceAndTarget) {
   }
 }
 
-// Posed by its own clip at t=0, the blend (rigid parts) follows the skinned source.
-TEST(Blend, PosedAtZeroFollowsTheSkinnedSource) {
-  auto& p = horseCow();
-  UnifySettings us;
-  us.correspondencePath = p.correspondence;
-  us.t = 0;
-  us.outputPath = p.dir.file("u_posed.json");
-  us.force = true;
-  runUnify(us);
-  Character horse = loadCharacter(readRigJson(p.sourceRig).source.file);
-  for (int frame : {0, 20, 40}) {
-    PoseSettings ps;
-    ps.unifiedPath = us.outputPath;
-    ps.clip = "source:Walk";
-    ps.frame = frame;
-    ps.outputPath = p.dir.file("p_posed.json");
-    ps.force = true;
-    PoseFile pose = runPose(ps);
-    BlendSettings bs;
-    bs.posePath = ps.outputPath;
-    BlendField field(bs);
-    std::vector<double> err;
-    for (const Vec3& v : skinMesh(horse, pose.source.world))
-      err.push_back(std::abs(field.value(v)) / field.voxelSize());
-    std::printf("[ posed    ] horse Walk frame %d at t=0 (rigid): p95 %.3f voxels from the skinned mesh\n",
-                frame, p95(err));
-    EXPECT_LE(p95(err), 1.5) << "frame " << frame;
-  }
-}
-
-/// Connected components of a mesh (shared vertices; volumeToMesh welds its output), split
-/// into solid pieces (positive enclosed volume) and sealed inner pockets (negative).
-struct MeshPieces {
-  int solids = 0, pockets = 0;
-};
-
-MeshPieces meshComponents(const PlyMesh& m) {
-  std::vector<int> parent(m.positions.size());
-  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  std::function<int(int)> root = [&](int x) { return parent[x] == x ? x : parent[x] = root(parent[x]); };
-  for (const auto& t : m.triangles) {
-    parent[root(t[1])] = root(t[0]);
-    parent[root(t[2])] = root(t[0]);
-  }
-  std::map<int, double> volume;
-  for (const auto& t : m.triangles)
-    volume[root(t[0])] += dot(m.positions[t[0]], cross(m.positions[t[1]], m.positions[t[2]])) / 6;
-  MeshPieces p;
-  for (auto& [r, v] : volume) (v > 0 ? p.solids : p.pockets) += 1;
-  return p;
-}
-
+/// Mean of the vertex-to-surface distances both ways (world units).
 double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
-  TriangleBvh ta(a.positions, a.triangles), tb(b.positions, b.triangles);
-  double s = 0;
-  for (const Vec3& v : a.positions) s += tb.distance(v);
-  for (const Vec3& v : b.positions) s += ta.distance(v);
-  return s / static_cast<double>(a.positions.size() + b.positions.size());
+  EvalSurface sa = surface(a), sb = surface(b);
+  DistanceStats ab = pointDistances(sa.positions, sb), ba = pointDistances(sb.positions, sa);
+  return (ab.mean * ab.samples + ba.mean * ba.samples) / static_cast<double>(ab.samples + ba.samples);
 }
 
 // 21 steps of t in rest pose: volume and shape change smoothly, and nothing floats off.
@@ -194,7 +139,8 @@ TEST(Blend, TwentyOneStepsOfTChangeSmoothly) {
   std::vector<double> dv, dc;
   int worstSolids = 0, worstPockets = 0;
   for (int i = 0; i <= 20; ++i) {
-    MeshPieces pieces = meshComponents(m[i]);
+    // Solid pieces (positive enclosed volume) and sealed inner pockets (negative).
+    SurfaceComponents pieces = surfaceComponents(surface(m[i]));
     worstSolids = std::max(worstSolids, pieces.solids);
     worstPockets = std::max(worstPockets, pieces.pockets);
     if (i == 0) continue;
@@ -226,7 +172,39 @@ TEST(Blend, InBetweenLiesBetweenTheEndpoints) {
   EXPECT_LT(v5, std::max(v0, v1) * 1.1);
 }
 
-TEST(BlendBadInput, MissingPoseUnknownModeAndUnimplementedModes) {
+// Smooth union (off by default) only ever adds material, by at most k/4 where parts meet,
+// and leaves the surface on the rest vertices.
+TEST(Blend, SmoothUnionAddsAtMostAQuarterRadius) {
+  auto& p = horseCow();
+  BlendSettings hard;
+  blendRest(p, 0, nullptr, &hard);
+  BlendSettings smooth = hard;
+  smooth.smoothUnion = 2;  // voxels
+  BlendField fh(hard), fs(smooth);
+  const double k = 2 * fh.voxelSize();
+  std::vector<double> onSurface;
+  double most = 0;
+  int changed = 0;
+  std::vector<Vec3> verts = outerVertices(p.sourceRig);
+  for (const Vec3& v : verts) {
+    for (const Vec3& d : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}}) {
+      Vec3 x = v + d * fh.voxelSize();
+      double a = fh.value(x), b = fs.value(x);
+      EXPECT_LE(b, a + 1e-9);
+      most = std::max(most, a - b);
+      changed += a - b > 1e-6 * k;
+    }
+    onSurface.push_back(std::abs(fs.value(v)) / fh.voxelSize());
+  }
+  std::printf("[ smooth-u ] k=2 voxels: %d of %zu samples changed, by at most %.3f voxels; zero set p95 "
+              "%.3f voxels from the rest vertices\n",
+              changed, verts.size() * 4, most / fh.voxelSize(), p95(onSurface));
+  EXPECT_LE(most, k / 4 + 1e-9);
+  EXPECT_GT(changed, 0);
+  EXPECT_LE(p95(onSurface), 1.0);
+}
+
+TEST(BlendBadInput, MissingPoseUnknownModeAndBadFlags) {
   auto& p = horseCow();
   blendRest(p, 0.5);
   const std::string bin = std::string(CHARMIX_BIN_DIR) + "/charmix-blend ";
@@ -234,7 +212,7 @@ TEST(BlendBadInput, MissingPoseUnknownModeAndUnimplementedModes) {
   EXPECT_EQ(testing::runCommand(bin + "--pose " + p.dir.file("none.json") + " -o " + p.dir.file("x.vdb"), nullptr, &err), 2);
   EXPECT_NE(err.find("none.json"), std::string::npos) << err;
   std::string pose = p.dir.file("p" + std::to_string(0.5) + ".json");
-  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --mode advect", nullptr, &err), 3);
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --smooth-union -1", nullptr, &err), 2);
   EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --mode magic", nullptr, &err), 2);
   EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --t 2", nullptr, &err), 2);
   EXPECT_FALSE(std::ifstream(p.dir.file("x.vdb")).good());

@@ -49,6 +49,7 @@ std::vector<PlyMesh> blendAt(const TempDir& dir, const std::vector<Correspondenc
     runPose(ps);
     BlendSettings bs;
     bs.posePath = ps.outputPath;
+    bs.mode = "rigid";  // hand-made rigs with no character file behind them: no skinning
     bs.outputPath = dir.file("f.vdb");
     bs.meshPath = dir.file("f.ply");
     bs.force = true;
