@@ -21,7 +21,7 @@
 #include "io/unified_json.h"
 #include "io/vdb_parts.h"
 #include "io/vdb_surface.h"
-#include "pose/pose_transfer.h"
+#include "core/unified_skeleton.h"
 #include "unify/unify.h"
 
 namespace charmix {

@@ -7,4 +7,5 @@ target_sources(charmix PRIVATE
   rig_builder.cpp
   sha256.cpp
   skeleton.cpp
+  unified_skeleton.cpp
   voxel_budget.cpp)

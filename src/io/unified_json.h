@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "unify/unified_skeleton.h"
+#include "core/unified_skeleton.h"
 
 namespace charmix {
 

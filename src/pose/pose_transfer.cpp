@@ -6,26 +6,6 @@
 
 namespace charmix {
 
-Skeleton asSkeleton(const UnifiedSkeleton& U) {
-  Skeleton sk;
-  for (const UnifiedBone& k : U.bones) {
-    Bone b;
-    b.name = k.name;
-    b.parent = k.parent;
-    b.head = k.head;
-    b.tail = k.tail;
-    b.length = k.length;
-    b.frame = k.frame;
-    b.part = k.box;
-    if (b.parent >= 0) {
-      sk.bones[b.parent].children.push_back(sk.size());
-      b.level = sk.bones[b.parent].level + 1;
-    }
-    sk.bones.push_back(b);
-  }
-  return sk;
-}
-
 namespace {
 
 const BoneRef& refOf(const UnifiedBone& k, Side side) {

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/math.h"
-#include "unify/unified_skeleton.h"
+#include "core/unified_skeleton.h"
 
 namespace charmix {
 
@@ -38,9 +38,5 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
 
 /// Removes root motion: the world-horizontal (x, z) part of every root bone's translation.
 void removeRootMotion(const Skeleton& skeleton, std::vector<Mat4>& deltas);
-
-/// The unified skeleton as a plain Skeleton (names, parents, heads, tails, frames), for
-/// posedTransforms().
-Skeleton asSkeleton(const UnifiedSkeleton& unified);
 
 }  // namespace charmix

@@ -12,20 +12,6 @@
 
 namespace charmix {
 
-const char* unifiedTypeName(UnifiedType t) {
-  switch (t) {
-    case UnifiedType::Constrained: return "constrained";
-    case UnifiedType::Loose: return "loose";
-    default: return "virtual";
-  }
-}
-
-int UnifiedSkeleton::find(const std::string& name) const {
-  for (size_t i = 0; i < bones.size(); ++i)
-    if (bones[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
 Box mappingBox(const Bone& b, double minExtent) {
   Box box = b.part;
   if (box.empty()) {  // no geometry: a thin box along the bone

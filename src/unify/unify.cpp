@@ -7,6 +7,7 @@
 #include "io/file_bytes.h"
 #include "io/gltf_rig_writer.h"
 #include "io/rig_json.h"
+#include "unify/unified_skeleton.h"
 
 namespace charmix {
 
