@@ -225,6 +225,19 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     }
     return r;
   };
+  // Shape is lerped at a common size, then scaled to the unified height H(t) = lerp of the
+  // rest heights (the size pose transfer scales root motion by): each side's positions and
+  // boxes are taken times H(t) / its own height. Lerping raw world units would let the
+  // larger character dominate the shape (a centimetre fox, 79 tall, against a 1.5 m man
+  // stays fox-shaped until t ~ 0.98); this way t = 0.5 is halfway in shape, exactly the
+  // source at t = 0 and the target at t = 1.
+  const double height = src.height + (dst.height - src.height) * t;
+  const double toS = src.height > 0 ? height / src.height : 1;
+  const double toD = dst.height > 0 ? height / dst.height : 1;
+  auto scaled = [](Box b, double f) {
+    if (!b.empty()) b.min = b.min * f, b.max = b.max * f;
+    return b;
+  };
   for (size_t i = 0; i < U.bones.size(); ++i) {
     UnifiedBone& k = U.bones[i];
     const UnifiedBone* parent = k.parent >= 0 ? &U.bones[k.parent] : nullptr;
@@ -232,11 +245,11 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     Vec3 hs, ts, hd, td;
     if (!k.source.empty()) {
       RefGeometry g = refGeometry(S, k.source, minExtS);
-      hs = g.head, ts = g.tail, ownS = g.ownBox, k.sourceBox = g.boneBox;
+      hs = g.head * toS, ts = g.tail * toS, ownS = scaled(g.ownBox, toS), k.sourceBox = g.boneBox;
     }
     if (!k.target.empty()) {
       RefGeometry g = refGeometry(D, k.target, minExtD);
-      hd = g.head, td = g.tail, ownD = g.ownBox, k.targetBox = g.boneBox;
+      hd = g.head * toD, td = g.tail * toD, ownD = scaled(g.ownBox, toD), k.targetBox = g.boneBox;
     }
     Vec3 frameDir;  // the bone's direction, kept even where a virtual bone has shrunk to 0
     if (k.type != UnifiedType::Virtual) {
@@ -252,17 +265,22 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       const UnifiedBone* anchor = parent;
       while (anchor && (anchor->source.empty() || anchor->target.empty()))
         anchor = anchor->parent >= 0 ? &U.bones[anchor->parent] : nullptr;
+      // (Mapped in the characters' own units, then scaled like everything else.)
+      const double own = hasSource ? toS : toD, other = hasSource ? toD : toS;
+      const Vec3 h0 = h / own, tl0 = tl / own;
       if (anchor) {
         const Bone& as = S.bones[anchor->source.bone];
         const Bone& ad = D.bones[anchor->target.bone];
-        mh = hasSource ? mapThroughBoxes(h, as, anchor->sourceBox, ad, anchor->targetBox)
-                       : mapThroughBoxes(h, ad, anchor->targetBox, as, anchor->sourceBox);
-        mt = hasSource ? mapThroughBoxes(tl, as, anchor->sourceBox, ad, anchor->targetBox)
-                       : mapThroughBoxes(tl, ad, anchor->targetBox, as, anchor->sourceBox);
+        mh = hasSource ? mapThroughBoxes(h0, as, anchor->sourceBox, ad, anchor->targetBox)
+                       : mapThroughBoxes(h0, ad, anchor->targetBox, as, anchor->sourceBox);
+        mt = hasSource ? mapThroughBoxes(tl0, as, anchor->sourceBox, ad, anchor->targetBox)
+                       : mapThroughBoxes(tl0, ad, anchor->targetBox, as, anchor->sourceBox);
       } else {
-        mh = characterMap(h, hasSource);
-        mt = characterMap(tl, hasSource);
+        mh = characterMap(h0, hasSource);
+        mt = characterMap(tl0, hasSource);
       }
+      mh = mh * other;
+      mt = mt * other;
       // A virtual bone exists fully on its own side and shrinks to nothing on the other:
       // the box is lerped to a zero box at the bone's head (paper: lerp_box(b, b_0, t)),
       // so a shrinking tail stays attached to its joint instead of floating free.
@@ -273,9 +291,9 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.head = head;
       k.tail = head + normalize(dir) * len;
       frameDir = dir;
-      const Box& own = hasSource ? ownS : ownD;
-      k.box.min = own.min * along;
-      k.box.max = own.max * along;
+      const Box& ownBox = hasSource ? ownS : ownD;
+      k.box.min = ownBox.min * along;
+      k.box.max = ownBox.max * along;
     }
     k.length = length(k.tail - k.head);
     Mat3 base = parent ? parent->frame : Mat3{};

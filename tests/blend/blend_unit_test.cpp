@@ -101,7 +101,10 @@ TEST(BlendExact, BoxMapsOntoTheLerpedBox) {
   std::vector<PlyMesh> m = blendAt(d, {{"one_to_one", {"body"}, {"body"}, -1}}, {0.5}, &h);
   Box got;
   for (const Vec3& v : m[0].positions) got.extend(v);
-  const Vec3 lo{-0.75, 0, -0.625}, hi{0.75, 1.5, 0.625};
+  // Shapes lerp at a common size, then scale to the lerped height H = 1.5: a (2 tall)
+  // counts half size, b (1 tall) full, so x: 1.5 * lerp(0.25, 1, 0.5) = 0.9375,
+  // z: 1.5 * lerp(0.125, 1, 0.5) = 0.84375, y: 0 .. 1.5.
+  const Vec3 lo{-0.9375, 0, -0.84375}, hi{0.9375, 1.5, 0.84375};
   for (int a = 0; a < 3; ++a) {
     EXPECT_NEAR(got.min[a], lo[a], 0.75 * h) << a;
     EXPECT_NEAR(got.max[a], hi[a], 0.75 * h) << a;
@@ -124,15 +127,19 @@ TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
     for (const Vec3& v : mesh.positions) top = std::max(top, v.y);
     return top;
   };
+  // At t = 0.5 the unified height is 1.5 (a is 2 tall, b 1): the body's top sits at
+  // 1.5 * lerp(1/2, 1/1, 0.5) = 1.125 and the half-length tail (a's 1 at a's scale 0.75,
+  // halved) reaches 1.125 + 0.375 = 1.5.
   EXPECT_NEAR(tailTop(m[0]), 2.0, 0.75 * h);   // the whole tail
   EXPECT_NEAR(tailTop(m[1]), 1.5, 0.75 * h);   // half as long, still on its joint
   EXPECT_NEAR(tailTop(m[2]), 1.0, 0.75 * h);   // gone: only the body's top remains
   // Attached while it shrinks: the tail's surface starts right at the body's top
   // (shrinking about its centre would leave a gap and a floating tail).
+  const double bodyTop = 1.125;
   double lowest = 1e9;
   for (const Vec3& v : m[1].positions)
-    if (v.y > 1.0 + 0.5 * h && std::abs(v.x) < 0.15 && std::abs(v.z) < 0.15) lowest = std::min(lowest, v.y);
-  EXPECT_LT(lowest, 1.0 + 2 * h);
+    if (v.y > bodyTop + 0.5 * h && std::abs(v.x) < 0.15 && std::abs(v.z) < 0.15) lowest = std::min(lowest, v.y);
+  EXPECT_LT(lowest, bodyTop + 2 * h);
 }
 
 }  // namespace

@@ -221,3 +221,65 @@ TEST(UnifyBadInput, RejectsBadTAndIncompleteCorrespondence) {
 
 }  // namespace
 }  // namespace charmix
+
+namespace charmix {
+namespace {
+
+// A character against itself 100 times larger: the in-between's shape must be the
+// character's own at every t (lerped at a common size), its size the lerped height.
+TEST(UnifyScale, ACharacterAgainstItsScaledCopyKeepsItsShape) {
+  TempDir d;
+  testing::ProcCharacter big = testing::threeJointChain();
+  // 100 times larger, and of another shape: the middle bone is 2.5 times as long.
+  for (testing::ProcJoint& j : big.joints) j.local.translation = j.local.translation * 100;
+  big.joints[2].local.translation.y = 250;
+  big.parts = {{{0, 0, 0}, {0, 100, 0}, 10, 0, 0},
+               {{0, 100, 0}, {0, 350, 0}, 10, 1, 0},
+               {{0, 350, 0}, {0, 410, 0}, 10, 2, 0}};
+  writeProceduralGltf(testing::threeJointChain(), d.file("small.gltf"));
+  writeProceduralGltf(big, d.file("big.gltf"));
+  for (const char* n : {"small", "big"}) {
+    SegmentSettings s;
+    s.input = d.file(std::string(n) + ".gltf");
+    s.outputDir = d.file(n);
+    s.preview = false;
+    runSegment(s);
+  }
+  Correspondence c;
+  c.source = {"small", d.file("small/rig.json"), 3};
+  c.target = {"big", d.file("big/rig.json"), 3};
+  c.pairs = {{"one_to_one", {"j0"}, {"j0"}, -1}, {"one_to_one", {"j1"}, {"j1"}, -1},
+             {"one_to_one", {"j2"}, {"j2"}, -1}};
+  writeCorrespondenceJson(d.file("corr.json"), c);
+  RigFile small = readRigJson(d.file("small/rig.json")), large = readRigJson(d.file("big/rig.json"));
+  ASSERT_NEAR(large.height / small.height, 410 / 2.6, 1e-3);
+  for (double t : {0.0, 0.25, 0.5, 1.0}) {
+    UnifySettings us;
+    us.correspondencePath = d.file("corr.json");
+    us.t = t;
+    UnifiedSkeleton U = makeUnified(us).skeleton;
+    // Shape: the lerp of the two shapes at unit height; size: the lerped height. A world
+    // lerp would give lerp(small, large, t), dominated by the large one's shape.
+    const double H = small.height + (large.height - small.height) * t;
+    auto expected = [&](Vec3 a, Vec3 b) { return (a / small.height + (b / large.height - a / small.height) * t) * H; };
+    ASSERT_EQ(U.bones.size(), 3u);
+    for (int b = 0; b < 3; ++b) {
+      const Bone& sb = small.skeleton.bones[b];
+      const Bone& lb = large.skeleton.bones[b];
+      EXPECT_NEAR(length(U.bones[b].head - expected(sb.head, lb.head)), 0, 1e-6 * H) << "t " << t << " bone " << b;
+      EXPECT_NEAR(length(U.bones[b].tail - expected(sb.tail, lb.tail)), 0, 1e-6 * H) << "t " << t << " bone " << b;
+      Vec3 lo = expected(sb.part.min, lb.part.min), hi = expected(sb.part.max, lb.part.max);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(U.bones[b].box.min[a], lo[a], 1e-6 * H) << "t " << t << " bone " << b;
+        EXPECT_NEAR(U.bones[b].box.max[a], hi[a], 1e-6 * H) << "t " << t << " bone " << b;
+      }
+    }
+    if (t == 0.5) {  // halfway in shape: the middle bone's share of the height
+      const double share = U.bones[1].length / H;
+      EXPECT_NEAR(share, 0.5 * (1 / 2.6 + 250 / 410.0), 1e-6);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace charmix
