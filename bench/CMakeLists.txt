@@ -7,6 +7,15 @@ target_link_libraries(render_bench PRIVATE charmix)
 add_executable(correspond_bench correspond_bench.cpp)
 target_link_libraries(correspond_bench PRIVATE charmix benchmark::benchmark)
 
+# The voxelize baseline (plain OpenVDB meshToLevelSet), shared by voxelize_bench and stage_bench.
+add_library(charmix_openvdb_baseline STATIC openvdb_baseline.cpp)
+target_link_libraries(charmix_openvdb_baseline PUBLIC charmix PRIVATE OpenVDB::openvdb)
+
 add_executable(voxelize_bench voxelize_bench.cpp)
-target_link_libraries(voxelize_bench PRIVATE charmix OpenVDB::openvdb TBB::tbb)
+target_link_libraries(voxelize_bench PRIVATE charmix charmix_openvdb_baseline TBB::tbb)
 target_compile_definitions(voxelize_bench PRIVATE CHARMIX_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+
+# Every stage on two shared pairs at 128 and 256 voxels, 1 and 2 threads (scripts/bench-report).
+add_executable(stage_bench stage_bench.cpp)
+target_link_libraries(stage_bench PRIVATE charmix charmix_openvdb_baseline benchmark::benchmark TBB::tbb)
+target_compile_definitions(stage_bench PRIVATE CHARMIX_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")

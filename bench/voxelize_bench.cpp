@@ -2,69 +2,22 @@
 // against a baseline measured in the same run: plain OpenVDB meshToLevelSet of the same
 // per-bone patches (no closing, no robust sign). Prints a Markdown table.
 // Run: scripts/build bench && build/bench/bench/voxelize_bench [characters folder]
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "io/ply.h"
-#include "io/rig_json.h"
+#include "openvdb_baseline.h"
 #include "segment/segment.h"
 #include "voxelize/voxelize.h"
 
 namespace fs = std::filesystem;
 using namespace charmix;
 
-namespace {
-
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-/// Baseline: meshToLevelSet of each bone's patch in its bone frame, 3-voxel band.
-double baseline(const std::string& rigPath, int resolution) {
-  RigFile rig = readRigJson(rigPath);
-  PlyMesh ply = readPly(rigMeshPath(rigPath, rig));
-  Vec3 e = rig.bounds.extents();
-  double h = std::max({e.x, e.y, e.z}) / resolution;
-  double t0 = now();
-  for (int b = 0; b < rig.skeleton.size(); ++b) {
-    const Bone& bone = rig.skeleton.bones[b];
-    std::vector<openvdb::Vec3s> pts;
-    std::vector<openvdb::Vec3I> tris;
-    std::vector<int> map(ply.positions.size(), -1);
-    for (const auto& t : ply.triangles) {
-      if (rig.labels[t[0]] != b && rig.labels[t[1]] != b && rig.labels[t[2]] != b) continue;
-      openvdb::Vec3I f;
-      for (int k = 0; k < 3; ++k) {
-        if (map[t[k]] < 0) {
-          map[t[k]] = static_cast<int>(pts.size());
-          Vec3 l = transpose(bone.frame) * (ply.positions[t[k]] - bone.head) / h;
-          pts.push_back(openvdb::Vec3s(float(l.x), float(l.y), float(l.z)));
-        }
-        f[k] = map[t[k]];
-      }
-      tris.push_back(f);
-    }
-    if (tris.empty()) continue;
-    // Points are already in index space: a unit transform.
-    auto grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(
-        *openvdb::math::Transform::createLinearTransform(1.0), pts, tris, 3.0f);
-    (void)grid;
-  }
-  return now() - t0;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  openvdb::initialize();
   std::string chars = argc > 1 ? argv[1] : std::string(CHARMIX_TEST_DATA) + "/characters";
   fs::path tmp = fs::temp_directory_path() / "charmix-voxelize-bench";
   fs::create_directories(tmp);
@@ -98,7 +51,7 @@ int main(int argc, char** argv) {
         for (int rep = 0; rep < 2; ++rep) {  // best of two
           r = runVoxelize(vs);
           best = std::min(best, r.seconds);
-          base = std::min(base, baseline(sr.rigPath, res));
+          base = std::min(base, openvdbPartsBaseline(sr.rigPath, res).seconds);
         }
         std::printf("| %s | %d | %d | %.3f | %.1f | %.3f | %.2f |\n", d.filename().c_str(), res,
                     threads, best, r.memoryBytes / 1048576.0, base, best / base);

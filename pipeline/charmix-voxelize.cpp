@@ -4,6 +4,7 @@
 
 #include "core/cli.h"
 #include "core/errors.h"
+#include "core/voxel_budget.h"
 #include "voxelize/voxelize.h"
 
 int main(int argc, char** argv) {
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
                      {"extension", "N", "6", "minimum voxels of eikonal extension, 0-64"},
                      {"max-extension", "N", "32", "maximum voxels of eikonal extension (a quarter of the\n"
                       "                            part's extent between the two), 0-64"},
+                     {"voxel-budget", "N", "", voxelBudgetHelp()},
                      {"force", "", "", "replace an existing file that charmix did not write"},
                      {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -33,6 +35,8 @@ int main(int argc, char** argv) {
     s.maxExtension = cli.integer("max-extension", 0, 64);
     if (s.maxExtension < s.minExtension)
       throw ConfigError("--max-extension must be at least --extension");
+    s.voxelBudget = cli.given("voxel-budget") ? cli.number("voxel-budget", 1, 1e18)
+                                              : defaultVoxelBudget();
     s.force = cli.flag("force");
     VoxelizeResult r = runVoxelize(s);
     if (!cli.flag("quiet"))

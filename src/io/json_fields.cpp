@@ -12,6 +12,10 @@ nlohmann::json JsonField::parse(const std::string& text, const std::string& file
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(file, "", "invalid JSON at byte " + std::to_string(e.byte));
+  } catch (const nlohmann::json::exception& e) {  // a number beyond double range (1e999)
+    std::string what = e.what();
+    const size_t at = what.find("] ");
+    throw InputError(file, "", "invalid JSON: " + (at == std::string::npos ? what : what.substr(at + 2)));
   }
 }
 

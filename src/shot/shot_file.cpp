@@ -339,8 +339,8 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
     r.requireMap(b, "blend", {"mode", "voxel_size"});
     if (b["mode"]) {
       shot.blendMode = r.string(b["mode"], "blend.mode");
-      if (shot.blendMode != "rigid")
-        r.fail(b["mode"], "blend.mode", "'" + shot.blendMode + "' is not available (only rigid so far)");
+      if (shot.blendMode != "rigid" && shot.blendMode != "advect" && shot.blendMode != "revoxelize")
+        r.fail(b["mode"], "blend.mode", "'" + shot.blendMode + "' is not a blend mode (advect, revoxelize, rigid)");
     }
     if (b["voxel_size"]) shot.blendVoxelSize = r.number(b["voxel_size"], "blend.voxel_size", 1e-6, 1e6);
   }

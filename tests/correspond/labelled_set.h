@@ -1,7 +1,8 @@
 /// @file labelled_set.h
 /// @brief The labelled correspondence set (tests/data/labels, format
 /// "charmix.correspondence-labels/1") and its scoring: bone-level accuracy and the
-/// share of pairs whose every scored bone is right (supplement Table 1's measure).
+/// share of pairs whose every scored bone is right (supplement Table 1's measure), scored
+/// by the eval library (eval/correspondence_score.h) as charmix-eval scores files.
 #pragma once
 
 #include <map>
@@ -9,21 +10,13 @@
 #include <vector>
 
 #include "correspond/skeleton_correspondence.h"
+#include "eval/correspondence_score.h"
 #include "io/rig_json.h"
 
 namespace charmix::testing {
 
-struct LabelGroup {
-  std::vector<std::string> bones;
-  std::vector<std::string> accept;  ///< groups of the other character a partner may lie in
-  bool voidOk = false;
-};
-
-struct LabelledPair {
-  std::string file, source, target;
-  bool identity = false;  ///< same skeleton: the answer is the identity by bone name
-  std::map<std::string, LabelGroup> sourceGroups, targetGroups;
-};
+/// A label file of the set; `file` is its name within the labels folder.
+using LabelledPair = CorrespondenceLabels;
 
 /// Every labelled pair in CHARMIX_TEST_DATA/labels, sorted by file name.
 std::vector<LabelledPair> loadLabelledSet();
@@ -32,11 +25,7 @@ std::vector<LabelledPair> loadLabelledSet();
 /// segment stage would describe it; loaded once per process.
 const RigFile& characterRig(const std::string& name);
 
-struct PairScore {
-  int bonesRight = 0, bones = 0;
-  bool fullyRight() const { return bonesRight == bones; }
-  std::vector<std::string> wrong;  ///< "side:bone -> partners" for each wrong bone
-};
+using PairScore = LabelScore;
 
 PairScore scorePair(const LabelledPair& labels, const SkeletonCorrespondence& match);
 

@@ -1,10 +1,16 @@
 // Runs the tiny shot through every stage by ninja: the CI check that the planned graph is
-// complete (every frame's EXR appears, carrying its t) and exact (a second ninja does nothing).
+// complete (every frame's EXR appears, carrying its t, then the MP4 and contact sheet),
+// right at its ends (the first frame's silhouette is the source's, posed by the same pose
+// file, the last frame's the target's) and exact (a second ninja does nothing).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
+#include "core/pose.h"
+#include "io/character_reader.h"
 #include "io/exr_file.h"
+#include "io/ply.h"
+#include "io/pose_json.h"
 #include "shot/t_curve.h"
 #include "testkit/temp_dir.h"
 
@@ -17,42 +23,129 @@ using testing::writeText;
 
 const std::string kBin = CHARMIX_BIN_DIR;
 const std::string kChars = std::string(CHARMIX_TEST_DATA) + "/characters";
+const std::string kSource = kChars + "/cesium_man/CesiumMan.glb";
+const std::string kTarget = kChars + "/kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb";
+
+// A fixed camera framing both characters (1.5 and 2.2 tall), so a reference render of
+// another mesh sees the scene the same way; a portrait image, since they stand upright.
+const char* kPosition = "0,1.15,5.2";
+const char* kLookAt = "0,1.1,0";
+const int kWidth = 108, kHeight = 192;
 
 std::string tinyShot() {
   return "version: 1\nname: tiny\n"
-         "source: " + kChars + "/cesium_man/CesiumMan.glb\n"
-         "target: " + kChars + "/quaternius_knight/KnightCharacter.gltf\n"
-         "animation: {clip: 'source:#0'}\n"
+         "source: " +
+         kSource +
+         "\n"
+         "target: " +
+         kTarget +
+         "\n"
+         "animation: {clip: 'source:#0', root_motion: remove}\n"
          "frames: {start: 0, end: 2}\n"
          "t: {keys: [[0, 0.0, linear], [2, 1.0]]}\n"
-         "voxel: {resolution: 48}\n"
-         "render: {width: 160, height: 90, spp: 4, material: parts}\n";
+         "voxel: {resolution: 96}\n"
+         "camera: {position: [" +
+         std::string(kPosition) + "], look_at: [" + kLookAt +
+         "], fov: 32}\n"
+         "render: {width: " +
+         std::to_string(kWidth) + ", height: " + std::to_string(kHeight) +
+         ", spp: 4, material: parts}\n";
+}
+
+// Pixels with alpha > 0.5, row-major.
+std::vector<bool> silhouette(const ExrFrame& f) {
+  std::vector<bool> s(size_t(f.width) * f.height);
+  for (size_t i = 0; i < s.size(); ++i) s[i] = f.rgba[4 * i + 3] > 0.5f;
+  return s;
+}
+
+double iou(const std::vector<bool>& a, const std::vector<bool>& b) {
+  size_t both = 0, either = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    both += a[i] && b[i];
+    either += a[i] || b[i];
+  }
+  return either ? double(both) / double(either) : 0;
+}
+
+// The character skinned by one side of a pose file (the pose the blend used), rendered
+// alone with the shot's camera and image size.
+ExrFrame renderPosed(const TempDir& dir, const std::string& character, const std::string& posePath,
+                     bool source, const std::string& name) {
+  Character c = loadCharacter(character);
+  PoseFile pose = readPoseJson(posePath);
+  PlyMesh m;
+  m.positions = skinMesh(c, source ? pose.source.world : pose.target.world);
+  m.triangles = c.mesh.triangles;
+  writePly(dir.file(name + ".ply"), m, "skinned reference");
+  std::string out, err;
+  int rc = runCommand("'" + kBin + "/charmix-render' '" + dir.file(name + ".ply") + "' -o '" +
+                          dir.file(name + ".exr") + "' --width " + std::to_string(kWidth) +
+                          " --height " + std::to_string(kHeight) + " --spp 4 --camera-position " +
+                          kPosition + " --look-at " + kLookAt + " --fov 32 --quiet",
+                      &out, &err);
+  EXPECT_EQ(rc, 0) << out << err;
+  return readExr(dir.file(name + ".exr"));
 }
 
 TEST(ShotEndToEnd, TinyShotRendersEveryFrameAndASecondNinjaDoesNothing) {
   TempDir dir;
   writeText(dir.file("tiny.yaml"), tinyShot());
   std::string out, err;
-  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml -j 2", &out, &err);
+  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml -j 2",
+                      &out, &err);
   ASSERT_EQ(rc, 0) << out << err;
   EXPECT_NE(out.find("3 frames rendered"), std::string::npos) << out;
+  EXPECT_NE(out.find("video         renders/tiny/tiny.mp4"), std::string::npos) << out;
 
   const double expectedT[3] = {0.0, 0.5, 1.0};
+  std::vector<ExrFrame> frames;
   for (int f = 0; f < 3; ++f) {
     std::string exr = dir.file("renders/tiny/beauty.000" + std::to_string(f) + ".exr");
     ASSERT_TRUE(std::filesystem::exists(exr)) << exr;
-    ExrFrame fr = readExr(exr);
-    EXPECT_EQ(fr.width, 160);
-    EXPECT_EQ(fr.height, 90);
+    frames.push_back(readExr(exr));
+    const ExrFrame& fr = frames.back();
+    EXPECT_EQ(fr.width, kWidth);
+    EXPECT_EQ(fr.height, kHeight);
     EXPECT_EQ(fr.frame, f);
     EXPECT_NEAR(fr.t, expectedT[f], 1e-3);  // the header's t follows the curve
     double coverage = 0;
     for (size_t i = 3; i < fr.rgba.size(); i += 4) coverage += fr.rgba[i];
     EXPECT_GT(coverage, 50) << "frame " << f << " shows no character";
   }
-  // Per-stage outputs stay under build/<name>/.
+  // Per-stage outputs stay under build/<name>/, the timing report beside them.
   EXPECT_TRUE(std::filesystem::exists(dir.file("build/tiny/unified.json")));
   EXPECT_TRUE(std::filesystem::exists(dir.file("build/tiny/frames/blend.0001.ply")));
+  std::string timing = testing::readText(dir.file("build/tiny/timing.md"));
+  for (const char* stage :
+       {"| segment | 2 |", "| voxelize | 2 |", "| render | 3 |", "| video | 1 |"})
+    EXPECT_NE(timing.find(stage), std::string::npos) << stage << "\n" << timing;
+
+  // The ends: t = 0 is the source and t = 1 the target, each posed as the shot poses it.
+  ExrFrame src =
+      renderPosed(dir, kSource, dir.file("build/tiny/frames/pose.0000.json"), true, "source_ref");
+  ExrFrame dst =
+      renderPosed(dir, kTarget, dir.file("build/tiny/frames/pose.0002.json"), false, "target_ref");
+  const double first = iou(silhouette(frames[0]), silhouette(src));
+  const double last = iou(silhouette(frames[2]), silhouette(dst));
+  const double crossed = iou(silhouette(frames[0]), silhouette(dst));
+  std::printf(
+      "[ ends     ] alpha IoU: first frame vs source %.3f, last frame vs target %.3f "
+      "(first vs target %.3f)\n",
+      first, last, crossed);
+  EXPECT_GE(first, 0.9);
+  EXPECT_GE(last, 0.9);
+  EXPECT_LT(crossed, first) << "the check cannot tell the characters apart";
+
+  // Assembled outputs: an MP4 with every frame and the contact sheet.
+  rc = runCommand(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
+      "-of csv=p=0 '" +
+          dir.file("renders/tiny/tiny.mp4") + "'",
+      &out, &err);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_EQ(std::stoi(out), 3) << out;
+  EXPECT_GT(std::filesystem::file_size(dir.file("renders/tiny/contact_sheet.png")), 1000u);
 
   rc = runCommand("cd '" + dir.path() + "' && ninja -f build/tiny/build.ninja", &out, &err);
   ASSERT_EQ(rc, 0) << out << err;
@@ -62,10 +155,13 @@ TEST(ShotEndToEnd, TinyShotRendersEveryFrameAndASecondNinjaDoesNothing) {
   EXPECT_EQ(rc, 0) << out << err;
 
   // A camera change re-renders every frame but re-blends none.
-  rc = runCommand("(cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan tiny.yaml --quiet"
-                  " --set 'camera={azimuth: 90}' && ninja -f build/tiny/build.ninja -n)", &out, &err);
+  rc = runCommand("(cd '" + dir.path() + "' && '" + kBin +
+                      "/charmix-shot' plan tiny.yaml --quiet"
+                      " --set 'camera={azimuth: 90}' && ninja -f build/tiny/build.ninja -n)",
+                  &out, &err);
   ASSERT_EQ(rc, 0) << out << err;
   EXPECT_NE(out.find("render 0002"), std::string::npos) << out;
+  EXPECT_NE(out.find("video "), std::string::npos) << out;  // new frames, new video
   EXPECT_EQ(out.find("blend "), std::string::npos) << out;
   EXPECT_EQ(out.find("pose "), std::string::npos) << out;
   rc = runCommand("cd '" + dir.path() + "' && make -q -f build/tiny/Makefile", &out, &err);
@@ -76,14 +172,23 @@ TEST(ShotEndToEnd, BadShotExitsTwoWithOneLineNamingFileKeyAndLine) {
   TempDir dir;
   writeText(dir.file("bad.yaml"), tinyShot() + "render_size: 5\n");
   std::string out, err;
-  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan bad.yaml", &out, &err);
+  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan bad.yaml", &out,
+                      &err);
   EXPECT_EQ(rc, 2);
   EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
-  EXPECT_NE(err.find("charmix-shot: error: bad.yaml: render_size (line 10): unknown key"), std::string::npos) << err;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("build/tiny/build.ninja")));  // nothing half-planned
+  EXPECT_NE(err.find("charmix-shot: error: bad.yaml: render_size (line 11): unknown key"),
+            std::string::npos)
+      << err;
+  EXPECT_FALSE(
+      std::filesystem::exists(dir.file("build/tiny/build.ninja")));  // nothing half-planned
 
-  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan bad.yaml -j 2", &out, &err);
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan bad.yaml -j 2", &out,
+                  &err);
   EXPECT_EQ(rc, 2) << err;
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml --dry-run",
+                  &out, &err);
+  EXPECT_EQ(rc, 2) << err;
+  EXPECT_NE(err.find("--dry-run applies to submit, not run"), std::string::npos) << err;
 }
 
 }  // namespace

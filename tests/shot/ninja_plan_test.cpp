@@ -18,8 +18,8 @@ std::string edgeFor(const std::string& ninja, const std::string& output) {
   std::string line, edge;
   bool inside = false;
   while (std::getline(in, line)) {
-    if (line.rfind("build ", 0) == 0) inside = line.find(" " + output) != std::string::npos &&
-                                              line.find(output) < line.find(": ");
+    if (line.rfind("build ", 0) == 0)
+      inside = line.find(" " + output) != std::string::npos && line.find(output) < line.find(": ");
     if (inside) edge += line + "\n";
   }
   return edge;
@@ -36,7 +36,8 @@ class NinjaPlan : public ::testing::Test {
               "frames: {start: 0, end: 4}\nt: {keys: [[0, 0], [4, 1]]}\n");
   }
   Plan plan(const std::vector<std::string>& overrides = {}) {
-    return planShot(loadShot(dir.file("shot.yaml"), overrides), {"shot.yaml", overrides, "/opt/charmix/bin"});
+    return planShot(loadShot(dir.file("shot.yaml"), overrides),
+                    {"shot.yaml", overrides, "/opt/charmix/bin", ""});
   }
   TempDir dir;
 };
@@ -45,9 +46,10 @@ TEST_F(NinjaPlan, HasOneEdgePerStageOutputAndFrame) {
   Plan p = plan();
   ASSERT_EQ(p.frames.size(), 5u);
   EXPECT_EQ(p.ninjaPath, "build/p/build.ninja");
-  for (const char* out : {"build/p/source/rig.json", "build/p/target/parts.vdb", "build/p/correspondence.json",
-                          "build/p/unified.json", "build/p/frames/pose.0003.json", "build/p/frames/blend.0003.vdb",
-                          "renders/p/beauty.0003.exr"})
+  for (const char* out :
+       {"build/p/source/rig.json", "build/p/target/parts.vdb", "build/p/correspondence.json",
+        "build/p/unified.json", "build/p/frames/pose.0003.json", "build/p/frames/blend.0003.vdb",
+        "renders/p/beauty.0003.exr"})
     EXPECT_FALSE(edgeFor(p.ninja, out).empty()) << out;
   // The .gltf's buffer is an input of segmenting it, the stages are inputs of their edges.
   std::string seg = edgeFor(p.ninja, "build/p/target/rig.json");
@@ -55,8 +57,11 @@ TEST_F(NinjaPlan, HasOneEdgePerStageOutputAndFrame) {
   EXPECT_NE(seg.find("/opt/charmix/bin/charmix-segment"), std::string::npos) << seg;
   // A frame's blend depends on its pose and both part fields, not on other frames.
   std::string blend = edgeFor(p.ninja, "build/p/frames/blend.0002.vdb");
-  EXPECT_NE(blend.find("stage build/p/frames/pose.0002.json build/p/source/parts.vdb build/p/target/parts.vdb"),
-            std::string::npos) << blend;
+  EXPECT_NE(
+      blend.find(
+          "stage build/p/frames/pose.0002.json build/p/source/parts.vdb build/p/target/parts.vdb"),
+      std::string::npos)
+      << blend;
   EXPECT_EQ(blend.find("0001"), std::string::npos) << blend;
 }
 
@@ -71,8 +76,10 @@ TEST_F(NinjaPlan, ACameraChangeLeavesEveryBlendEdgeAlone) {
   Plan a = plan(), b = plan({"camera={turntable: 5}"});
   for (int f = 0; f < 5; ++f) {
     std::string n = "000" + std::to_string(f);
-    EXPECT_EQ(edgeFor(a.ninja, "build/p/frames/blend." + n + ".vdb"), edgeFor(b.ninja, "build/p/frames/blend." + n + ".vdb"));
-    EXPECT_NE(edgeFor(a.ninja, "renders/p/beauty." + n + ".exr"), edgeFor(b.ninja, "renders/p/beauty." + n + ".exr"));
+    EXPECT_EQ(edgeFor(a.ninja, "build/p/frames/blend." + n + ".vdb"),
+              edgeFor(b.ninja, "build/p/frames/blend." + n + ".vdb"));
+    EXPECT_NE(edgeFor(a.ninja, "renders/p/beauty." + n + ".exr"),
+              edgeFor(b.ninja, "renders/p/beauty." + n + ".exr"));
   }
 }
 
@@ -81,8 +88,10 @@ TEST_F(NinjaPlan, AChangedTKeyChangesOnlyTheFramesWhoseTChanged) {
   Plan a = plan(), b = plan({"t={keys: [[0, 0], [2, 0.5], [4, 0.8]]}"});
   for (int f = 0; f < 5; ++f) {
     std::string out = "build/p/frames/blend.000" + std::to_string(f) + ".vdb";
-    if (f <= 2) EXPECT_EQ(edgeFor(a.ninja, out), edgeFor(b.ninja, out)) << f;
-    else EXPECT_NE(edgeFor(a.ninja, out), edgeFor(b.ninja, out)) << f;
+    if (f <= 2)
+      EXPECT_EQ(edgeFor(a.ninja, out), edgeFor(b.ninja, out)) << f;
+    else
+      EXPECT_NE(edgeFor(a.ninja, out), edgeFor(b.ninja, out)) << f;
   }
 }
 
@@ -90,29 +99,74 @@ TEST_F(NinjaPlan, HoldFramePosesEveryFrameAtOneClipFrameWhileTheRenderFrameMoves
   Plan p = plan({"animation.hold_frame=7", "camera={turntable: 5}"});
   for (int f = 0; f < 5; ++f) {
     std::string n = "000" + std::to_string(f);
-    EXPECT_NE(edgeFor(p.ninja, "build/p/frames/pose." + n + ".json").find("--frame 7 "), std::string::npos) << f;
-    EXPECT_NE(edgeFor(p.ninja, "renders/p/beauty." + n + ".exr").find("--frame " + std::to_string(f) + " "),
-              std::string::npos) << f;
+    EXPECT_NE(edgeFor(p.ninja, "build/p/frames/pose." + n + ".json").find("--frame 7 "),
+              std::string::npos)
+        << f;
+    EXPECT_NE(edgeFor(p.ninja, "renders/p/beauty." + n + ".exr")
+                  .find("--frame " + std::to_string(f) + " "),
+              std::string::npos)
+        << f;
   }
 }
 
 TEST_F(NinjaPlan, MakefileEdgesDependOnTheirCommandStamps) {
   Plan p = plan();
   ASSERT_EQ(p.makefilePath, "build/p/Makefile");
-  // segment x2, voxelize x2, correspond, unify, and pose/blend/render per frame
-  EXPECT_EQ(p.commandStamps.size(), 6u + 3u * 5u);
+  // segment x2, voxelize x2, correspond, unify, pose/blend/render per frame, video, sheet
+  EXPECT_EQ(p.commandStamps.size(), 6u + 3u * 5u + 2u);
   for (const auto& [path, cmd] : p.commandStamps) {
-    EXPECT_NE(p.makefile.find(path + "\n"), std::string::npos) << path;  // a prerequisite of its edge
-    EXPECT_NE(p.makefile.find("\t" + cmd), std::string::npos) << path;    // and the recipe it stands for
+    EXPECT_NE(p.makefile.find(path + "\n"), std::string::npos)
+        << path;  // a prerequisite of its edge
+    EXPECT_NE(p.makefile.find("\t" + cmd), std::string::npos)
+        << path;  // and the recipe it stands for
   }
-  EXPECT_NE(p.makefile.find("build/p/frames/blend.0001.vdb build/p/frames/blend.0001.ply &:"), std::string::npos);
+  EXPECT_NE(p.makefile.find("build/p/frames/blend.0001.vdb build/p/frames/blend.0001.ply &:"),
+            std::string::npos);
+}
+
+TEST_F(NinjaPlan, AssemblesTheVideoFromEveryFrameAndBuildsItByDefault) {
+  Plan p = plan({"animation.fps=24"});
+  EXPECT_EQ(p.video, "renders/p/p.mp4");
+  EXPECT_EQ(p.contactSheet, "renders/p/contact_sheet.png");
+  // Each render also writes the frame's composite; the video encodes them all, in order.
+  std::string video = edgeFor(p.ninja, p.video);
+  std::string frames;
+  for (int f = 0; f < 5; ++f) {
+    std::string png = "build/p/frames/video.000" + std::to_string(f) + ".png";
+    frames += " " + png;
+    EXPECT_NE(edgeFor(p.ninja, png).find("--preview " + png), std::string::npos) << png;
+  }
+  EXPECT_NE(video.find(": stage" + frames + " |"), std::string::npos) << video;
+  EXPECT_NE(video.find("/opt/charmix/scripts/png-to-mp4 --fps 24 renders/p/p.mp4" + frames),
+            std::string::npos)
+      << video;
+  // With render.preview the composites are the previews beside the EXRs.
+  Plan withPreviews = plan({"render.preview=true"});
+  EXPECT_NE(edgeFor(withPreviews.ninja, withPreviews.video).find(" renders/p/beauty.0004.png"),
+            std::string::npos);
+  // The sheet shows the first and the last frame (all five here), labelled with their t.
+  std::string sheet = edgeFor(p.ninja, p.contactSheet);
+  EXPECT_NE(sheet.find("-l 'frame 0  t=0.00' renders/p/beauty.0000.exr"), std::string::npos)
+      << sheet;
+  EXPECT_NE(
+      sheet.find("-l 'frame 4  t=1.00' renders/p/beauty.0004.exr -o renders/p/contact_sheet.png"),
+      std::string::npos)
+      << sheet;
+  EXPECT_NE(p.ninja.find("build all: phony frames video contact_sheet\ndefault all\n"),
+            std::string::npos);
+  // make's default goal is its first rule: all, before any file's rule.
+  EXPECT_LT(p.makefile.find("\nall: frames video contact_sheet\n"), p.makefile.find("\nbuild/p/"));
+  // An explicit scripts folder (found beside the executables) is used as given.
+  Plan q = planShot(loadShot(dir.file("shot.yaml")),
+                    {"shot.yaml", {}, "/opt/charmix/bin", "/src/charmix/scripts"});
+  EXPECT_NE(edgeFor(q.ninja, q.video).find("/src/charmix/scripts/png-to-mp4 "), std::string::npos);
 }
 
 TEST_F(NinjaPlan, EscapesPathsForNinjaAndTheShell) {
   writeText(dir.file("with space.glb"), "x");
   Plan p = plan({"source=with space.glb"});
   std::string seg = edgeFor(p.ninja, "build/p/source/rig.json");
-  EXPECT_NE(seg.find("with$ space.glb"), std::string::npos) << seg;    // build line
+  EXPECT_NE(seg.find("with$ space.glb"), std::string::npos) << seg;  // build line
   EXPECT_NE(seg.find("'" + dir.file("with space.glb") + "'"), std::string::npos) << seg;  // command
 }
 

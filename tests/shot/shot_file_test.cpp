@@ -63,14 +63,14 @@ TEST_F(ShotFile, ReadsAMinimalShotWithDefaults) {
 TEST_F(ShotFile, ReadsEveryKey) {
   writeText(dir.file("corr.json"), "{}");
   writeText(dir.file("anim.glb"), "x");
-  Shot s = loadShot(write(
-      "version: 1\nname: full\nsource: a.glb\ntarget: b.gltf\ncorrespondence: corr.json\n"
-      "animation: {clip: 'rig:anim.glb:Run', loop: false, fps: 24, root_motion: remove}\n"
-      "frames: {start: 2, end: 9}\nt: {keys: [[2, 0, smoothstep], [9, 1]]}\n"
-      "voxel: {resolution: 64}\nblend: {mode: rigid, voxel_size: 0.01}\n"
-      "camera: {position: [0, 1, 5], look_at: [0, 1, 0], fov: 40}\n"
-      "render: {width: 320, height: 180, spp: 4, material: clay, preview: true}\n"
-      "output: out/f.##.exr\n"));
+  Shot s = loadShot(
+      write("version: 1\nname: full\nsource: a.glb\ntarget: b.gltf\ncorrespondence: corr.json\n"
+            "animation: {clip: 'rig:anim.glb:Run', loop: false, fps: 24, root_motion: remove}\n"
+            "frames: {start: 2, end: 9}\nt: {keys: [[2, 0, smoothstep], [9, 1]]}\n"
+            "voxel: {resolution: 64}\nblend: {mode: rigid, voxel_size: 0.01}\n"
+            "camera: {position: [0, 1, 5], look_at: [0, 1, 0], fov: 40}\n"
+            "render: {width: 320, height: 180, spp: 4, material: clay, preview: true}\n"
+            "output: out/f.##.exr\n"));
   EXPECT_EQ(s.correspondence, dir.file("corr.json"));
   EXPECT_EQ(s.clip, "rig:" + dir.file("anim.glb") + ":Run");
   EXPECT_EQ(s.clipFile, dir.file("anim.glb"));
@@ -90,7 +90,8 @@ TEST_F(ShotFile, ReadsEveryKey) {
 }
 
 TEST_F(ShotFile, SetOverridesAreValidatedLikeTheFile) {
-  Shot s = loadShot(write(base + "render: {spp: 64}\n"), {"render.spp=4", "camera={turntable: 24}"});
+  Shot s =
+      loadShot(write(base + "render: {spp: 64}\n"), {"render.spp=4", "camera={turntable: 24}"});
   EXPECT_EQ(s.spp, 4);
   EXPECT_EQ(s.camera.kind, ShotCamera::Turntable);
   EXPECT_EQ(s.camera.turntableFrames, 24);
@@ -107,7 +108,8 @@ TEST_F(ShotFile, UnknownKeyNamesItsPathAndLine) {
 
 TEST_F(ShotFile, WrongTypeNamesWhatWasExpected) {
   std::string e = errorOf("render: {spp: lots}\n");
-  EXPECT_NE(e.find("render.spp (line 7): expected a whole number, got 'lots'"), std::string::npos) << e;
+  EXPECT_NE(e.find("render.spp (line 7): expected a whole number, got 'lots'"), std::string::npos)
+      << e;
   e = errorOf("voxel: 48\n");
   EXPECT_NE(e.find("voxel (line 7): expected a map"), std::string::npos) << e;
   e = errorOf("camera: {position: [0, 1], look_at: [0, 0, 0]}\n");
@@ -115,7 +117,8 @@ TEST_F(ShotFile, WrongTypeNamesWhatWasExpected) {
 }
 
 TEST_F(ShotFile, MissingFileNamesTheKeyAndWhereItLooked) {
-  std::string p = write("version: 1\nname: x\nsource: nope.glb\ntarget: b.gltf\nframes: {end: 1}\n");
+  std::string p =
+      write("version: 1\nname: x\nsource: nope.glb\ntarget: b.gltf\nframes: {end: 1}\n");
   try {
     loadShot(p);
     FAIL();
@@ -127,7 +130,8 @@ TEST_F(ShotFile, MissingFileNamesTheKeyAndWhereItLooked) {
   std::string e = errorOf("correspondence: missing.json\n");
   EXPECT_NE(e.find("correspondence (line 7): no such file"), std::string::npos) << e;
   e = errorOf("", {"animation.clip=rig:absent.glb:Walk"});
-  EXPECT_NE(e.find("animation.clip (from --set): no such file: absent.glb"), std::string::npos) << e;
+  EXPECT_NE(e.find("animation.clip (from --set): no such file: absent.glb"), std::string::npos)
+      << e;
 }
 
 TEST_F(ShotFile, RejectsOtherVersionsAndAShotWithoutOne) {
@@ -136,21 +140,26 @@ TEST_F(ShotFile, RejectsOtherVersionsAndAShotWithoutOne) {
   try {
     loadShot(p);
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("version (line 1): unsupported shot version '2'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version (line 1): unsupported shot version '2'"),
+              std::string::npos)
+        << e.what();
   }
   p = write("name: x\nsource: a.glb\n");
   try {
     loadShot(p);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("version (line 1): missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("version (line 1): missing"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST_F(ShotFile, BadTInterpolationListsTheChoices) {
   std::string e = errorOf("t:\n  keys:\n    - [0, 0, linear]\n    - [4, 1, cubic]\n");
-  EXPECT_NE(e.find("t.keys[1][2] (line 10): unknown interpolation 'cubic' (linear, smoothstep or hold)"),
-            std::string::npos) << e;
+  EXPECT_NE(
+      e.find("t.keys[1][2] (line 10): unknown interpolation 'cubic' (linear, smoothstep or hold)"),
+      std::string::npos)
+      << e;
   e = errorOf("t: {keys: [[3, 0], [1, 1]]}\n");
   EXPECT_NE(e.find("t.keys[1][0] (line 7): frame 1 does not follow"), std::string::npos) << e;
   e = errorOf("t: 1.5\n");
@@ -159,7 +168,9 @@ TEST_F(ShotFile, BadTInterpolationListsTheChoices) {
 
 TEST_F(ShotFile, BadSetSaysItCameFromTheCommandLine) {
   std::string e = errorOf("", {"render.spp=many"});
-  EXPECT_NE(e.find("render.spp (from --set): expected a whole number, got 'many'"), std::string::npos) << e;
+  EXPECT_NE(e.find("render.spp (from --set): expected a whole number, got 'many'"),
+            std::string::npos)
+      << e;
   e = errorOf("", {"render.colour=red"});
   EXPECT_NE(e.find("render.colour (from --set): unknown key"), std::string::npos) << e;
   e = errorOf("", {"render.spp"});
@@ -168,20 +179,51 @@ TEST_F(ShotFile, BadSetSaysItCameFromTheCommandLine) {
   EXPECT_NE(e.find("--set camera.azimuth: camera is not a map"), std::string::npos) << e;
 }
 
-TEST_F(ShotFile, RejectsOtherMistakes) {
+TEST_F(ShotFile, RejectsMissingKeysBadNamesClipsAndCameras) {
   try {
-    loadShot(write("version: 1\nname: x\nsource: a.glb\ntarget: b.gltf\nframes: {start: 5, end: 2}\n"));
+    loadShot(write("version: 1\nname: x\nsource: a.glb\nframes: {end: 1}\n"));
     ADD_FAILURE();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("frames.end (line 5): 2 is before frames.start 5"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("target (line 1): missing (required)"), std::string::npos)
         << e.what();
   }
-  EXPECT_NE(errorOf("camera: orbit\n").find("camera (line 7): expected auto or a map"), std::string::npos);
+  EXPECT_NE(
+      errorOf("", {"name=my shot"}).find("name (from --set): 'my shot' must be letters, digits"),
+      std::string::npos);
+  std::string e = errorOf("", {"animation.clip=Run"});
+  EXPECT_NE(e.find("animation.clip (from --set): expected source:NAME, source:#N"),
+            std::string::npos)
+      << e;
+  e = errorOf("camera: {turntable: 24, position: [0, 1, 5], look_at: [0, 1, 0]}\n");
+  EXPECT_NE(e.find("camera (line 7): position/look_at/fov (a fixed camera) cannot be combined"),
+            std::string::npos)
+      << e;
+  writeText(dir.file("corr.json"), "{}");
+  writeText(dir.file("edits.json"), "{}");
+  e = errorOf("correspondence: corr.json\nedits: edits.json\n");
+  EXPECT_NE(e.find("edits (line 8): edits apply to an automatic correspondence"), std::string::npos)
+      << e;
+}
+
+TEST_F(ShotFile, RejectsOtherMistakes) {
+  try {
+    loadShot(
+        write("version: 1\nname: x\nsource: a.glb\ntarget: b.gltf\nframes: {start: 5, end: 2}\n"));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frames.end (line 5): 2 is before frames.start 5"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(errorOf("camera: orbit\n").find("camera (line 7): expected auto or a map"),
+            std::string::npos);
   EXPECT_NE(errorOf("output: renders/x/beauty.exr\n").find("output (line 7): needs one run of '#'"),
             std::string::npos);
-  EXPECT_NE(errorOf("blend: {mode: advect}\n").find("blend.mode (line 7): 'advect' is not available"),
-            std::string::npos);
-  EXPECT_NE(errorOf("render: {material: chrome}\n").find("render.material (line 7): expected clay or parts"),
+  EXPECT_NE(
+      errorOf("blend: {mode: magic}\n").find("blend.mode (line 7): 'magic' is not a blend mode"),
+      std::string::npos);
+  EXPECT_NE(errorOf("render: {material: chrome}\n")
+                .find("render.material (line 7): expected clay or parts"),
             std::string::npos);
   std::string p = write("version: 1\nname: x\nsource: [a.glb\n");
   try {

@@ -1,0 +1,58 @@
+// charmix-eval: measurements of stage outputs (distances, volume, components,
+// correspondence accuracy, silhouette IoU) as a table and a charmix.eval/1 JSON report.
+#include <cstdio>
+
+#include "core/cli.h"
+#include "core/errors.h"
+#include "eval/eval.h"
+
+int main(int argc, char** argv) {
+  using namespace charmix;
+  return guardedMain("charmix-eval", [&] {
+    CommandLine cli("charmix-eval",
+                    "Measures stage outputs read from files and prints a table (and writes a\n"
+                    "JSON report with -o). Surfaces are .ply meshes or .vdb level sets (their\n"
+                    "zero crossing). --a alone: area, enclosed volume, components; --a and --b:\n"
+                    "also the Chamfer distance both ways (mean, p95, max) in world units and\n"
+                    "voxels. --correspondence with --labels: bone-level accuracy against a\n"
+                    "charmix.correspondence-labels/1 file. --alpha-a with --alpha-b: silhouette\n"
+                    "IoU of two charmix-render EXR frames.",
+                    {},
+                    {{"a", "FILE", "", "surface (.ply or .vdb)"},
+                     {"b", "FILE", "", "second surface, compared with --a"},
+                     {"voxel-size", "H", "",
+                      "world units per voxel for voxel figures (default: the level set's, else "
+                      "1/128 of the largest extent)"},
+                     {"samples", "N", "50000", "area-uniform points per surface for distances"},
+                     {"drop-pockets", "", "",
+                      "distances between outer surfaces: leave out sealed inner pockets"},
+                     {"correspondence", "FILE", "", "correspondence.json to score"},
+                     {"labels", "FILE", "", "label file (charmix.correspondence-labels/1)"},
+                     {"alpha-a", "EXR", "", "rendered frame"},
+                     {"alpha-b", "EXR", "", "rendered frame compared with --alpha-a (same camera)"},
+                     {"alpha-threshold", "A", "0.5", "coverage above which a pixel is inside"},
+                     {"output", "FILE", "", "JSON report to write (charmix.eval/1)"},
+                     {"force", "", "", "replace files charmix did not write"},
+                     {"quiet", "", "", "print nothing on success"}});
+    if (!cli.parse(argc, argv)) return 0;
+    EvalSettings s;
+    s.a = cli.value("a");
+    s.b = cli.value("b");
+    if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-12, 1e12);
+    s.samples = cli.integer("samples", 1, 100000000);
+    s.dropPockets = cli.flag("drop-pockets");
+    s.correspondence = cli.value("correspondence");
+    s.labels = cli.value("labels");
+    s.alphaA = cli.value("alpha-a");
+    s.alphaB = cli.value("alpha-b");
+    s.alphaThreshold = cli.number("alpha-threshold", 1e-6, 1 - 1e-6);
+    s.output = cli.value("output");
+    s.force = cli.flag("force");
+    EvalReport r = runEval(s);
+    if (!cli.flag("quiet")) {
+      std::fputs(evalTable(r).c_str(), stdout);
+      if (!s.output.empty()) std::printf("wrote %s\n", s.output.c_str());
+    }
+    return 0;
+  });
+}

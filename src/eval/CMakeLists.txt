@@ -1,0 +1,7 @@
+target_sources(charmix PRIVATE
+  correspondence_score.cpp
+  eval.cpp
+  eval_surface.cpp
+  silhouette.cpp
+  surface_distance.cpp
+  surface_measures.cpp)

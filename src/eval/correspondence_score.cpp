@@ -1,0 +1,137 @@
+#include "eval/correspondence_score.h"
+
+#include <algorithm>
+#include <set>
+
+#include "core/errors.h"
+#include "io/file_bytes.h"
+#include "io/json_fields.h"
+
+namespace charmix {
+namespace {
+
+std::map<std::string, LabelGroup> readGroups(const JsonField& f) {
+  if (!f.json().is_object()) f.fail("expected an object of groups");
+  std::map<std::string, LabelGroup> out;
+  std::set<std::string> seen;
+  for (auto it = f.json().begin(); it != f.json().end(); ++it) {
+    JsonField g = f[it.key()];
+    LabelGroup lg;
+    JsonField bones = g["bones"];
+    for (size_t i = 0; i < bones.size(); ++i) {
+      lg.bones.push_back(bones[i].string());
+      if (!seen.insert(lg.bones.back()).second)
+        bones[i].fail("bone '" + lg.bones.back() + "' is already in another group");
+    }
+    if (g.has("accept")) {
+      JsonField accept = g["accept"];
+      for (size_t i = 0; i < accept.size(); ++i) lg.accept.push_back(accept[i].string());
+    }
+    if (g.has("void_ok")) lg.voidOk = g["void_ok"].boolean();
+    out[it.key()] = lg;
+  }
+  return out;
+}
+
+void checkAccepts(const JsonField& groups, const std::map<std::string, LabelGroup>& mine,
+                  const std::map<std::string, LabelGroup>& theirs) {
+  for (const auto& [name, g] : mine)
+    for (size_t i = 0; i < g.accept.size(); ++i)
+      if (!theirs.count(g.accept[i]))
+        groups[name]["accept"][i].fail("'" + g.accept[i] +
+                                       "' is not a group of the other character");
+}
+
+}  // namespace
+
+CorrespondenceLabels readCorrespondenceLabels(const std::string& path) {
+  std::vector<unsigned char> bytes = readFileBytes(path);
+  nlohmann::json doc = JsonField::parse(std::string(bytes.begin(), bytes.end()), path);
+  JsonField root(doc, path, "");
+  root["format"].expectString(kCorrespondenceLabelsFormat);
+  CorrespondenceLabels l;
+  l.file = path;
+  l.source = root["source"].string();
+  l.target = root["target"].string();
+  if (root.has("identity")) l.identity = root["identity"].boolean();
+  l.sourceGroups = readGroups(root["source_groups"]);
+  l.targetGroups = readGroups(root["target_groups"]);
+  checkAccepts(root["source_groups"], l.sourceGroups, l.targetGroups);
+  checkAccepts(root["target_groups"], l.targetGroups, l.sourceGroups);
+  return l;
+}
+
+void checkLabelsMatch(const CorrespondenceLabels& labels, const Correspondence& c) {
+  std::set<std::string> src, dst;
+  for (const CorrespondencePair& p : c.pairs) {
+    src.insert(p.source.begin(), p.source.end());
+    dst.insert(p.target.begin(), p.target.end());
+  }
+  auto check = [&](const std::map<std::string, LabelGroup>& groups,
+                   const std::set<std::string>& bones, const char* key,
+                   const std::string& character) {
+    for (const auto& [name, g] : groups)
+      for (size_t i = 0; i < g.bones.size(); ++i)
+        if (!bones.count(g.bones[i]))
+          throw InputError(
+              labels.file, std::string(key) + "." + name + ".bones[" + std::to_string(i) + "]",
+              "'" + g.bones[i] + "' is not a bone of " + character + " in the correspondence");
+  };
+  check(labels.sourceGroups, src, "source_groups", "the source (" + c.source.name + ")");
+  check(labels.targetGroups, dst, "target_groups", "the target (" + c.target.name + ")");
+}
+
+LabelScore scoreCorrespondence(const CorrespondenceLabels& labels, const Correspondence& c) {
+  // Partners of every bone, by name, from the pairs.
+  std::map<std::string, std::vector<std::string>> partnerS, partnerD;
+  for (const CorrespondencePair& p : c.pairs) {
+    for (const std::string& s : p.source) {
+      auto& v = partnerS[s];
+      v.insert(v.end(), p.target.begin(), p.target.end());
+    }
+    for (const std::string& d : p.target) {
+      auto& v = partnerD[d];
+      v.insert(v.end(), p.source.begin(), p.source.end());
+    }
+  }
+  LabelScore score;
+  auto side = [&](const std::map<std::string, LabelGroup>& mine,
+                  const std::map<std::string, LabelGroup>& theirs,
+                  const std::map<std::string, std::vector<std::string>>& partners,
+                  const char* tag) {
+    static const std::vector<std::string> none;
+    for (const auto& [name, g] : mine) {
+      std::set<std::string> allowed;
+      for (const std::string& a : g.accept) {
+        auto t = theirs.find(a);
+        if (t != theirs.end()) allowed.insert(t->second.bones.begin(), t->second.bones.end());
+      }
+      for (const std::string& bone : g.bones) {
+        auto found = partners.find(bone);
+        const std::vector<std::string>& got = found != partners.end() ? found->second : none;
+        bool right;
+        if (g.accept.empty())
+          right = got.empty();
+        else if (got.empty())
+          right = g.voidOk;
+        else
+          right = std::all_of(got.begin(), got.end(),
+                              [&](const std::string& x) { return allowed.count(x) > 0; });
+        ++score.bones;
+        if (right) {
+          ++score.bonesRight;
+        } else {
+          std::string w = std::string(tag) + ":" + bone + " ->";
+          for (const std::string& x : got) w += " " + x;
+          if (got.empty()) w += " void";
+          score.wrong.push_back(w);
+        }
+      }
+    }
+  };
+  side(labels.sourceGroups, labels.targetGroups, partnerS, "src");
+  side(labels.targetGroups, labels.sourceGroups, partnerD, "dst");
+  return score;
+}
+
+}  // namespace charmix

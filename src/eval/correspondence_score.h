@@ -1,0 +1,57 @@
+/// @file correspondence_score.h
+/// @brief Correspondence accuracy against a label file (format
+/// "charmix.correspondence-labels/1", tests/data/labels): bone-level accuracy and whether
+/// every labelled bone of a pair is right (supplement Table 1's measure).
+///
+/// Label files group each character's bones semantically ("arm.L", "torso") and say
+/// which groups of the other character a group's bones may pair with (`accept`). A bone
+/// is right when every partner it has lies in an accepted group; when it has no partner
+/// (void) it is right only if its group accepts nothing (the other side has no such
+/// part) or the group sets `void_ok` (it has more bones than its counterpart, or holds
+/// a detached root such as an IK foot). Bones in no group are not scored.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "io/correspondence_json.h"
+
+namespace charmix {
+
+inline constexpr const char* kCorrespondenceLabelsFormat = "charmix.correspondence-labels/1";
+
+struct LabelGroup {
+  std::vector<std::string> bones;   ///< bone names of this character
+  std::vector<std::string> accept;  ///< groups of the other character a partner may lie in
+  bool voidOk = false;
+};
+
+struct CorrespondenceLabels {
+  std::string file;            ///< the label file, for messages
+  std::string source, target;  ///< character names (the bundled folders' names)
+  bool identity = false;       ///< same skeleton: the answer is the identity by bone name
+  std::map<std::string, LabelGroup> sourceGroups, targetGroups;
+};
+
+/// Reads and checks a label file: the format, each group's bones (a bone in one group
+/// per side) and that every `accept` names a group of the other side.
+/// @throws InputError naming the file and the key path.
+CorrespondenceLabels readCorrespondenceLabels(const std::string& path);
+
+struct LabelScore {
+  int bonesRight = 0, bones = 0;
+  bool fullyRight() const { return bonesRight == bones; }
+  /// "src:BONE -> PARTNERS" (or "-> void") for each wrong bone, source side first.
+  std::vector<std::string> wrong;
+};
+
+/// Checks that every labelled bone is a bone of the correspondence (a label file for
+/// another character pair, or a misspelt name, would otherwise score as void).
+/// @throws InputError naming `labels.file` and the group's key path.
+void checkLabelsMatch(const CorrespondenceLabels& labels, const Correspondence& c);
+
+/// Scores the pairs of `c` (bones by name) against the labels.
+LabelScore scoreCorrespondence(const CorrespondenceLabels& labels, const Correspondence& c);
+
+}  // namespace charmix

@@ -1,0 +1,271 @@
+#include "eval/eval.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/skeleton.h"
+#include "core/version.h"
+#include "io/file_bytes.h"
+#include "io/json_fields.h"
+
+namespace charmix {
+namespace {
+
+void checkSettings(const EvalSettings& s) {
+  if (!s.b.empty() && s.a.empty()) throw ConfigError("--b needs --a");
+  if (s.a.empty() && s.correspondence.empty() && s.alphaA.empty())
+    throw ConfigError(
+        "nothing to measure: give --a (and --b), --correspondence with --labels, or --alpha-a with "
+        "--alpha-b");
+  if (s.correspondence.empty() != s.labels.empty())
+    throw ConfigError("--correspondence and --labels go together");
+  if (s.alphaA.empty() != s.alphaB.empty())
+    throw ConfigError("--alpha-a and --alpha-b go together");
+  if (!(s.voxelSize >= 0)) throw ConfigError("--voxel-size must be positive");
+  if (s.samples < 1) throw ConfigError("--samples must be at least 1");
+  if (!(s.alphaThreshold > 0 && s.alphaThreshold < 1))
+    throw ConfigError("--alpha-threshold must lie in (0, 1)");
+}
+
+ShapeReport measureShape(const EvalSurface& s) {
+  ShapeReport r;
+  r.file = s.file;
+  r.vertices = static_cast<int>(s.positions.size());
+  r.triangles = static_cast<int>(s.triangles.size());
+  r.area = surfaceArea(s);
+  r.volume = enclosedVolume(s);
+  r.components = surfaceComponents(s);
+  return r;
+}
+
+double largestExtent(const EvalSurface& s, Box* box) {
+  for (const Vec3& p : s.positions) box->extend(p);
+  Vec3 e = box->extents();
+  return std::max({e.x, e.y, e.z});
+}
+
+nlohmann::ordered_json statsJson(const DistanceStats& d, double voxel) {
+  nlohmann::ordered_json j;
+  j["mean"] = d.mean;
+  j["p95"] = d.p95;
+  j["max"] = d.max;
+  j["mean_voxels"] = d.mean / voxel;
+  j["p95_voxels"] = d.p95 / voxel;
+  j["max_voxels"] = d.max / voxel;
+  j["samples"] = d.samples;
+  return j;
+}
+
+nlohmann::ordered_json shapeJson(const ShapeReport& s) {
+  nlohmann::ordered_json j;
+  j["file"] = s.file;
+  j["vertices"] = s.vertices;
+  j["triangles"] = s.triangles;
+  j["area"] = s.area;
+  j["volume"] = s.volume;
+  j["components"] = s.components.total;
+  j["solid_components"] = s.components.solids;
+  j["inner_pockets"] = s.components.pockets;
+  std::vector<double> top(
+      s.components.volumes.begin(),
+      s.components.volumes.begin() + std::min<size_t>(8, s.components.volumes.size()));
+  j["largest_component_volumes"] = top;
+  return j;
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+EvalReport runEval(const EvalSettings& s) {
+  checkSettings(s);
+  if (!s.output.empty()) checkReplaceable(s.output, kEvalFormat, s.force);
+  const auto start = std::chrono::steady_clock::now();
+  EvalReport r;
+  r.settings = s;
+
+  // Read every input before measuring anything, so a bad one fails fast.
+  std::optional<EvalSurface> a, b;
+  if (!s.a.empty()) a = loadEvalSurface(s.a);
+  if (!s.b.empty()) b = loadEvalSurface(s.b);
+  std::optional<Correspondence> corr;
+  std::optional<CorrespondenceLabels> labels;
+  if (!s.correspondence.empty()) {
+    corr = readCorrespondenceJson(s.correspondence);
+    labels = readCorrespondenceLabels(s.labels);
+    checkLabelsMatch(*labels, *corr);
+  }
+  std::optional<ExrFrame> fa, fb;
+  if (!s.alphaA.empty()) {
+    fa = readExr(s.alphaA);
+    fb = readExr(s.alphaB);
+  }
+
+  if (a) {
+    if (s.voxelSize > 0) {
+      r.voxelSize = s.voxelSize;
+      r.voxelSizeFrom = "--voxel-size";
+    } else if (a->voxelSize > 0) {
+      r.voxelSize = a->voxelSize;
+      r.voxelSizeFrom = s.a;
+    } else if (b && b->voxelSize > 0) {
+      r.voxelSize = b->voxelSize;
+      r.voxelSizeFrom = s.b;
+    } else {
+      Box box;
+      double e = largestExtent(*a, &box);
+      if (b) e = largestExtent(*b, &box);
+      r.voxelSize = e / 128;
+      r.voxelSizeFrom = "1/128 of the largest extent";
+      if (!(r.voxelSize > 0)) throw InputError(s.a, "vertex", "the surfaces have no extent");
+    }
+    r.shapeA = measureShape(*a);
+    if (b) {
+      r.shapeB = measureShape(*b);
+      if (s.dropPockets)
+        r.distance = chamferDistance(withoutPockets(*a, &r.pocketsDroppedA),
+                                     withoutPockets(*b, &r.pocketsDroppedB), s.samples);
+      else
+        r.distance = chamferDistance(*a, *b, s.samples);
+    }
+  }
+  if (corr) r.labels = scoreCorrespondence(*labels, *corr);
+  if (fa) r.silhouette = silhouetteOverlap(*fa, *fb, s.alphaThreshold, s.alphaB);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!s.output.empty()) writeFileAtomic(s.output, dumpReadable(evalReportJson(r)) + "\n");
+  return r;
+}
+
+nlohmann::ordered_json evalReportJson(const EvalReport& r) {
+  nlohmann::ordered_json j;
+  j["format"] = kEvalFormat;
+  j["version"] = kVersion;
+  if (r.shapeA) {
+    j["voxel_size"] = r.voxelSize;
+    j["voxel_size_from"] = r.voxelSizeFrom;
+    j["a"] = shapeJson(*r.shapeA);
+  }
+  if (r.shapeB) j["b"] = shapeJson(*r.shapeB);
+  if (r.distance) {
+    const ChamferDistance& d = *r.distance;
+    nlohmann::ordered_json c;
+    c["mean"] = d.mean();
+    c["p95"] = d.p95();
+    c["max"] = d.max();
+    c["mean_voxels"] = d.mean() / r.voxelSize;
+    c["p95_voxels"] = d.p95() / r.voxelSize;
+    c["max_voxels"] = d.max() / r.voxelSize;
+    c["inner_pockets_left_out"] = r.settings.dropPockets;
+    if (r.settings.dropPockets)
+      c["pockets_dropped"] = {{"a", r.pocketsDroppedA}, {"b", r.pocketsDroppedB}};
+    c["a_to_b"] = statsJson(d.aToB, r.voxelSize);
+    c["b_to_a"] = statsJson(d.bToA, r.voxelSize);
+    j["chamfer"] = c;
+  }
+  if (r.labels) {
+    nlohmann::ordered_json c;
+    c["correspondence"] = r.settings.correspondence;
+    c["labels"] = r.settings.labels;
+    c["bones_right"] = r.labels->bonesRight;
+    c["bones"] = r.labels->bones;
+    c["bone_accuracy"] = r.labels->bones ? double(r.labels->bonesRight) / r.labels->bones : 0.0;
+    c["fully_right"] = r.labels->fullyRight();
+    c["wrong"] = r.labels->wrong;
+    j["correspondence"] = c;
+  }
+  if (r.silhouette) {
+    const SilhouetteOverlap& o = *r.silhouette;
+    nlohmann::ordered_json c;
+    c["a"] = r.settings.alphaA;
+    c["b"] = r.settings.alphaB;
+    c["threshold"] = r.settings.alphaThreshold;
+    c["iou"] = o.iou;
+    c["soft_iou"] = o.softIou;
+    c["pixels_a"] = o.pixelsA;
+    c["pixels_b"] = o.pixelsB;
+    c["intersection"] = o.intersection;
+    c["union"] = o.unions;
+    j["silhouette"] = c;
+  }
+  j["seconds"] = r.seconds;
+  return j;
+}
+
+std::string evalTable(const EvalReport& r) {
+  std::ostringstream o;
+  auto row = [&](const std::string& name, const std::string& a, const std::string& b = "") {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "  %-26s %16s %16s\n", name.c_str(), a.c_str(), b.c_str());
+    o << buf;
+  };
+  if (r.shapeA) {
+    o << "shape (world units)\n";
+    row("", "a", r.shapeB ? "b" : "");
+    auto both = [&](const char* name, auto get, const char* f) {
+      row(name, fmt(f, get(*r.shapeA)), r.shapeB ? fmt(f, get(*r.shapeB)) : "");
+    };
+    both(
+        "triangles", [](const ShapeReport& s) { return double(s.triangles); }, "%.0f");
+    both(
+        "area", [](const ShapeReport& s) { return s.area; }, "%.6g");
+    both(
+        "enclosed volume", [](const ShapeReport& s) { return s.volume; }, "%.6g");
+    both(
+        "components", [](const ShapeReport& s) { return double(s.components.total); }, "%.0f");
+    both(
+        "  solid", [](const ShapeReport& s) { return double(s.components.solids); }, "%.0f");
+    both(
+        "  inner pockets", [](const ShapeReport& s) { return double(s.components.pockets); },
+        "%.0f");
+    o << "  a: " << r.shapeA->file << "\n";
+    if (r.shapeB) o << "  b: " << r.shapeB->file << "\n";
+  }
+  if (r.distance) {
+    const ChamferDistance& d = *r.distance;
+    const double h = r.voxelSize;
+    o << "distance (voxel " << fmt("%.6g", h) << " world units, from " << r.voxelSizeFrom << ")";
+    if (r.settings.dropPockets)
+      o << ", outer surfaces (" << r.pocketsDroppedA << " + " << r.pocketsDroppedB
+        << " inner pockets left out)";
+    o << "\n";
+    row("", "world", "voxels");
+    auto line = [&](const std::string& name, double v) {
+      row(name, fmt("%.6g", v), fmt("%.4f", v / h));
+    };
+    line("a->b mean", d.aToB.mean);
+    line("a->b p95", d.aToB.p95);
+    line("a->b max", d.aToB.max);
+    line("b->a mean", d.bToA.mean);
+    line("b->a p95", d.bToA.p95);
+    line("b->a max", d.bToA.max);
+    line("chamfer mean", d.mean());
+    line("chamfer p95", d.p95());
+    line("hausdorff", d.max());
+  }
+  if (r.labels) {
+    const LabelScore& l = *r.labels;
+    o << "correspondence vs labels\n";
+    row("bones right", std::to_string(l.bonesRight) + "/" + std::to_string(l.bones),
+        fmt("%.1f%%", l.bones ? 100.0 * l.bonesRight / l.bones : 0.0));
+    row("fully right", l.fullyRight() ? "yes" : "no");
+    for (const std::string& w : l.wrong) o << "    wrong " << w << "\n";
+  }
+  if (r.silhouette) {
+    const SilhouetteOverlap& s = *r.silhouette;
+    o << "silhouette (alpha > " << fmt("%g", r.settings.alphaThreshold) << ")\n";
+    row("IoU", fmt("%.4f", s.iou));
+    row("soft IoU", fmt("%.4f", s.softIou));
+    row("pixels a / b", std::to_string(s.pixelsA), std::to_string(s.pixelsB));
+  }
+  return o.str();
+}
+
+}  // namespace charmix

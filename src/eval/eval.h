@@ -1,0 +1,67 @@
+/// @file eval.h
+/// @brief charmix-eval: measurements of stage outputs read from files — Chamfer distance
+/// between meshes and/or level sets, enclosed volume, area and connected components,
+/// correspondence accuracy against a label file, silhouette IoU of two rendered frames —
+/// as a JSON report (format "charmix.eval/1") and a readable table.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/correspondence_score.h"
+#include "eval/silhouette.h"
+#include "eval/surface_distance.h"
+#include "eval/surface_measures.h"
+
+namespace charmix {
+
+inline constexpr const char* kEvalFormat = "charmix.eval/1";
+
+struct EvalSettings {
+  std::string a, b;      ///< surfaces (.ply / .vdb); b needs a; both give the Chamfer distance
+  double voxelSize = 0;  ///< world units per voxel for voxel figures; 0: from a level set
+                         ///< input, else 1/128 of the inputs' largest extent
+  int samples = 50000;   ///< area-uniform points per surface for the Chamfer distance
+  /// Distances between the outer surfaces only: sealed inner pockets (negative-volume
+  /// components, e.g. cavities between capped parts of a blend) are left out.
+  bool dropPockets = false;
+  std::string correspondence, labels;  ///< correspondence.json scored against a label file
+  std::string alphaA, alphaB;          ///< two EXR frames (charmix-render) for silhouette IoU
+  double alphaThreshold = 0.5;         ///< coverage above which a pixel is inside
+  std::string output;                  ///< JSON report to write ("" none)
+  bool force = false;                  ///< replace files charmix did not write
+};
+
+struct ShapeReport {
+  std::string file;
+  int vertices = 0, triangles = 0;
+  double area = 0, volume = 0;  ///< world units squared / cubed
+  SurfaceComponents components;
+};
+
+struct EvalReport {
+  EvalSettings settings;
+  double voxelSize = 0;
+  std::string voxelSizeFrom;  ///< where voxelSize came from
+  std::optional<ShapeReport> shapeA, shapeB;
+  std::optional<ChamferDistance> distance;
+  int pocketsDroppedA = 0, pocketsDroppedB = 0;  ///< with settings.dropPockets
+  std::optional<LabelScore> labels;
+  std::optional<SilhouetteOverlap> silhouette;
+  double seconds = 0;
+};
+
+/// Reads every input, checks them, measures, and writes the JSON report (atomically) when
+/// settings.output is set. Nothing is written unless every input is good.
+/// @throws ConfigError (flags), InputError (inputs, naming file and field), IoError.
+EvalReport runEval(const EvalSettings& settings);
+
+/// The report as JSON ("format": "charmix.eval/1"); distances in world units and voxels.
+nlohmann::ordered_json evalReportJson(const EvalReport& report);
+
+/// The report as an aligned plain-text table.
+std::string evalTable(const EvalReport& report);
+
+}  // namespace charmix

@@ -1,0 +1,42 @@
+/// @file surface_distance.h
+/// @brief Chamfer distance between two surfaces: distances from points spread uniformly
+/// by area over one surface to the nearest point of the other, both directions.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "eval/eval_surface.h"
+
+namespace charmix {
+
+/// Statistics of one direction's point-to-surface distances, world units.
+struct DistanceStats {
+  double mean = 0, p95 = 0, max = 0;
+  int samples = 0;
+};
+
+struct ChamferDistance {
+  DistanceStats aToB, bToA;
+  double mean() const { return 0.5 * (aToB.mean + bToA.mean); }  ///< symmetric Chamfer
+  double p95() const { return aToB.p95 > bToA.p95 ? aToB.p95 : bToA.p95; }
+  double max() const { return aToB.max > bToA.max ? aToB.max : bToA.max; }  ///< Hausdorff
+};
+
+/// `count` points on `s`, uniform by area, from a fixed seed (the same surface and count
+/// give the same points), plus every vertex when `withVertices`. World units.
+std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed = 1,
+                                bool withVertices = false);
+
+/// Distances from the points to the nearest point of `to` (exact point-to-triangle),
+/// over TBB. World units.
+DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface& to);
+
+/// Both directions, `samplesPerSide` area-uniform points on each surface.
+ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b,
+                                int samplesPerSide = 50000);
+
+/// The q-quantile (0..1) of `v` by nearest rank; 0 for an empty vector.
+double quantile(std::vector<double> v, double q);
+
+}  // namespace charmix

@@ -1,0 +1,1 @@
+charmix_test(eval_tests metrics_test.cpp labels_test.cpp cli_test.cpp)
