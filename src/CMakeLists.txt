@@ -9,7 +9,7 @@ target_link_libraries(charmix
 
 add_subdirectory(core)
 add_subdirectory(io)
-foreach(stage segment voxelize correspond unify pose blend render shot eval)
+foreach(stage segment voxelize correspond unify pose blend render shot eval baseline)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}/CMakeLists.txt AND NOT ${stage} IN_LIST CHARMIX_SKIP_STAGES)
     add_subdirectory(${stage})
   endif()

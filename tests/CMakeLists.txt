@@ -25,7 +25,7 @@ charmix_test(io_tests io/gltf_reader_test.cpp io/clip_sampler_test.cpp io/rignet
 charmix_test(segment_tests segment/real_characters_test.cpp segment/bad_input_test.cpp)
 
 # Stage test folders add their own binaries with charmix_test().
-foreach(area voxelize correspond unify pose blend render shot eval)
+foreach(area voxelize correspond unify pose blend render shot eval baseline reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt AND NOT ${area} IN_LIST CHARMIX_SKIP_STAGES)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,1 @@
+charmix_test(baseline_tests baseline_unit_test.cpp baseline_test.cpp)
