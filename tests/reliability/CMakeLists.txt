@@ -1,0 +1,8 @@
+# Every executable under hostile input, extreme shapes, kills, thread counts and budgets.
+charmix_test(reliability_tests
+  reliability_kit.cpp
+  bad_input_matrix_test.cpp
+  shape_extremes_test.cpp
+  determinism_test.cpp
+  atomic_output_test.cpp
+  fuzz_regression_test.cpp)
