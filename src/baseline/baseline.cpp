@@ -53,10 +53,7 @@ SurfaceBand worldBand(const Box& box, double h, const F& value) {
   SurfaceBand band;
   band.voxelSize = h;
   band.halfWidth = kHalfWidth;
-  for (SurfaceBand& s : slabs) {
-    band.ijk.insert(band.ijk.end(), s.ijk.begin(), s.ijk.end());
-    band.values.insert(band.values.end(), s.values.begin(), s.values.end());
-  }
+  for (const SurfaceBand& slab : slabs) band.append(slab);
   return band;
 }
 

@@ -289,13 +289,9 @@ BlendResult runBlend(const BlendSettings& s) {
   std::atomic<size_t> evaluated{coarse.size()};
   // Bounding-box mapping stretches fields by up to e_s/e_k; allow for it generously.
   const double reach = 2.0 * (kCoarse * std::sqrt(3.0) + kHalfWidth) * h;
-  struct Cell {
-    std::vector<std::array<int, 3>> ijk;
-    std::vector<float> v;
-  };
-  std::vector<Cell> slabs(n[0]);
+  std::vector<SurfaceBand> slabs(n[0]);
   tbb::parallel_for(0, n[0] - 1, [&](int i) {
-    Cell& out = slabs[i];
+    SurfaceBand& out = slabs[i];
     for (int j = 0; j + 1 < n[1]; ++j)
       for (int k = 0; k + 1 < n[2]; ++k) {
         float m = 1e30f;
@@ -310,7 +306,7 @@ BlendResult runBlend(const BlendSettings& s) {
               ++evaluated;
               if (std::abs(val) <= (kHalfWidth + 1) * h) {
                 out.ijk.push_back(v);
-                out.v.push_back(static_cast<float>(val));
+                out.values.push_back(static_cast<float>(val));
               }
             }
       }
@@ -318,10 +314,7 @@ BlendResult runBlend(const BlendSettings& s) {
   SurfaceBand band;
   band.voxelSize = h;
   band.halfWidth = kHalfWidth;
-  for (Cell& c : slabs) {
-    band.ijk.insert(band.ijk.end(), c.ijk.begin(), c.ijk.end());
-    band.values.insert(band.values.end(), c.v.begin(), c.v.end());
-  }
+  for (const SurfaceBand& slab : slabs) band.append(slab);
   if (band.ijk.empty()) throw InputError(s.posePath, "", "the blended surface is empty at this t");
   res.evaluated = evaluated;
   res.bandVoxels = band.ijk.size();

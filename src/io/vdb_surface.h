@@ -16,6 +16,11 @@ struct SurfaceBand {
   std::vector<std::array<int, 3>> ijk;  ///< voxel = ijk * voxelSize in world
   std::vector<float> values;            ///< signed field, world units, negative inside
   int halfWidth = 3;                    ///< narrow band of the written level set, voxels
+  /// Appends another band's voxels (slabs evaluated in parallel, gathered in order).
+  void append(const SurfaceBand& other) {
+    ijk.insert(ijk.end(), other.ijk.begin(), other.ijk.end());
+    values.insert(values.end(), other.values.begin(), other.values.end());
+  }
 };
 
 struct SurfaceMesh {
