@@ -3,12 +3,14 @@
 #include "blend/deformed_parts.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/voxel_budget.h"
@@ -33,6 +35,7 @@ constexpr int kCoarse = 4;     // coarse-to-fine factor
 /// One unified bone, ready to evaluate.
 struct BoneField {
   Mat4 worldToBone;  // posed
+  double stretch = 1;  // largest factor by which worldToBone lengthens a vector
   Box box;           // lerped, bone-local
   Box padded;        // box grown by the band, for culling
   int srcPart = -1, dstPart = -1;
@@ -88,11 +91,28 @@ struct Evaluator {
     }
     return vs + (vd - vs) * b.weightDst;
   }
-  double value(Vec3 x, int* arg = nullptr) const {
+  /// The bones whose culling box reaches the ball of radius `r` about world point `c`:
+  /// only they can give a finite value anywhere in it.
+  void bonesNear(Vec3 c, double r, std::vector<int>& out) const {
+    out.clear();
+    for (size_t k = 0; k < bones.size(); ++k) {
+      const BoneField& b = bones[k];
+      const Vec3 p = transformPoint(b.worldToBone, c);
+      const double rr = r * b.stretch;
+      if (p.x < b.padded.min.x - rr || p.y < b.padded.min.y - rr || p.z < b.padded.min.z - rr ||
+          p.x > b.padded.max.x + rr || p.y > b.padded.max.y + rr || p.z > b.padded.max.z + rr)
+        continue;
+      out.push_back(static_cast<int>(k));
+    }
+  }
+  double value(Vec3 x, int* arg = nullptr) const { return value(x, nullptr, bones.size(), arg); }
+  /// The union over the listed bones (`list` null: bones 0..n-1).
+  double value(Vec3 x, const int* list, size_t n, int* arg = nullptr) const {
     // The smooth union blends the two nearest parts only: iterating a two-argument smooth
     // min over every bone would deepen by k/4 per overlapping part.
     double v = far, second = far;
-    for (size_t k = 0; k < bones.size(); ++k) {
+    for (size_t q = 0; q < n; ++q) {
+      const size_t k = list ? size_t(list[q]) : q;
       double u = bone(k, x);
       if (u < v) {
         second = v;
@@ -158,10 +178,12 @@ BlendField::BlendField(const BlendSettings& s) {
     if (pose.unifiedSide.bones[i] != U.bones[i].name)
       throw InputError(s.posePath, "unified_bones[" + std::to_string(i) + "]", "names a different bone");
 
-  PartFieldSet srcParts =
-      PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts);
-  PartFieldSet dstParts =
-      PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts);
+  // The two sides are independent up to the union: read (and below, deform) them at once.
+  std::optional<PartFieldSet> srcRead, dstRead;
+  tbb::parallel_invoke(
+      [&] { srcRead.emplace(PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts)); },
+      [&] { dstRead.emplace(PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts)); });
+  PartFieldSet srcParts = std::move(*srcRead), dstParts = std::move(*dstRead);
   // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
   // coarse cell the surface crosses still sees a finite value.
   const double padVoxels = kHalfWidth + 1 + kCoarse * std::sqrt(3.0);
@@ -172,11 +194,20 @@ BlendField::BlendField(const BlendSettings& s) {
   };
   if (s.mode == "revoxelize") {
     // Each side's parts voxelized again from its skinned mesh, in place of the rest parts.
-    DeformedCharacter ds(uf.sourceRig, pose.source.world, srcParts, padVoxels);
-    DeformedCharacter dd(uf.targetRig, pose.target.world, dstParts, padVoxels);
-    PartFieldSet a = ds.revoxelize(), b = dd.revoxelize();
-    std::vector<Box> sb = boxes(ds, a.parts().size()), db = boxes(dd, b.parts().size());
-    impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(a), std::move(b));
+    std::optional<PartFieldSet> a, b;
+    std::vector<Box> sb, db;
+    tbb::parallel_invoke(
+        [&] {
+          DeformedCharacter ds(uf.sourceRig, pose.source.world, srcParts, padVoxels);
+          a.emplace(ds.revoxelize());
+          sb = boxes(ds, a->parts().size());
+        },
+        [&] {
+          DeformedCharacter dd(uf.targetRig, pose.target.world, dstParts, padVoxels);
+          b.emplace(dd.revoxelize());
+          db = boxes(dd, b->parts().size());
+        });
+    impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(*a), std::move(*b));
     impl_->srcDeformedBox = std::move(sb);
     impl_->dstDeformedBox = std::move(db);
   } else {
@@ -200,10 +231,15 @@ BlendField::BlendField(const BlendSettings& s) {
   // Deformed patches reach beyond their rest boxes near joints: the culling boxes take
   // them in (mapped into the unified bone's box like any sample point).
   if (s.mode == "advect") {
-    impl_->srcDeformed = std::make_unique<DeformedCharacter>(ufr.sourceRig, impl_->pose.source.world, src, padVoxels);
-    impl_->dstDeformed = std::make_unique<DeformedCharacter>(ufr.targetRig, impl_->pose.target.world, dst, padVoxels);
-    impl_->srcDeformed->prepareAdvection();
-    impl_->dstDeformed->prepareAdvection();
+    tbb::parallel_invoke(
+        [&] {
+          impl_->srcDeformed = std::make_unique<DeformedCharacter>(ufr.sourceRig, impl_->pose.source.world, src, padVoxels);
+          impl_->srcDeformed->prepareAdvection();
+        },
+        [&] {
+          impl_->dstDeformed = std::make_unique<DeformedCharacter>(ufr.targetRig, impl_->pose.target.world, dst, padVoxels);
+          impl_->dstDeformed->prepareAdvection();
+        });
     ev.srcAdvect = impl_->srcDeformed.get();
     ev.dstAdvect = impl_->dstDeformed.get();
     impl_->srcDeformedBox = boxes(*ev.srcAdvect, src.parts().size());
@@ -218,6 +254,17 @@ BlendField::BlendField(const BlendSettings& s) {
     Vec3 e = ub.box.extents();
     if (ub.box.empty() || e.x <= 0 || e.y <= 0 || e.z <= 0) continue;  // shrunk away
     b.worldToBone = inverseAffine(posed[k]);
+    {
+      // Orthogonal columns (a rigid or similarity transform): the longest column. Otherwise
+      // the Frobenius norm, which bounds the operator norm.
+      const Mat3 l = b.worldToBone.linear();
+      const Vec3 c0 = l.col(0), c1 = l.col(1), c2 = l.col(2);
+      const double n0 = length(c0), n1 = length(c1), n2 = length(c2);
+      const double tol = 1e-9 * (n0 * n1 + n1 * n2 + n0 * n2);
+      const bool orthogonal =
+          std::abs(dot(c0, c1)) <= tol && std::abs(dot(c1, c2)) <= tol && std::abs(dot(c0, c2)) <= tol;
+      b.stretch = orthogonal ? std::max({n0, n1, n2}) : std::sqrt(n0 * n0 + n1 * n1 + n2 * n2);
+    }
     b.box = ub.box;
     b.padded = ub.box;
     b.srcBox = ub.sourceBox;
@@ -277,32 +324,53 @@ BlendResult runBlend(const BlendSettings& s) {
     int hi = static_cast<int>(std::ceil(world.max[a] / h / kCoarse)) * kCoarse;
     n[a] = (hi - lo[a]) / kCoarse + 1;  // coarse points
   }
-  // Coarse pass, then the fine voxels of every coarse cell the surface may cross.
+  // Coarse pass, then the fine voxels of every coarse cell the surface may cross. Each
+  // region evaluates only the bones whose culling box reaches it (a handful of the rig's).
   std::vector<float> coarse(size_t(n[0]) * n[1] * n[2]);
   auto cidx = [&](int i, int j, int k) { return (size_t(i) * n[1] + j) * n[2] + k; };
-  tbb::parallel_for(0, n[0], [&](int i) {
-    for (int j = 0; j < n[1]; ++j)
-      for (int k = 0; k < n[2]; ++k)
-        coarse[cidx(i, j, k)] = static_cast<float>(ev.value(
-            Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse), double(lo[2] + k * kCoarse)} * h));
+  constexpr int kBlock = 4;  // coarse points per side of a culling block
+  const int nb[3] = {(n[0] + kBlock - 1) / kBlock, (n[1] + kBlock - 1) / kBlock,
+                     (n[2] + kBlock - 1) / kBlock};
+  tbb::parallel_for(0, nb[0] * nb[1] * nb[2], [&](int block) {
+    const int bi = block / (nb[1] * nb[2]), bj = block / nb[2] % nb[1], bk = block % nb[2];
+    const double side = (kBlock - 1) * kCoarse * h;
+    const Vec3 corner = Vec3{double(lo[0] + bi * kBlock * kCoarse), double(lo[1] + bj * kBlock * kCoarse),
+                             double(lo[2] + bk * kBlock * kCoarse)} * h;
+    std::vector<int> near;
+    ev.bonesNear(corner + Vec3{side, side, side} * 0.5, side * 0.5 * std::sqrt(3.0), near);
+    for (int i = bi * kBlock; i < std::min(n[0], (bi + 1) * kBlock); ++i)
+      for (int j = bj * kBlock; j < std::min(n[1], (bj + 1) * kBlock); ++j)
+        for (int k = bk * kBlock; k < std::min(n[2], (bk + 1) * kBlock); ++k)
+          coarse[cidx(i, j, k)] = static_cast<float>(ev.value(
+              Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse), double(lo[2] + k * kCoarse)} * h,
+              near.data(), near.size()));
   });
   std::atomic<size_t> evaluated{coarse.size()};
-  // Bounding-box mapping stretches fields by up to e_s/e_k; allow for it generously.
-  const double reach = 2.0 * (kCoarse * std::sqrt(3.0) + kHalfWidth) * h;
+  // A fine voxel lies within 2 sqrt(3) voxels (half a coarse cell's diagonal) of a corner;
+  // it can be in the written band only if that corner is within the band plus that distance
+  // times the field's slope. The slope is 1 for a distance field; bounding-box mapping
+  // stretches it by up to e_s/e_k and advection bends it, so allow 2. (Against a bound
+  // twice as wide, fox -> CesiumMan frames in all three modes kept exactly the same band.)
+  const double reach = ((kHalfWidth + 1) + 2.0 * 0.5 * kCoarse * std::sqrt(3.0)) * h;
   std::vector<SurfaceBand> slabs(n[0]);
   tbb::parallel_for(0, n[0] - 1, [&](int i) {
     SurfaceBand& out = slabs[i];
+    std::vector<int> near;
+    const double cell = kCoarse * h;
     for (int j = 0; j + 1 < n[1]; ++j)
       for (int k = 0; k + 1 < n[2]; ++k) {
         float m = 1e30f;
         for (int c = 0; c < 8; ++c)
           m = std::min(m, std::abs(coarse[cidx(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1))]));
         if (m > reach) continue;
+        const Vec3 centre = Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse),
+                                 double(lo[2] + k * kCoarse)} * h + Vec3{cell, cell, cell} * 0.5;
+        ev.bonesNear(centre, cell * 0.5 * std::sqrt(3.0), near);
         for (int a = 0; a < kCoarse; ++a)
           for (int b = 0; b < kCoarse; ++b)
             for (int c = 0; c < kCoarse; ++c) {
               std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
-              double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h);
+              double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, near.data(), near.size());
               ++evaluated;
               if (std::abs(val) <= (kHalfWidth + 1) * h) {
                 out.ijk.push_back(v);

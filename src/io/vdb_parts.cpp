@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <openvdb/openvdb.h>
-#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/Dense.h>
 #include <openvdb/tools/SignedFloodFill.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -155,10 +157,38 @@ PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g) {
   return p;
 }
 
+/// A part's values over its active box as a dense array (z fastest): sampling runs inside
+/// the blend's innermost loop, where a tree descent per lookup cost more than everything
+/// else a sample does, and the parts are small (a few MB per character at 128).
+struct DenseField {
+  int lo[3] = {0, 0, 0}, dim[3] = {0, 0, 0};
+  std::vector<float> values;
+  float at(int i, int j, int k) const {
+    return values[(size_t(i - lo[0]) * dim[1] + (j - lo[1])) * dim[2] + (k - lo[2])];
+  }
+};
+
+DenseField densify(const openvdb::FloatGrid& g) {
+  DenseField d;
+  const openvdb::CoordBBox bb = g.evalActiveVoxelBoundingBox();
+  if (bb.empty()) return d;
+  for (int a = 0; a < 3; ++a) {
+    d.lo[a] = bb.min()[a];
+    d.dim[a] = bb.max()[a] - bb.min()[a] + 1;
+  }
+  d.values.resize(size_t(d.dim[0]) * d.dim[1] * d.dim[2]);
+  // Every voxel of the box, active or not (interior tiles read -background).
+  openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(bb, d.values.data());
+  openvdb::tools::copyToDense(g, dense, /*serial=*/false);
+  return d;
+}
+
 }  // namespace
 
+/// Only the dense copies are kept: a part grid's tree costs ~0.3 MB of internal nodes
+/// whatever its size, and on this kind of machine every page first touched costs a fault.
 struct PartFieldSet::Impl {
-  std::vector<openvdb::FloatGrid::Ptr> grids;
+  std::vector<DenseField> dense;  // per part
 };
 
 PartFieldSet::PartFieldSet() : impl_(std::make_unique<Impl>()) {}
@@ -172,7 +202,7 @@ PartFieldSet PartFieldSet::read(const std::string& path) {
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "cannot open: no such file");
   try {
     openvdb::io::File file(path);
-    file.open();
+    file.open(/*delayLoad=*/false);  // every voxel is read at once: no per-leaf locking
     openvdb::MetaMap::Ptr meta = file.getMetadata();
     auto fmt = meta->getMetadata<openvdb::StringMetadata>("format");
     if (!fmt || fmt->value() != kPartsFormat)
@@ -184,15 +214,16 @@ PartFieldSet PartFieldSet::read(const std::string& path) {
     set.info_.voxelSize = meta->metaValue<double>("voxel_size");
     for (auto& s : nlohmann::json::parse(meta->metaValue<std::string>("bones_without_geometry")))
       set.info_.bonesWithoutGeometry.push_back(s.get<std::string>());
-    openvdb::GridPtrVecPtr grids = file.getGrids();
-    file.close();
-    for (auto& base : *grids) {
+    // One grid at a time, so that each is freed (and its memory reused) before the next.
+    for (auto name = file.beginName(); name != file.endName(); ++name) {
+      openvdb::GridBase::Ptr base = file.readGrid(name.gridName());
       auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
       if (!g || g->getGridClass() != openvdb::GRID_LEVEL_SET)
         throw InputError(path, "grid " + base->getName(), "not a float level set");
       set.parts_.push_back(describeGrid(g.get()));
-      set.impl_->grids.push_back(g);
+      set.impl_->dense.push_back(densify(*g));
     }
+    file.close();
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
@@ -208,7 +239,7 @@ PartFieldSet PartFieldSet::fromBands(const std::vector<PartBand>& bands, const P
   for (const PartBand& b : bands) {
     openvdb::FloatGrid::Ptr g = bandToGrid(b);
     set.parts_.push_back(describeGrid(g.get()));
-    set.impl_->grids.push_back(g);
+    set.impl_->dense.push_back(densify(*g));
   }
   return set;
 }
@@ -223,13 +254,29 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   const Part& p = parts_[i];
   // Outside the stored region: background plus the distance to it (see the header).
   Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
-  double outside = length(local - c);
+  const Vec3 off = local - c;
+  const double out2 = dot(off, off);
+  const double outside = out2 > 0 ? std::sqrt(out2) : 0;
   Vec3 idx = c / p.voxelSize - p.indexOrigin;
-  // An accessor caches the path to the leaf, so the sampler's eight corner reads cost
-  // one tree descent rather than eight. Unregistered (IsSafe = false): registering with
-  // the tree locks a shared table on every construction; the grids are never modified.
-  openvdb::tree::ValueAccessor<const openvdb::FloatTree, false> acc(impl_->grids[i]->tree());
-  double v = openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(idx.x, idx.y, idx.z));
+  // Trilinear between voxel centres (as OpenVDB's BoxSampler), on the dense copy. The
+  // clamped point lies in the active box, so every corner is inside the array but the
+  // upper ones on its last plane, which clamp to it.
+  const DenseField& d = impl_->dense[i];
+  if (d.values.empty()) return p.background + outside;
+  int i0[3], i1[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    const double u = std::clamp(idx[a], double(d.lo[a]), double(d.lo[a] + d.dim[a] - 1));
+    i0[a] = static_cast<int>(std::floor(u));
+    f[a] = u - i0[a];
+    i1[a] = std::min(i0[a] + 1, d.lo[a] + d.dim[a] - 1);
+  }
+  auto lerp = [](double a, double b, double w) { return a + (b - a) * w; };
+  const double c00 = lerp(d.at(i0[0], i0[1], i0[2]), d.at(i0[0], i0[1], i1[2]), f[2]);
+  const double c01 = lerp(d.at(i0[0], i1[1], i0[2]), d.at(i0[0], i1[1], i1[2]), f[2]);
+  const double c10 = lerp(d.at(i1[0], i0[1], i0[2]), d.at(i1[0], i0[1], i1[2]), f[2]);
+  const double c11 = lerp(d.at(i1[0], i1[1], i0[2]), d.at(i1[0], i1[1], i1[2]), f[2]);
+  const double v = lerp(lerp(c00, c01, f[1]), lerp(c10, c11, f[1]), f[0]);
   return outside > 0 ? std::max(v, p.background) + outside : v;
 }
 
