@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -22,9 +23,23 @@ std::vector<unsigned char> readFileBytes(const std::string& path) {
     throw InputError(path, "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
+  // Block reads (a byte-at-a-time iterator cost more than hashing the bytes): the size the
+  // file system reports is only a first guess, so pipes and growing files read whole too.
+  std::vector<unsigned char> bytes;
+  size_t guess = 0;
+  {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec) guess = static_cast<size_t>(size);
+  }
+  bytes.resize(guess + 1);  // one more than expected, so a full read is seen to end
+  size_t have = 0;
+  while (in) {
+    if (have == bytes.size()) bytes.resize(std::max<size_t>(bytes.size() * 2, 1 << 16));
+    in.read(reinterpret_cast<char*>(bytes.data() + have), static_cast<std::streamsize>(bytes.size() - have));
+    have += static_cast<size_t>(in.gcount());
+  }
   if (in.bad()) throw InputError(path, "", "read failed");
+  bytes.resize(have);
   return bytes;
 }
 

@@ -18,8 +18,10 @@ double boxDistance2(Vec3 lo, Vec3 hi, Vec3 q) {
   return d;
 }
 
+}  // namespace
+
 // Squared distance from q to triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
-double pointTriangle2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
+double pointTriangleDistance2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
   Vec3 ab = b - a, ac = c - a, ap = q - a;
   double d1 = dot(ab, ap), d2 = dot(ac, ap);
   auto sq = [](Vec3 v) { return dot(v, v); };
@@ -42,7 +44,6 @@ double pointTriangle2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
   return sq(q - (a + ab * v + ac * w));
 }
 
-}  // namespace
 
 TriangleBvh::TriangleBvh(std::vector<Vec3> positions, std::vector<std::array<int, 3>> triangles)
     : pos_(std::move(positions)), tris_(std::move(triangles)) {
@@ -99,27 +100,35 @@ int TriangleBvh::build(int first, int count, int depth) {
 
 double TriangleBvh::triangleDistance2(int t, Vec3 q) const {
   const auto& f = tris_[t];
-  return pointTriangle2(q, pos_[f[0]], pos_[f[1]], pos_[f[2]]);
+  return pointTriangleDistance2(q, pos_[f[0]], pos_[f[1]], pos_[f[2]]);
 }
 
 double TriangleBvh::triangleDistance(int t, Vec3 q) const { return std::sqrt(triangleDistance2(t, q)); }
 
-double TriangleBvh::distance(Vec3 q, int* nearest) const {
+double TriangleBvh::distance(Vec3 q, int* nearest, int hint) const {
   if (nearest) *nearest = -1;
   if (tris_.empty()) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
+  int bestTri = -1;
+  if (hint >= 0 && hint < static_cast<int>(tris_.size())) {
+    best = triangleDistance2(hint, q);
+    bestTri = hint;
+  }
+  // Ties go to the lowest triangle index and only boxes strictly farther than the best are
+  // pruned, so the answer does not depend on the hint or the visiting order.
   int stack[128];
   int sp = 0;
   stack[sp++] = 0;
   while (sp > 0) {
     const Node& n = nodes_[stack[--sp]];
-    if (boxDistance2(n.lo, n.hi, q) >= best) continue;
+    if (boxDistance2(n.lo, n.hi, q) > best) continue;
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
-        double d = triangleDistance2(order_[i], q);
-        if (d < best) {
+        const int t = order_[i];
+        double d = triangleDistance2(t, q);
+        if (d < best || (d == best && t < bestTri)) {
           best = d;
-          if (nearest) *nearest = order_[i];
+          bestTri = t;
         }
       }
       continue;
@@ -135,6 +144,7 @@ double TriangleBvh::distance(Vec3 q, int* nearest) const {
       stack[sp++] = n.right;
     }
   }
+  if (nearest) *nearest = bestTri;
   return std::sqrt(best);
 }
 

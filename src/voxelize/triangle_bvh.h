@@ -13,6 +13,9 @@
 
 namespace charmix {
 
+/// Squared distance from `q` to the triangle abc.
+double pointTriangleDistance2(Vec3 q, Vec3 a, Vec3 b, Vec3 c);
+
 class TriangleBvh {
  public:
   /// @param positions #V points, any consistent space and unit
@@ -23,7 +26,9 @@ class TriangleBvh {
   /// Unsigned distance from `q` to the nearest triangle (same space and unit as the input).
   double distance(Vec3 q) const { return distance(q, nullptr); }
   /// Same, also giving the index of the nearest triangle (into the input's triangles).
-  double distance(Vec3 q, int* nearest) const;
+  /// `hint` (a triangle, or -1) seeds the search: a neighbouring query's nearest triangle
+  /// bounds it from the start, so most of the tree is pruned at once. Same result.
+  double distance(Vec3 q, int* nearest, int hint = -1) const;
   /// Distance from `q` to triangle `t` alone.
   double triangleDistance(int t, Vec3 q) const;
   /// Generalised winding number at `q`: ~1 inside a closed, outward-oriented surface,

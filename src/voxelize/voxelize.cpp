@@ -44,7 +44,8 @@ PartBlock partBlock(const Bone& bone, const PartMesh& mesh, double h, const Voxe
 /// The field of one part on a dense block of voxels around it.
 ///
 /// 1. Exact band: voxels within `exactBand` voxels of the closed part surface get their
-///    BVH distance, signed by the generalised winding number.
+///    BVH distance, signed by the generalised winding number (once per set of voxels that
+///    provably share a side, see below).
 /// 2. Extension: layer by layer outward from the band (26-neighbourhood), a voxel takes
 ///    the exact distance to the nearest of its known neighbours' nearest triangles, and
 ///    their sign (a voxel outside the band cannot be on the other side of the surface
@@ -77,77 +78,141 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     return bone.head + bone.frame * (Vec3{double(i + lo[0]), double(j + lo[1]), double(k + lo[2])} * h);
   };
 
-  // --- 1. exact band
-  std::vector<uint8_t> near(total, 0);
-  for (const auto& t : mesh.triangles) {
-    Box tb;
+  // --- 1. exact band, by rasterising each triangle into the voxels within the band of
+  // it (in voxel units, bone-local): a voxel within the band of the surface is within it
+  // of its nearest triangle, so the minimum over the triangles that reach it is exact.
+  // Slabs of the block run in parallel, each over the triangles that reach it, in index
+  // order, so ties go to the lowest triangle index whatever the thread count.
+  struct LocalTriangle {
     Vec3 v[3];
+    int a0[3], a1[3];  // voxel range it reaches
+  };
+  const double bandVox = s.exactBand;
+  std::vector<LocalTriangle> local(mesh.triangles.size());
+  constexpr int kSlab = 4;  // i-planes per parallel slab
+  const int slabs = (dim[0] + kSlab - 1) / kSlab;
+  std::vector<std::vector<int>> slabTriangles(slabs);
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    LocalTriangle& L = local[t];
+    Box tb;
     for (int k = 0; k < 3; ++k) {
-      v[k] = toLocal * (mesh.positions[t[k]] - bone.head) / h - Vec3{double(lo[0]), double(lo[1]), double(lo[2])};
-      tb.extend(v[k]);
+      L.v[k] = toLocal * (mesh.positions[mesh.triangles[t][k]] - bone.head) / h -
+               Vec3{double(lo[0]), double(lo[1]), double(lo[2])};
+      tb.extend(L.v[k]);
     }
-    // Within the triangle's padded box, only voxels near its plane (a large slanted
-    // triangle's box is mostly far from it).
-    Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
-    const double nl = length(n);
-    n = nl > 0 ? n / nl : Vec3{};
-    const double slab = nl > 0 ? s.exactBand + 1e-9 : 1e300;
-    int a0[3], a1[3];
     for (int a = 0; a < 3; ++a) {
-      a0[a] = std::max(0, static_cast<int>(std::floor(tb.min[a] - s.exactBand)));
-      a1[a] = std::min(dim[a] - 1, static_cast<int>(std::ceil(tb.max[a] + s.exactBand)));
+      L.a0[a] = std::max(0, static_cast<int>(std::floor(tb.min[a] - bandVox)));
+      L.a1[a] = std::min(dim[a] - 1, static_cast<int>(std::ceil(tb.max[a] + bandVox)));
     }
-    for (int i = a0[0]; i <= a1[0]; ++i)
-      for (int j = a0[1]; j <= a1[1]; ++j)
-        for (int k = a0[2]; k <= a1[2]; ++k)
-          if (std::abs(dot(Vec3{double(i), double(j), double(k)} - v[0], n)) <= slab)
-            near[at(i, j, k)] = 1;
+    if (L.a0[0] > L.a1[0] || L.a0[1] > L.a1[1] || L.a0[2] > L.a1[2]) continue;
+    for (int sl = L.a0[0] / kSlab; sl <= L.a1[0] / kSlab; ++sl) slabTriangles[sl].push_back(static_cast<int>(t));
   }
-  std::vector<size_t> cand;
-  for (size_t c = 0; c < total; ++c)
-    if (near[c]) cand.push_back(c);
-
-  TriangleBvh bvh(mesh.positions, mesh.triangles);
   std::vector<float> dist(total, 0.f);
   std::vector<int> nearestTri(total, -1);  // -1: unknown
   std::vector<int8_t> sign(total, 0);
-  const double band = s.exactBand * h;
-  // Distances first; the winding number only where the surface may lie within one voxel
-  // step. Farther out, every 26-neighbour lies inside the surface-free ball about the voxel
-  // (radius u > sqrt(3) h), so the sign is a neighbour's.
-  const double signReach = std::sqrt(3.0) * h * 1.01;
-  std::vector<uint8_t> needsWinding(cand.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, cand.size(), 256), [&](const auto& r) {
-    for (size_t n = r.begin(); n != r.end(); ++n) {
-      size_t c = cand[n];
-      int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-      int tri;
-      double u = bvh.distance(world(i, j, k), &tri);
-      if (u > band) continue;
-      dist[c] = static_cast<float>(u);
-      nearestTri[c] = tri;
-      if (u <= signReach) {
-        sign[c] = bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1;
-      } else {
-        needsWinding[n] = 1;  // resolved below from a neighbour
-      }
+  tbb::parallel_for(0, slabs, [&](int sl) {
+    const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
+    const double band2 = bandVox * bandVox;
+    for (int t : slabTriangles[sl]) {
+      const LocalTriangle& L = local[t];
+      // Only voxels near the triangle's plane (a large slanted triangle's box is mostly
+      // far from it).
+      Vec3 n = cross(L.v[1] - L.v[0], L.v[2] - L.v[0]);
+      const double nl = length(n);
+      n = nl > 0 ? n / nl : Vec3{};
+      const double slab = nl > 0 ? bandVox + 1e-9 : 1e300;
+      for (int i = std::max(i0, L.a0[0]); i <= std::min(i1, L.a1[0]); ++i)
+        for (int j = L.a0[1]; j <= L.a1[1]; ++j)
+          for (int k = L.a0[2]; k <= L.a1[2]; ++k) {
+            const Vec3 q{double(i), double(j), double(k)};
+            if (std::abs(dot(q - L.v[0], n)) > slab) continue;
+            const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
+            if (d2 > band2) continue;
+            const size_t c = at(i, j, k);
+            const float u = static_cast<float>(std::sqrt(d2) * h);
+            if (nearestTri[c] < 0 || u < dist[c]) {
+              dist[c] = u;
+              nearestTri[c] = t;
+            }
+          }
     }
   });
-  std::vector<size_t> rest;
-  for (size_t n = 0; n < cand.size(); ++n)
-    if (needsWinding[n]) rest.push_back(cand[n]);
-  std::sort(rest.begin(), rest.end(), [&](size_t a, size_t b) { return dist[a] < dist[b]; });
-  for (size_t c : rest) {  // nearest first, so a signed neighbour is always found
+  std::vector<size_t> cand;
+  for (size_t c = 0; c < total; ++c)
+    if (nearestTri[c] >= 0) cand.push_back(c);
+  TriangleBvh bvh(mesh.positions, mesh.triangles);
+
+  // Signs. The segment between two voxels cannot cross the surface if it lies in either
+  // one's surface-free ball (its distance exceeds the segment's length), so such voxels
+  // share a sign: union them, and each connected set needs its sign only once. Sets are
+  // checked rather than trusted: the winding number at up to kChecks of a set's voxels
+  // must agree, else (a hole let the set reach both sides) every voxel gets its own.
+  std::vector<int> slot(total, -1);  // band voxel -> index in `inBand`
+  std::vector<size_t> inBand;
+  for (size_t c : cand)
+    if (nearestTri[c] >= 0) {
+      slot[c] = static_cast<int>(inBand.size());
+      inBand.push_back(c);
+    }
+  std::vector<int> parent(inBand.size());
+  for (size_t q = 0; q < parent.size(); ++q) parent[q] = static_cast<int>(q);
+  auto root = [&](int q) {
+    while (parent[q] != q) q = parent[q] = parent[parent[q]];
+    return q;
+  };
+  const double margin = 1e-6 * h;
+  for (size_t q = 0; q < inBand.size(); ++q) {
+    const size_t c = inBand[q];
     int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-    for (int di = -1; di <= 1 && !sign[c]; ++di)
-      for (int dj = -1; dj <= 1 && !sign[c]; ++dj)
-        for (int dk = -1; dk <= 1 && !sign[c]; ++dk) {
+    // The 13 forward neighbours of the 26: each pair is looked at once.
+    for (int di = 0; di <= 1; ++di)
+      for (int dj = (di ? -1 : 0); dj <= 1; ++dj)
+        for (int dk = (di || dj ? -1 : 1); dk <= 1; ++dk) {
           int a = i + di, b = j + dj, cc = k + dk;
-          if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-          sign[c] = sign[at(a, b, cc)];
+          if (b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+          const int other = slot[at(a, b, cc)];
+          if (other < 0) continue;
+          const double len = h * std::sqrt(double(di * di + dj * dj + dk * dk));
+          if (std::max(dist[c], dist[inBand[other]]) <= len + margin) continue;
+          int ra = root(static_cast<int>(q)), rb = root(other);
+          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
-    if (!sign[c]) sign[c] = bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1;
   }
+  std::vector<std::vector<int>> sets;
+  {
+    std::vector<int> setOf(inBand.size(), -1);
+    for (size_t q = 0; q < inBand.size(); ++q) {
+      int r = root(static_cast<int>(q));
+      if (setOf[r] < 0) {
+        setOf[r] = static_cast<int>(sets.size());
+        sets.emplace_back();
+      }
+      sets[setOf[r]].push_back(static_cast<int>(q));
+    }
+  }
+  constexpr size_t kChecks = 8;
+  auto windingAt = [&](int q) {
+    const size_t c = inBand[q];
+    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+    return static_cast<int8_t>(bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1);
+  };
+  tbb::parallel_for(size_t(0), sets.size(), [&](size_t si) {
+    const std::vector<int>& set = sets[si];
+    // The farthest voxel from the surface (the best-conditioned winding number) and
+    // others spread through the set.
+    int far = set[0];
+    for (int q : set)
+      if (dist[inBand[q]] > dist[inBand[far]]) far = q;
+    int8_t sg = windingAt(far);
+    bool agree = true;
+    const size_t checks = std::min(kChecks, set.size());
+    for (size_t m = 1; m < checks && agree; ++m) agree = windingAt(set[m * set.size() / checks]) == sg;
+    if (agree) {
+      for (int q : set) sign[inBand[q]] = sg;
+    } else {
+      tbb::parallel_for(size_t(0), set.size(), [&](size_t m) { sign[inBand[set[m]]] = windingAt(set[m]); });
+    }
+  });
 
   // --- 2. extension by closest-triangle propagation
   std::vector<size_t> front;
@@ -207,6 +272,10 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     front.swap(next);
   }
 
+  size_t stored = 0;
+  for (size_t c = 0; c < total; ++c) stored += nearestTri[c] >= 0;
+  out.ijk.reserve(stored);
+  out.values.reserve(stored);
   for (size_t c = 0; c < total; ++c) {
     if (nearestTri[c] < 0) continue;
     int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
