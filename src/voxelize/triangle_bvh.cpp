@@ -105,17 +105,13 @@ double TriangleBvh::triangleDistance2(int t, Vec3 q) const {
 
 double TriangleBvh::triangleDistance(int t, Vec3 q) const { return std::sqrt(triangleDistance2(t, q)); }
 
-double TriangleBvh::distance(Vec3 q, int* nearest, int hint) const {
+double TriangleBvh::distance(Vec3 q, int* nearest) const {
   if (nearest) *nearest = -1;
   if (tris_.empty()) return std::numeric_limits<double>::infinity();
   double best = std::numeric_limits<double>::infinity();
   int bestTri = -1;
-  if (hint >= 0 && hint < static_cast<int>(tris_.size())) {
-    best = triangleDistance2(hint, q);
-    bestTri = hint;
-  }
   // Ties go to the lowest triangle index and only boxes strictly farther than the best are
-  // pruned, so the answer does not depend on the hint or the visiting order.
+  // pruned, so the answer does not depend on the visiting order.
   int stack[128];
   int sp = 0;
   stack[sp++] = 0;

@@ -25,10 +25,9 @@ class TriangleBvh {
   bool empty() const { return tris_.empty(); }
   /// Unsigned distance from `q` to the nearest triangle (same space and unit as the input).
   double distance(Vec3 q) const { return distance(q, nullptr); }
-  /// Same, also giving the index of the nearest triangle (into the input's triangles).
-  /// `hint` (a triangle, or -1) seeds the search: a neighbouring query's nearest triangle
-  /// bounds it from the start, so most of the tree is pruned at once. Same result.
-  double distance(Vec3 q, int* nearest, int hint = -1) const;
+  /// Same, also giving the index of the nearest triangle (into the input's triangles;
+  /// the lowest index among equally near ones).
+  double distance(Vec3 q, int* nearest) const;
   /// Distance from `q` to triangle `t` alone.
   double triangleDistance(int t, Vec3 q) const;
   /// Generalised winding number at `q`: ~1 inside a closed, outward-oriented surface,
