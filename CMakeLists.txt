@@ -28,7 +28,8 @@ find_package(TBB CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(PNG REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)  # tests and tools only: ~250 shared libraries at start-up
+find_package(OpenEXR CONFIG REQUIRED)
 # Debian's OpenVDB ships only a Find module.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)

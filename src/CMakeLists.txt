@@ -5,7 +5,7 @@ add_library(charmix STATIC)
 target_include_directories(charmix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(charmix
   PUBLIC charmix_warnings charmix_sanitizers nlohmann_json::nlohmann_json
-  PRIVATE TinyGLTF::TinyGLTF PNG::PNG OpenImageIO::OpenImageIO TBB::tbb OpenVDB::openvdb)
+  PRIVATE TinyGLTF::TinyGLTF PNG::PNG OpenEXR::OpenEXR OpenImageIO::OpenImageIO TBB::tbb OpenVDB::openvdb)
 
 add_subdirectory(core)
 add_subdirectory(io)

@@ -2,9 +2,20 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfIntAttribute.h>
+#include <ImfFloatAttribute.h>
+#include <ImfMatrixAttribute.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <ImfCompression.h>
+#include <Imath/half.h>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <limits>
 
 #include "core/errors.h"
@@ -12,8 +23,6 @@
 
 namespace charmix {
 namespace {
-
-constexpr int kChannels = 10;
 
 // Imath stores matrices row-major for row vectors (p' = p * M), which is exactly the
 // column-major storage of our column-vector Mat4: copy the 16 numbers in order.
@@ -44,89 +53,121 @@ void writeExr(const std::string& path, const ExrFrame& f) {
     throw IoError(path, "internal: frame buffers do not match the image size");
 
   AtomicFile tmp(path);  // same folder, same extension
-  auto out = OIIO::ImageOutput::create("exr");
-  if (!out) throw IoError(path, "OpenImageIO has no EXR writer");
+  try {
+    Imf::Header header(f.width, f.height);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    const auto& names = exrChannelNames();
+    for (size_t c = 0; c < names.size(); ++c) {
+      const bool full = names[c] == "Z" || names[c] == "partid";  // exact floats
+      header.channels().insert(names[c], Imf::Channel(full ? Imf::FLOAT : Imf::HALF));
+    }
+    header.insert("Software", Imf::StringAttribute("charmix " + f.version));
+    float m[16];
+    Imath::M44f w2c, w2n;
+    toImath(f.worldToCamera, m);
+    std::copy(m, m + 16, &w2c[0][0]);
+    toImath(f.worldToNdc, m);
+    std::copy(m, m + 16, &w2n[0][0]);
+    header.insert("worldToCamera", Imf::M44fAttribute(w2c));
+    header.insert("worldToNDC", Imf::M44fAttribute(w2n));
+    header.insert("charmix:frame", Imf::IntAttribute(f.frame));
+    header.insert("charmix:t", Imf::FloatAttribute(static_cast<float>(f.t)));
+    header.insert("charmix:source", Imf::StringAttribute(f.source));
+    header.insert("charmix:target", Imf::StringAttribute(f.target));
+    header.insert("charmix:version", Imf::StringAttribute(f.version));
 
-  OIIO::ImageSpec spec(f.width, f.height, kChannels, OIIO::TypeDesc::HALF);
-  spec.channelnames = exrChannelNames();
-  spec.channelformats = {OIIO::TypeDesc::HALF,  OIIO::TypeDesc::HALF,  OIIO::TypeDesc::HALF,
-                         OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::HALF,
-                         OIIO::TypeDesc::HALF,  OIIO::TypeDesc::HALF,  OIIO::TypeDesc::FLOAT,
-                         OIIO::TypeDesc::HALF};
-  spec.alpha_channel = 3;
-  spec.z_channel = 4;
-  spec.attribute("compression", "zip");
-  spec.attribute("oiio:ColorSpace", "Linear");
-  spec.attribute("Software", std::string("charmix ") + f.version);
-  float m[16];
-  toImath(f.worldToCamera, m);
-  spec.attribute("worldToCamera", OIIO::TypeMatrix44, m);
-  toImath(f.worldToNdc, m);
-  spec.attribute("worldToNDC", OIIO::TypeMatrix44, m);
-  spec.attribute("charmix:frame", f.frame);
-  spec.attribute("charmix:t", static_cast<float>(f.t));
-  spec.attribute("charmix:source", f.source);
-  spec.attribute("charmix:target", f.target);
-  spec.attribute("charmix:version", f.version);
-
-  std::vector<float> pixels(n * kChannels);
-  for (size_t i = 0; i < n; ++i) {
-    float* px = &pixels[i * kChannels];
-    for (int c = 0; c < 4; ++c) px[c] = f.rgba[i * 4 + c];
-    px[4] = f.depth[i];
-    for (int c = 0; c < 3; ++c) px[5 + c] = f.normal[i * 3 + c];
-    px[8] = f.partId[i];
-    px[9] = f.shadow[i];
-  }
-  if (!out->open(tmp.tempPath(), spec) ||
-      !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close()) {
-    std::string err = out->geterror();
-    throw IoError(path, "EXR write failed: " + (err.empty() ? std::string("unknown error") : err));
+    // Float channels are read from the frame in place; half channels from a converted
+    // copy (OpenEXR converts types when reading, not when writing).
+    Imf::FrameBuffer fb;
+    std::vector<std::vector<Imath::half>> halves;
+    halves.reserve(names.size());
+    auto slice = [&](const char* name, const std::vector<float>& v, int stride, int c) {
+      if (header.channels().findChannel(name)->type == Imf::FLOAT) {
+        const size_t xs = sizeof(float) * stride;
+        fb.insert(name, Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(v.data() + c)),
+                                   xs, xs * size_t(f.width)));
+        return;
+      }
+      std::vector<Imath::half>& hv = halves.emplace_back(n);
+      for (size_t i = 0; i < n; ++i) hv[i] = Imath::half(v[i * stride + c]);
+      fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data()), sizeof(Imath::half),
+                                 sizeof(Imath::half) * size_t(f.width)));
+    };
+    slice("R", f.rgba, 4, 0);
+    slice("G", f.rgba, 4, 1);
+    slice("B", f.rgba, 4, 2);
+    slice("A", f.rgba, 4, 3);
+    slice("Z", f.depth, 1, 0);
+    slice("N.x", f.normal, 3, 0);
+    slice("N.y", f.normal, 3, 1);
+    slice("N.z", f.normal, 3, 2);
+    slice("partid", f.partId, 1, 0);
+    slice("shadow", f.shadow, 1, 0);
+    Imf::OutputFile out(tmp.tempPath().c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writePixels(f.height);
+  } catch (const std::exception& e) {
+    throw IoError(path, std::string("EXR write failed: ") + e.what());
   }
   tmp.commit();
 }
 
 ExrFrame readExr(const std::string& path) {
-  auto in = OIIO::ImageInput::open(path);
-  if (!in) throw InputError(path, "", "cannot open as an image: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
   ExrFrame f;
-  f.width = spec.width;
-  f.height = spec.height;
-  const size_t n = size_t(f.width) * size_t(f.height);
-  std::vector<float> all(n * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-    throw InputError(path, "", "cannot read pixels: " + in->geterror());
-  auto channel = [&](const std::string& name) {
-    for (int c = 0; c < spec.nchannels; ++c)
-      if (spec.channelnames[c] == name) return c;
-    throw InputError(path, "channel " + name, "missing");
-  };
-  auto copy = [&](std::vector<float>& dst, std::initializer_list<const char*> names) {
-    std::vector<int> idx;
-    for (const char* nm : names) idx.push_back(channel(nm));
-    dst.resize(n * idx.size());
-    for (size_t i = 0; i < n; ++i)
-      for (size_t k = 0; k < idx.size(); ++k)
-        dst[i * idx.size() + k] = all[i * spec.nchannels + idx[k]];
-  };
-  copy(f.rgba, {"R", "G", "B", "A"});
-  copy(f.depth, {"Z"});
-  copy(f.normal, {"N.x", "N.y", "N.z"});
-  copy(f.partId, {"partid"});
-  copy(f.shadow, {"shadow"});
-  auto matrix = [&](const char* name, Mat4& dst) {
-    const OIIO::ParamValue* pv = spec.find_attribute(name, OIIO::TypeMatrix44, false);
-    if (!pv) throw InputError(path, std::string("header.") + name, "missing");
-    dst = fromImath(static_cast<const float*>(pv->data()));
-  };
-  matrix("worldToCamera", f.worldToCamera);
-  matrix("worldToNDC", f.worldToNdc);
-  f.frame = spec.get_int_attribute("charmix:frame", 0);
-  f.t = spec.get_float_attribute("charmix:t", 0.f);
-  f.source = spec.get_string_attribute("charmix:source");
-  f.target = spec.get_string_attribute("charmix:target");
-  f.version = spec.get_string_attribute("charmix:version");
+  try {
+    Imf::InputFile in(path.c_str());
+    const Imf::Header& hd = in.header();
+    const Imath::Box2i dw = hd.dataWindow();
+    f.width = dw.max.x - dw.min.x + 1;
+    f.height = dw.max.y - dw.min.y + 1;
+    if (f.width <= 0 || f.height <= 0) throw InputError(path, "dataWindow", "is empty");
+    const size_t n = size_t(f.width) * size_t(f.height);
+    f.rgba.assign(n * 4, 0.f);
+    f.depth.assign(n, 0.f);
+    f.normal.assign(n * 3, 0.f);
+    f.partId.assign(n, 0.f);
+    f.shadow.assign(n, 0.f);
+    Imf::FrameBuffer fb;
+    auto slice = [&](const char* name, std::vector<float>& v, int stride, int c) {
+      if (!hd.channels().findChannel(name)) throw InputError(path, std::string("channel ") + name, "missing");
+      const size_t xs = sizeof(float) * stride, ys = xs * size_t(f.width);
+      // The buffer's origin sits at data-window pixel (0, 0).
+      char* base = reinterpret_cast<char*>(v.data() + c) - dw.min.x * ptrdiff_t(xs) - dw.min.y * ptrdiff_t(ys);
+      fb.insert(name, Imf::Slice(Imf::FLOAT, base, xs, ys));
+    };
+    slice("R", f.rgba, 4, 0);
+    slice("G", f.rgba, 4, 1);
+    slice("B", f.rgba, 4, 2);
+    slice("A", f.rgba, 4, 3);
+    slice("Z", f.depth, 1, 0);
+    slice("N.x", f.normal, 3, 0);
+    slice("N.y", f.normal, 3, 1);
+    slice("N.z", f.normal, 3, 2);
+    slice("partid", f.partId, 1, 0);
+    slice("shadow", f.shadow, 1, 0);
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    auto matrix = [&](const char* name, Mat4& dst) {
+      const auto* a = hd.findTypedAttribute<Imf::M44fAttribute>(name);
+      if (!a) throw InputError(path, std::string("header.") + name, "missing");
+      dst = fromImath(&a->value()[0][0]);
+    };
+    matrix("worldToCamera", f.worldToCamera);
+    matrix("worldToNDC", f.worldToNdc);
+    if (const auto* a = hd.findTypedAttribute<Imf::IntAttribute>("charmix:frame")) f.frame = a->value();
+    if (const auto* a = hd.findTypedAttribute<Imf::FloatAttribute>("charmix:t")) f.t = a->value();
+    auto text = [&](const char* name) {
+      const auto* a = hd.findTypedAttribute<Imf::StringAttribute>(name);
+      return a ? a->value() : std::string();
+    };
+    f.source = text("charmix:source");
+    f.target = text("charmix:target");
+    f.version = text("charmix:version");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, "", std::string("cannot read as EXR: ") + e.what());
+  }
   return f;
 }
 

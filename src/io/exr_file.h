@@ -1,6 +1,6 @@
 /// @file exr_file.h
 /// @brief The one multi-channel EXR frame format charmix writes (and reads back for tests
-/// and tools), through OpenImageIO/OpenEXR.
+/// and tools), through OpenEXR.
 ///
 /// Channels (all width * height, rows top to bottom):
 ///   R G B A   half, linear, premultiplied by A; A is the character's coverage only

@@ -24,7 +24,7 @@ struct Lighting {
   Vec3 skyZenith{0.32, 0.42, 0.6};   ///< linear RGB radiance straight up
   Vec3 skyHorizon{0.62, 0.66, 0.72}; ///< linear RGB radiance at the horizon
   double skyIntensity = 1;      ///< scale on the sky (or environment) radiance, >= 0
-  std::string environment;      ///< lat-long HDR image (any format OIIO reads); empty: sky
+  std::string environment;      ///< lat-long HDR image (.exr or .hdr); empty: sky
   double environmentRotation = 0;  ///< degrees about +Y
   bool ground = true;           ///< infinite ground plane at the lowest vertex
   double groundAlbedo = 0.5;    ///< lights the underside of the character (bounce)

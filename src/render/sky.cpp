@@ -1,28 +1,131 @@
 #include "render/sky.h"
 
-#include <OpenImageIO/imageio.h>
+#include <ImfArray.h>
+#include <ImfRgbaFile.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 
 namespace charmix {
+namespace {
+
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;  // rows top to bottom
+};
+
+RgbImage readExrRgb(const std::string& path) {
+  RgbImage img;
+  try {
+    Imf::RgbaInputFile in(path.c_str());  // any of RGB(A), Y(A), luminance-chroma
+    const Imath::Box2i dw = in.dataWindow();
+    img.width = dw.max.x - dw.min.x + 1;
+    img.height = dw.max.y - dw.min.y + 1;
+    Imf::Array2D<Imf::Rgba> px(img.height, img.width);
+    in.setFrameBuffer(&px[0][0] - dw.min.x - dw.min.y * img.width, 1, img.width);
+    in.readPixels(dw.min.y, dw.max.y);
+    img.rgb.resize(size_t(img.width) * img.height * 3);
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        const Imf::Rgba& p = px[y][x];
+        float* o = &img.rgb[(size_t(y) * img.width + x) * 3];
+        o[0] = p.r, o[1] = p.g, o[2] = p.b;
+      }
+  } catch (const std::exception& e) {
+    throw InputError(path, "environment", std::string("cannot read as EXR: ") + e.what());
+  }
+  return img;
+}
+
+/// Radiance RGBE (.hdr, .pic): a text header ending in a blank line, the resolution line
+/// `-Y H +X W` (rows top to bottom), then scanlines either flat (4 bytes a pixel) or
+/// run-length encoded per channel (a line starting 2 2 followed by the width).
+RgbImage readRadiance(const std::string& path) {
+  const std::vector<unsigned char> bytes = readFileBytes(path);
+  auto fail = [&](const std::string& why) { return InputError(path, "environment", why); };
+  size_t pos = 0;
+  auto line = [&] {
+    std::string l;
+    while (pos < bytes.size() && bytes[pos] != '\n') l += char(bytes[pos++]);
+    if (pos >= bytes.size()) throw fail("truncated header");
+    ++pos;
+    return l;
+  };
+  if (line().rfind("#?", 0) != 0) throw fail("not a Radiance HDR file (no #? signature)");
+  for (std::string l = line(); !l.empty(); l = line())
+    if (l.rfind("FORMAT=", 0) == 0 && l != "FORMAT=32-bit_rle_rgbe")
+      throw fail("unsupported " + l + " (expected 32-bit_rle_rgbe)");
+  RgbImage img;
+  {
+    const std::string res = line();
+    char ys[3] = {0}, xs[3] = {0};
+    if (std::sscanf(res.c_str(), "%2s %d %2s %d", ys, &img.height, xs, &img.width) != 4 ||
+        std::strcmp(ys, "-Y") != 0 || std::strcmp(xs, "+X") != 0)
+      throw fail("resolution line '" + res + "': only -Y H +X W is supported");
+    if (img.width < 1 || img.height < 1 || img.width > 65536 || img.height > 65536)
+      throw fail("resolution " + res + " is out of range");
+  }
+  img.rgb.resize(size_t(img.width) * img.height * 3);
+  std::vector<unsigned char> scan(size_t(img.width) * 4);
+  auto byte = [&] {
+    if (pos >= bytes.size()) throw fail("truncated pixel data");
+    return bytes[pos++];
+  };
+  for (int y = 0; y < img.height; ++y) {
+    const bool rle = img.width >= 8 && img.width < 32768 && pos + 4 <= bytes.size() &&
+                     bytes[pos] == 2 && bytes[pos + 1] == 2 && !(bytes[pos + 2] & 0x80);
+    if (rle) {
+      if (((bytes[pos + 2] << 8) | bytes[pos + 3]) != img.width) throw fail("scanline width mismatch");
+      pos += 4;
+      for (int c = 0; c < 4; ++c)
+        for (int x = 0; x < img.width;) {
+          int count = byte();
+          if (count > 128) {  // a run of one value
+            count -= 128;
+            if (x + count > img.width) throw fail("run past the end of a scanline");
+            const unsigned char v = byte();
+            for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + c] = v;
+          } else {  // literal values
+            if (count == 0 || x + count > img.width) throw fail("bad literal run in a scanline");
+            for (int k = 0; k < count; ++k) scan[size_t(x++) * 4 + c] = byte();
+          }
+        }
+    } else {
+      for (size_t k = 0; k < scan.size(); ++k) scan[k] = byte();
+    }
+    for (int x = 0; x < img.width; ++x) {
+      const unsigned char* p = &scan[size_t(x) * 4];
+      const float scale = p[3] ? std::ldexp(1.f, int(p[3]) - 136) : 0.f;  // 2^(e-128) / 256
+      float* o = &img.rgb[(size_t(y) * img.width + x) * 3];
+      for (int c = 0; c < 3; ++c) o[c] = (p[c] + 0.5f) * scale * (p[3] ? 1.f : 0.f);
+    }
+  }
+  return img;
+}
+
+}  // namespace
 
 Sky::Sky(const Lighting& lighting) : light_(lighting) {
   if (light_.environment.empty()) return;
-  auto in = OIIO::ImageInput::open(light_.environment);
-  if (!in) throw InputError(light_.environment, "environment", "cannot open: " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width < 2 || spec.height < 1 || spec.nchannels < 3)
+  std::string ext = std::filesystem::path(light_.environment).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  RgbImage img;
+  if (ext == ".exr") img = readExrRgb(light_.environment);
+  else if (ext == ".hdr" || ext == ".pic") img = readRadiance(light_.environment);
+  else
+    throw InputError(light_.environment, "environment",
+                     "unsupported image type '" + ext + "' (lat-long .exr or .hdr)");
+  if (img.width < 2 || img.height < 1)
     throw InputError(light_.environment, "environment", "expected an RGB lat-long image");
-  std::vector<float> pixels(size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
-    throw InputError(light_.environment, "environment", "cannot read: " + in->geterror());
-  envWidth_ = spec.width;
-  envHeight_ = spec.height;
-  env_.resize(size_t(envWidth_) * envHeight_ * 3);
-  for (size_t i = 0; i < size_t(envWidth_) * envHeight_; ++i)
-    for (int c = 0; c < 3; ++c) env_[i * 3 + c] = pixels[i * spec.nchannels + c];
+  envWidth_ = img.width;
+  envHeight_ = img.height;
+  env_ = std::move(img.rgb);
 }
 
 Vec3 Sky::radiance(Vec3 d) const {

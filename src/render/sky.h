@@ -1,6 +1,6 @@
 /// @file sky.h
 /// @brief Radiance arriving from the dome over the scene: a zenith-to-horizon gradient, or
-/// a lat-long HDR environment image read with OpenImageIO.
+/// a lat-long HDR environment image (OpenEXR, or Radiance RGBE read here).
 #pragma once
 
 #include <string>
