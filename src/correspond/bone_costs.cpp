@@ -43,7 +43,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     level[i] = level[p] + (ns.levelCountsForks ? (sk.bones[p].children.size() >= 2 ? 1 : 0) : 1);
   }
   const int levelOrigin = ns.levelsFromBodyRoot && ref >= 0 ? level[ref] : 0;
-  if (height <= 0) {
+  if (height <= 0 || ns.scaleByLargestExtent) {
     Box b;
     for (const Bone& bone : sk.bones) {
       b.extend(bone.head);
@@ -133,10 +133,18 @@ BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
 double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
   auto sign = [&](double x, double zone) { return x > zone ? 1 : (x < -zone ? -1 : 0); };
   int mismatches = 0;
+  double soft = 0;
   const bool perAxis = s_.deadZonePerAxis && s_.octantFrame == CostSettings::OctantFrame::World;
   for (int k = 0; k < 3; ++k) {
     double za = s_.octantDeadZone * (perAxis ? src_.extent[k] : 1.0);
     double zb = s_.octantDeadZone * (perAxis ? dst_.extent[k] : 1.0);
+    if (s_.octantRule == OctantRule::SoftMismatches) {
+      auto ramp = [](double x, double zone) {
+        return zone > 0 ? std::clamp(x / zone, -1.0, 1.0) : (x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0);
+      };
+      soft += 0.5 * std::abs(ramp(a[k], za) - ramp(b[k], zb));
+      continue;
+    }
     int sa = sign(a[k], za), sb = sign(b[k], zb);
     if (s_.octantRule == OctantRule::TernaryMismatches) {
       mismatches += sa != sb;
@@ -144,6 +152,7 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
       ++mismatches;  // in the dead zone a coordinate is on neither side: no disagreement
     }
   }
+  if (s_.octantRule == OctantRule::SoftMismatches) return soft;
   if (s_.octantRule == OctantRule::DifferentOctant) return mismatches > 0 ? 1 : 0;
   return mismatches;
 }
@@ -156,7 +165,8 @@ double BoneCosts::leafToLeaf(int s, int d) const {
   if (s_.position)
     c += s_.positionWeight * (s_.positionInSpineFrame ? length(a.headInSpineFrame - b.headInSpineFrame)
                                                       : length(a.head - b.head));
-  if (s_.level) c += s_.levelWeight * std::abs(a.level - b.level);
+  if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute)
+    c += s_.levelWeight * std::abs(a.level - b.level);
   if (s_.octant) {
     using F = CostSettings::OctantFrame;
     double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame)

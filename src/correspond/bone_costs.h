@@ -60,6 +60,11 @@ struct NormaliseSettings {
   /// the body root's head (rigs put that joint anywhere from the floor to the belly).
   /// Measured: 11/21 (88.0%), so off (DESIGN.md's root head stays).
   bool centreAtSkeletonBox = false;
+  /// Divide by the largest extent of the skeleton's heads and tails instead of the rest
+  /// height: the spider is 0.3 as tall as it is wide, so by height its legs are 0.7 long
+  /// and voiding them dwarfs every other cost. Measured: 13/21 (91.1%) against 13/21
+  /// (90.8%): the same pairs fail, so DESIGN.md's rest height stays.
+  bool scaleByLargestExtent = false;
 };
 
 /// Builds the normalised view of `skeleton`. `height` is the rest height in world units
@@ -81,6 +86,11 @@ enum class OctantRule {
   /// Like AxisMismatches, but the dead zone is a third side: a bone on the midline
   /// (a tail, a head) disagrees with one off to the left or right.
   TernaryMismatches,
+  /// Ternary made continuous: each coordinate's sign ramps linearly from −1 to 1 across
+  /// the dead zone, and an axis costs half the difference of the two ramps (0–1), so a
+  /// fox foot at x = 0.088 and a horse hoof at x = 0.106 (either side of the 0.1 zone)
+  /// no longer differ by a whole axis. Measured: 12/21 (89.7%), zone 0.2 12/21 (90.0%).
+  SoftMismatches,
 };
 
 /// How the leaf-to-void factor is formed from α (supplement §1.3).
@@ -151,6 +161,20 @@ struct CostSettings {
   /// their children's assignment must hold a real pair). Measured: on 12/21 (83.8%),
   /// off 13/21 (90.8%). Subtrees a user forced wholly to void are exempt either way.
   bool pairWithAllChildrenVoid = false;
+  /// How the hierarchy term of Eq. 1 is charged. Absolute: |j_s − j_d| on every leaf
+  /// pair (the paper). Skips: levelWeight once for every bone the recursion skips (sends
+  /// to void while its children are matched), and no per-leaf term, so one extra bone
+  /// near the root (the knight's Body above its Hips) costs once, not once per leaf below
+  /// it. Measured: 13/21 (90.8%) either way, the same pairs failing; with flattenForks
+  /// 13/21 (87.9%). Kept Absolute (the paper).
+  enum class LevelRule { Absolute, Skips } levelRule = LevelRule::Absolute;
+  /// A branch paired with a branch also pays Eq. 1 for the two bones themselves; in Xu
+  /// et al. only leaves pay Eq. 1, so a chain's inner bones may lie anywhere (the fox's
+  /// tail pairs with the horse's hind leg, both three bones deep). Measured: 9/21
+  /// (81.3%), with LevelRule::Skips 10/21 (84.1%): pairing now costs more than voiding
+  /// (α·L ≈ 0.2 a bone against integer level and octant terms), so whole limbs go to
+  /// void. Off.
+  bool branchPairsPayEqOne = false;
   NormaliseSettings normalise;
 };
 
@@ -167,6 +191,10 @@ class BoneCosts {
   double branchTerm(int s, int d) const;
   /// The factor multiplying a leaf's normalised length when it goes to void.
   double voidFactor() const { return voidFactor_; }
+  /// What skipping one bone adds to a subtree cost (CostSettings::LevelRule::Skips).
+  double skipPenalty() const {
+    return s_.level && s_.levelRule == CostSettings::LevelRule::Skips ? s_.levelWeight : 0;
+  }
   const CostSettings& settings() const { return s_; }
 
  private:

@@ -102,7 +102,7 @@ int HierarchyMatcher::forkBelow(const CorrSkeleton& sk, const std::vector<int>& 
   *price = 0;
   for (int cur = c;; cur = sk.nodes[cur].children[0]) {
     if (forced[cur] >= 0) return -1;  // a forced pair cannot be skipped
-    *price += costs_.voidFactor() * sk.nodes[cur].length;
+    *price += costs_.voidFactor() * sk.nodes[cur].length + costs_.skipPenalty();
     if (sk.nodes[cur].children.size() >= 2) return cur;
     if (sk.nodes[cur].children.empty()) return -1;
   }
@@ -218,7 +218,8 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (leafA) {  // leaf to branch: H({a}, children(b)), b to void
     if (voidB)
       consider(plus(assign({a}, dst_.nodes[b].children, &tmp),
-                    charge && b < dst_.bones ? costs_.leafToVoid(b, false) : 0),
+                    (charge && b < dst_.bones ? costs_.leafToVoid(b, false) : 0) +
+                        costs_.skipPenalty()),
                Choice::SkipTarget);
     forcedLeafBranch();
     return e;
@@ -226,7 +227,8 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (leafB) {  // branch to leaf: H(children(a), {b}), a to void
     if (voidA)
       consider(plus(assign(src_.nodes[a].children, {b}, &tmp),
-                    charge && a < src_.bones ? costs_.leafToVoid(a, true) : 0),
+                    (charge && a < src_.bones ? costs_.leafToVoid(a, true) : 0) +
+                        costs_.skipPenalty()),
                Choice::SkipSource);
     forcedLeafBranch();
     return e;
@@ -236,10 +238,11 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (canPair(a, b)) {
     double c = assignChildren(a, b, &tmp);
     if (c < kForbidden) c += costs_.branchTerm(a, b);
+    if (c < kForbidden && costs_.settings().branchPairsPayEqOne) c += costs_.leafToLeaf(a, b);
     consider(c, Choice::Pair);
   }
-  const double skipA = charge ? costs_.leafToVoid(a, true) : 0;
-  const double skipB = charge ? costs_.leafToVoid(b, false) : 0;
+  const double skipA = (charge ? costs_.leafToVoid(a, true) : 0) + costs_.skipPenalty();
+  const double skipB = (charge ? costs_.leafToVoid(b, false) : 0) + costs_.skipPenalty();
   if (voidA) consider(plus(assign(src_.nodes[a].children, {b}, &tmp), skipA), Choice::SkipSource);
   if (voidB) consider(plus(assign({a}, dst_.nodes[b].children, &tmp), skipB), Choice::SkipTarget);
   return e;

@@ -30,6 +30,11 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"octant: 1 if octants differ", [](CostSettings& c) { c.octantRule = OctantRule::DifferentOctant; }},
       {"octant: axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::AxisMismatches; }},
       {"octant: ternary axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::TernaryMismatches; }},
+      {"octant: soft ternary mismatches", [](CostSettings& c) { c.octantRule = OctantRule::SoftMismatches; }},
+      {"octant: soft ternary, dead zone 0.2", [](CostSettings& c) {
+         c.octantRule = OctantRule::SoftMismatches;
+         c.octantDeadZone = 0.2;
+       }},
       {"octant axes: world", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::World; }},
       {"octant axes: root bone", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::RootBone; }},
       {"octant axes: spine frame", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
@@ -57,6 +62,13 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"levels: count forks only", [](CostSettings& c) { c.normalise.levelCountsForks = true; }},
       {"levels: count every bone", [](CostSettings& c) { c.normalise.levelCountsForks = false; }},
       {"levels: from the stored root", [](CostSettings& c) { c.normalise.levelsFromBodyRoot = false; }},
+      {"levels: charged per skipped bone", [](CostSettings& c) { c.levelRule = CostSettings::LevelRule::Skips; }},
+      {"levels: per skip, flatten forks", [](CostSettings& c) {
+         c.levelRule = CostSettings::LevelRule::Skips;
+         c.flattenForks = true;
+       }},
+      {"branch pairs pay Eq. 1 too", [](CostSettings& c) { c.branchPairsPayEqOne = true; }},
+      {"scale: largest extent", [](CostSettings& c) { c.normalise.scaleByLargestExtent = true; }},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

@@ -21,10 +21,13 @@ TEST(LabelledSet, PrintsPerPairTable) {
               score.pairs, 100 * score.pairAccuracy(), score.bonesRight, score.bones,
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
-  // Regression floor at the measured level. The target (90% of pairs fully
-  // right) is NOT met: biped-quadruped and spider pairs fail (see the stage report).
+  // Regression floor at the measured level (13/21, 1070/1179 bones). The target
+  // (90% of pairs fully right) is NOT met: the four spider pairs and the four pairs of a
+  // Quaternius quadruped (legs hung from Body, a separate Hips-Torso stub) with another
+  // rig fail under every setting in decisions_test.cpp; Explain.DISABLED_LabelledPairs
+  // prints the wrong bones and the terms of each pair.
   EXPECT_GE(score.pairsRight, 13);
-  EXPECT_GE(score.boneAccuracy(), 0.90);
+  EXPECT_GE(score.boneAccuracy(), 0.905);
 }
 
 }  // namespace charmix::testing
