@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
         "(paper §8): both whole-body SDFs on one lattice, aligned at the body root and scaled\n"
         "by rest height, interpolated at t and placed back at the lerped root and height.\n"
         "Methods: sdf-lerp (lerp of the two SDFs), levelset-morph (OpenVDB LevelSetMorphing,\n"
-        "t = fraction of the advection time the morph needs), conv-wasserstein (convolutional\n"
+        "t = share of the wrong-side volume covered; where the front stalls, a lerp into the\n"
+        "target finishes the way), conv-wasserstein (convolutional\n"
         "Wasserstein barycentre of the two volumes, Solomon et al. 2015), reference (the\n"
         "source alone at its own voxel size: what the others are measured against).\n"
         "A and B are character files (.glb, .gltf, .obj) or segment output folders/rig.json.",
@@ -57,8 +58,9 @@ int main(int argc, char** argv) {
                   r.t, r.lattice[0], r.lattice[1], r.lattice[2], r.voxelSize, r.loadSeconds, r.methodSeconds);
       if (s.method == "conv-wasserstein") std::printf(" (%d iterations, sigma %.2f voxels)", r.iterations, r.sigma);
       if (s.method == "levelset-morph")
-        std::printf(" (T* %.2f, advected %.2f, %d CFL steps, residual %.2f voxels%s)", r.morphTotalTime,
-                    r.morphTime, r.iterations, r.morphResidual, r.morphConverged ? "" : ", stalled");
+        std::printf(" (T* %.2f, advected %.2f, %d CFL steps, residual %.2f voxels%s, lerp from t=%.3f)",
+                    r.morphTotalTime, r.morphTime, r.iterations, r.morphResidual,
+                    r.morphConverged ? "" : ", stalled", r.morphFinishT);
       std::printf(", %zu band voxels, %.2f s\nwrote %s\n", r.bandVoxels, r.seconds, s.outputPath.c_str());
       if (!s.meshPath.empty()) std::printf("wrote %s\n", s.meshPath.c_str());
     }

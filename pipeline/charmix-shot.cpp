@@ -93,6 +93,9 @@ int main(int argc, char** argv) {
     const bool quiet = cli.flag("quiet");
 
     Shot shot = loadShot(cli.positional()[1], overrides);
+    // A compare shot's frames are its grids: the output pattern as PNG.
+    const std::string framesAt =
+        shot.compare.enabled ? shot.output.substr(0, shot.output.size() - 4) + ".png" : shot.output;
     const std::string bin = executableDir();
     PlanSettings ps{cli.positional()[1], overrides, bin, findScriptDir(bin)};
 
@@ -133,7 +136,7 @@ int main(int argc, char** argv) {
       }
       if (!quiet)
         std::printf("%s: %zu frames in %s\nvideo         %s\ncontact sheet %s\n", shot.name.c_str(),
-                    graph.frames.size(), shot.output.c_str(), graph.video.c_str(),
+                    graph.frames.size(), framesAt.c_str(), graph.video.c_str(),
                     graph.contactSheet.c_str());
       return 0;
     }
@@ -141,7 +144,7 @@ int main(int argc, char** argv) {
     Plan plan = writePlan(shot, ps);
     if (!quiet)
       std::printf("planned %s: %zu frames -> %s (ninja -f %s)\n", shot.name.c_str(),
-                  plan.frames.size(), shot.output.c_str(), plan.ninjaPath.c_str());
+                  plan.frames.size(), framesAt.c_str(), plan.ninjaPath.c_str());
     if (verb == "plan") return 0;
     const double planSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
       std::printf(
           "%s: %s; %zu frames in %s (%.1f s)\n", shot.name.c_str(),
           r.noWork ? "up to date" : (std::to_string(r.framesDone) + " frames rendered").c_str(),
-          plan.frames.size(), shot.output.c_str(), r.seconds);
+          plan.frames.size(), framesAt.c_str(), r.seconds);
       if (!r.noWork) {
         std::printf("time by stage (job seconds, edges side by side under -j):");
         for (const StageTiming& s : timing.stages)

@@ -108,7 +108,8 @@ void writeReport(const BaselineSettings& s, const BaselineResult& r) {
   j["seconds"] = {{"load", r.loadSeconds}, {"method", r.methodSeconds}, {"total", r.seconds}};
   if (s.method == "levelset-morph")
     j["morph"] = {{"total_time", r.morphTotalTime}, {"time", r.morphTime}, {"cfl_steps", r.iterations},
-                  {"residual_voxels", r.morphResidual}, {"converged", r.morphConverged}};
+                  {"residual_voxels", r.morphResidual}, {"converged", r.morphConverged},
+                  {"finish_t", r.morphFinishT}};
   if (s.method == "conv-wasserstein")
     j["sinkhorn"] = {{"iterations", r.iterations}, {"sigma_voxels", r.sigma}};
   j["band_voxels"] = r.bandVoxels;
@@ -197,6 +198,7 @@ BaselineResult runBaseline(const BaselineSettings& s) {
     r.morphTime = st.time;
     r.morphResidual = st.residual;
     r.morphConverged = st.converged;
+    r.morphFinishT = st.finishT;
   } else {
     WassersteinSettings ws;
     ws.sigma = s.sigma;

@@ -9,8 +9,9 @@
 /// overlap at the root. The result at t is placed back in the world at the lerped root
 /// and height, so t = 0 lands on the source and t = 1 on the target.
 ///   - `sdf-lerp`: (1 - t) phi_s + t phi_d, both redistanced over the whole lattice.
-///   - `levelset-morph`: OpenVDB's LevelSetMorphing of phi_s toward phi_d, stopped after
-///     t * T* of advection time, T* the time the morph needs (field_ops.h).
+///   - `levelset-morph`: OpenVDB's LevelSetMorphing of phi_s toward phi_d, t taken along
+///     the way as a share of the volume on the wrong side; where the front stalls, a lerp
+///     into phi_d finishes the way (field_ops.h).
 ///   - `conv-wasserstein`: the convolutional Wasserstein barycentre of the two occupancy
 ///     densities, iso-surfaced (conv_wasserstein.h).
 ///   - `reference`: the source alone at its own voxel size, in the world: the surface
@@ -44,6 +45,7 @@ struct BaselineResult {
   int iterations = 0;            ///< Sinkhorn iterations, or morph CFL steps
   double morphTotalTime = 0, morphTime = 0, morphResidual = 0;  ///< levelset-morph
   bool morphConverged = false;
+  double morphFinishT = 1;       ///< levelset-morph: where advection hands over to the finishing lerp
   double sigma = 0;              ///< conv-wasserstein kernel used, voxels
   size_t bandVoxels = 0, meshTriangles = 0;
 };

@@ -125,7 +125,9 @@ DenseField wassersteinBarycentre(const DenseField& mu0, const DenseField& mu1, d
   const size_t M = mu0.size();
   const std::vector<double> lmu[2] = {logDensity(mu0, "source"), logDensity(mu1, "target")};
   const double alpha[2] = {1 - t, t};
-  const double maxEntropy = std::max(entropy(lmu[0], 1, nullptr), entropy(lmu[1], 1, nullptr));
+  const double maxEntropy = std::isfinite(s.entropyBound)
+                                ? s.entropyBound
+                                : std::max(entropy(lmu[0], 1, nullptr), entropy(lmu[1], 1, nullptr));
   std::vector<double> lv[2] = {std::vector<double>(M, 0.0), std::vector<double>(M, 0.0)};
   std::vector<double> lw[2] = {std::vector<double>(M), std::vector<double>(M)};
   std::vector<double> ld[2] = {std::vector<double>(M), std::vector<double>(M)};
@@ -191,8 +193,18 @@ DenseField convWassersteinInterpolate(const DenseField& sdf0, const DenseField& 
   };
   double v0 = 0, v1 = 0;
   DenseField mu0 = occupancy(sdf0, &v0), mu1 = occupancy(sdf1, &v1);
-  DenseField lbar = wassersteinBarycentre(mu0, mu1, t, s, stats);
   const double r = std::cbrt(v0) + (std::cbrt(v1) - std::cbrt(v0)) * t;
+  // Sharpen toward the entropy the volume model gives: a uniform density on volume V has
+  // entropy log V, so log V_t plus each input's excess over log V_i, lerped. At t = 0 and 1
+  // that is the input's own entropy; the larger of the two ([SdGP*15]) would let the
+  // smaller shape's endpoint keep the blur of the larger one's.
+  WassersteinSettings ws = s;
+  if (ws.sharpen && !std::isfinite(ws.entropyBound)) {
+    const double e0 = entropy(logDensity(mu0, "source"), 1, nullptr) - std::log(v0);
+    const double e1 = entropy(logDensity(mu1, "target"), 1, nullptr) - std::log(v1);
+    ws.entropyBound = 3 * std::log(r) + (1 - t) * e0 + t * e1;
+  }
+  DenseField lbar = wassersteinBarycentre(mu0, mu1, t, ws, stats);
   const size_t inside = std::min(lbar.size() - 1, static_cast<size_t>(std::llround(r * r * r)));
   // The iso level: the log-density above which `inside` voxels lie, halfway between the
   // last voxel in and the first out.
@@ -201,8 +213,12 @@ DenseField convWassersteinInterpolate(const DenseField& sdf0, const DenseField& 
   const float first_out = sorted[inside];
   const float last_in = inside > 0 ? *std::min_element(sorted.begin(), sorted.begin() + inside) : first_out;
   const float level = 0.5f * (first_out + last_in);
+  // Negative inside, zero at the level, in density rather than log-density: the zero
+  // crossing between two lattice points then falls where the density does, as an
+  // occupancy's surface does at its half (log-density drops steeply past a sharp edge
+  // and would pull the surface in toward the last point inside).
   DenseField f = lbar;
-  for (float& v : f.values) v = level - v;
+  for (float& v : f.values) v = static_cast<float>(1 - std::exp(std::min(double(v) - level, 80.0)));
   return f;
 }
 

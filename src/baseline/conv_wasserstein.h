@@ -6,6 +6,8 @@
 /// overflow.
 #pragma once
 
+#include <limits>
+
 #include "baseline/dense_field.h"
 
 namespace charmix {
@@ -20,6 +22,9 @@ struct WassersteinSettings {
   /// Entropic sharpening ([SdGP*15] §5.3): keep the barycentre's entropy at most the
   /// larger of the inputs', so it does not blur as the iterations go on.
   bool sharpen = true;
+  /// The sharpening's entropy bound (nats, of the mass-1 density over lattice points);
+  /// NaN: the larger of the inputs' entropies ([SdGP*15]).
+  double entropyBound = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct WassersteinStats {
@@ -37,7 +42,8 @@ DenseField wassersteinBarycentre(const DenseField& mu0, const DenseField& mu1, d
 
 /// The shape interpolation built on it: each signed distance (negative inside, field
 /// units) becomes an occupancy density (antialiased over a voxel), the barycentre at t is
-/// computed and iso-surfaced at the level enclosing volume V_t with
+/// computed (sharpened to the entropy bound of the volume model below, unless
+/// settings.entropyBound is given) and iso-surfaced at the level enclosing volume V_t with
 /// V_t^(1/3) = lerp(V0^(1/3), V1^(1/3), t) (exact for a ball scaling into a ball, whose
 /// displacement interpolant is the ball of lerped radius). Returns a field negative inside
 /// whose zero set is that surface (not a distance: redistance it).

@@ -164,8 +164,30 @@ DenseField morphLevelSet(const DenseField& source, const DenseField& target, dou
   st.converged = best <= s.tolerance;
   st.totalTime = bestTime;
   st.residual = best;
-  // Pass 2: from the last snapshot at or before t * T*, advect the remainder.
-  st.time = std::clamp(t, 0.0, 1.0) * st.totalTime;
+  // Where the front ends: a chunk boundary (bestTime is one), so a snapshot holds it.
+  const size_t endChunk = std::min(snapshots.size() - 1, static_cast<size_t>(std::llround(bestTime / s.chunk)));
+  const openvdb::FloatGrid& reached = *snapshots[endChunk];
+  // The front cannot create a piece of the target it does not touch (a limb held out from
+  // the body, a thin part narrower than the band), so it stops short. t is the share of
+  // the way travelled, measured as the volume on the wrong side (the symmetric difference
+  // of the insides, a metric): advection covers t in [0, tau], tau = |A0 ^ A*| / (|A0 ^ A*|
+  // + |A* ^ A1|), and a lerp of the reached shape's distance into the target's covers
+  // [tau, 1]. Continuous at tau, the target at t = 1; a converged morph has tau near 1.
+  const double moved = static_cast<double>(mismatch(*snapshots[0], reached, source.n));
+  const double left = static_cast<double>(mismatch(reached, *dst, source.n));
+  st.finishT = moved + left > 0 ? moved / (moved + left) : 1.0;
+  const double tc = std::clamp(t, 0.0, 1.0);
+  if (tc > st.finishT) {
+    st.time = st.totalTime;
+    DenseField from = fromGrid(reached, source, beyond);
+    redistance(from, 1.5 * source.spacing);  // a distance over the lattice, as target is
+    const float w = static_cast<float>((tc - st.finishT) / (1 - st.finishT));
+    for (size_t x = 0; x < from.size(); ++x) from.values[x] += w * (target.values[x] - from.values[x]);
+    if (stats) *stats = st;
+    return from;
+  }
+  // Pass 2: from the last snapshot at or before (t / tau) T*, advect the remainder.
+  st.time = st.finishT > 0 ? tc / st.finishT * st.totalTime : 0;
   size_t k = std::min(snapshots.size() - 1, static_cast<size_t>(std::floor(st.time / s.chunk + 1e-9)));
   openvdb::FloatGrid::Ptr out = snapshots[k]->deepCopy();
   double rest = st.time - k * s.chunk;

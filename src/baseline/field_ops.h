@@ -26,7 +26,11 @@ struct MorphStats {
   /// when it stalls (a target piece the front cannot reach: the volume on the wrong side
   /// shrinks by less than 1% over 8 chunks), until that volume last shrank.
   double totalTime = 0;
-  double time = 0;           ///< advected time for the requested t (t * totalTime)
+  double time = 0;           ///< advected time for the requested t (t / finishT * totalTime, at most T*)
+  /// The t at which advection ends and a lerp of the reached shape's signed distance into
+  /// the target's takes over: the share of the symmetric-difference volume between source
+  /// and target that advection covered (1 when nothing is left).
+  double finishT = 1;
   size_t cflSteps = 0;       ///< CFL steps of both passes
   double residual = 0;       ///< p95 residual at totalTime, voxels
   bool converged = false;
@@ -34,11 +38,14 @@ struct MorphStats {
 
 /// Morphs `source` toward `target` (both signed distances on one lattice, same units) with
 /// OpenVDB's LevelSetMorphing, whose speed is the target's signed distance (the front
-/// moves toward the target's zero set, slowing as it arrives), and returns the level set
-/// after advecting t * T* (see MorphStats::totalTime): t = 0 is the source, t = 1 the
-/// morph as close to the target as it gets. The residual is, over the voxels within one
-/// voxel of either zero set, the difference between the two distances. Values beyond the
-/// narrow band read plus or minus halfWidth + 2 voxels.
+/// moves toward the target's zero set, slowing as it arrives). t is the share of the way
+/// from source to target, measured as the volume on the wrong side: for t <= finishT the
+/// level set after advecting (t / finishT) T* (see MorphStats), beyond it the reached
+/// shape's signed distance lerped into the target's, so t = 0 is the source and t = 1 the
+/// target whether or not the front got there. The residual is, over the voxels within one
+/// voxel of either zero set, the difference between the two distances. Advected values
+/// beyond the narrow band read plus or minus halfWidth + 2 voxels. `target` must be a
+/// signed distance over the whole lattice (it is lerped into past finishT).
 DenseField morphLevelSet(const DenseField& source, const DenseField& target, double t,
                          const MorphSettings& settings, MorphStats* stats);
 

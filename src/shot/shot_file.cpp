@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -264,7 +265,55 @@ void readCamera(const Reader& r, const YAML::Node& n, Shot* shot) {
   if (n["elevation"]) cam.elevation = r.number(n["elevation"], "camera.elevation", -89, 89);
 }
 
+// The methods a compare shot knows: charmix itself, then charmix-baseline's.
+const char* const kCompareMethods[] = {"charmix", "sdf-lerp", "levelset-morph", "conv-wasserstein"};
+
+void readCompare(const Reader& r, const YAML::Node& n, Shot* shot) {
+  ShotCompare& c = shot->compare;
+  r.requireMap(n, "compare", {"methods", "layout", "labels", "resolution", "sigma", "iterations"});
+  c.enabled = true;
+  std::string known;
+  for (const char* m : kCompareMethods) known += (known.empty() ? "" : ", ") + std::string(m);
+  YAML::Node ms = n["methods"];
+  if (!ms) r.fail(n, "compare.methods", "missing (a list of two or more of " + known + ")");
+  if (!ms.IsSequence() || ms.size() < 2)
+    r.fail(ms, "compare.methods", "expected a list of two or more of " + known + ", got " + Reader::show(ms));
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const std::string key = "compare.methods[" + std::to_string(i) + "]";
+    std::string m = r.string(ms[i], key);
+    if (std::find(std::begin(kCompareMethods), std::end(kCompareMethods), m) == std::end(kCompareMethods))
+      r.fail(ms[i], key, "unknown method '" + m + "' (" + known + ")");
+    if (c.has(m)) r.fail(ms[i], key, "'" + m + "' is listed twice");
+    c.methods.push_back(m);
+  }
+  if (n["layout"]) {
+    std::string l = r.string(n["layout"], "compare.layout");
+    if (l != "grid" && l != "row") r.fail(n["layout"], "compare.layout", "expected grid or row, got '" + l + "'");
+    c.row = l == "row";
+  }
+  if (n["labels"]) c.labels = r.boolean(n["labels"], "compare.labels");
+  if (n["resolution"]) c.resolution = r.integer(n["resolution"], "compare.resolution", 16, 512);
+  if (n["sigma"]) c.sigma = r.number(n["sigma"], "compare.sigma", 0.25, 1000);
+  if (n["iterations"]) c.iterations = r.integer(n["iterations"], "compare.iterations", 1, 100000);
+}
+
 }  // namespace
+
+int ShotCompare::columns() const {
+  const int n = static_cast<int>(methods.size());
+  if (row) return n;
+  int c = static_cast<int>(std::ceil(std::sqrt(double(n))));
+  return c < 1 ? 1 : c;
+}
+
+bool ShotCompare::has(const std::string& method) const {
+  return std::find(methods.begin(), methods.end(), method) != methods.end();
+}
+
+std::string Shot::methodFramePath(const std::string& method, int frame) const {
+  fs::path p = framePath(frame);
+  return (p.parent_path() / method / p.filename()).string();
+}
 
 std::string Shot::framePath(int frame, const std::string& extension) const {
   auto a = output.find('#');
@@ -295,7 +344,7 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   Shot shot;
   shot.file = path;
   r.requireMap(root, "", {"version", "name", "source", "target", "correspondence", "edits", "animation",
-                          "frames", "t", "voxel", "blend", "camera", "render", "output"});
+                          "frames", "t", "voxel", "blend", "camera", "render", "output", "compare"});
   // version first: a future format's other keys would only confuse the messages.
   if (!root["version"]) r.fail(root, "version", "missing: a shot starts with 'version: 1'");
   if (!root["version"].IsScalar() || root["version"].Scalar() != "1")
@@ -357,6 +406,14 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
         r.fail(n["material"], "render.material", "expected clay or parts, got '" + shot.material + "'");
     }
     if (n["preview"]) shot.preview = r.boolean(n["preview"], "render.preview");
+  }
+  if (root["compare"]) {
+    readCompare(r, root["compare"], &shot);
+    // The baselines are rig-oblivious: they morph the rest shapes. A posed charmix column
+    // beside them would compare poses, not interpolations.
+    if (!shot.clip.empty())
+      r.fail(root["animation"]["clip"], "animation.clip",
+             "a compare shot is a rest-pose shot (the baselines morph rest shapes); remove the clip");
   }
   shot.output = "renders/" + shot.name + "/beauty.####.exr";
   if (root["output"]) {

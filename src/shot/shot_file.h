@@ -24,6 +24,24 @@ struct ShotCamera {
   double fov = 30;                    ///< vertical, degrees (Fixed)
 };
 
+/// A comparison shot (`compare:`): the same characters and t sequence through charmix and
+/// rig-oblivious baselines (charmix-baseline), rendered with one camera and assembled into
+/// one labelled grid per frame. The baselines morph rest shapes, so a compare shot is a
+/// rest-pose shot: it takes no animation.clip.
+struct ShotCompare {
+  bool enabled = false;
+  /// Grid order, row-major: charmix, sdf-lerp, levelset-morph, conv-wasserstein; unique.
+  std::vector<std::string> methods;
+  bool row = false;            ///< layout: one row; else a grid of ceil(sqrt(n)) columns
+  bool labels = true;          ///< each cell carries its method name and t
+  int resolution = 0;          ///< baseline lattice points per rest height; 0: each method's default
+  double sigma = 0;            ///< conv-wasserstein kernel, voxels; 0: the method's default
+  int iterations = 0;          ///< conv-wasserstein Sinkhorn iterations at most; 0: the default
+  /// Columns of the grid image.
+  int columns() const;
+  bool has(const std::string& method) const;
+};
+
 struct Shot {
   std::string file;        ///< the shot file as given
   std::string name;        ///< [A-Za-z0-9_.-]+: names build/<name>/ and renders/<name>/
@@ -47,9 +65,13 @@ struct Shot {
   std::string material = "parts";
   bool preview = false;       ///< also write beauty.####.png beside each EXR
   std::string output;         ///< EXR pattern with a run of '#', relative to the run folder
+  ShotCompare compare;
 
   /// The output path of one frame: the '#' run replaced by the zero-padded frame number.
   std::string framePath(int frame, const std::string& extension = ".exr") const;
+  /// A compare shot's render of one method: framePath() moved into a folder named after the
+  /// method beside it (renders/<name>/sdf-lerp/beauty.0003.exr).
+  std::string methodFramePath(const std::string& method, int frame) const;
 };
 
 /// Reads and validates a shot. `overrides` are "key.path=VALUE" strings (--set), VALUE read

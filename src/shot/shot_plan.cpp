@@ -173,109 +173,190 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
   const Side& S = sides[0];
   const Side& T = sides[1];
 
-  // Per pair: the correspondence (automatic or the user's file), then the unified rig.
-  std::string corr = shot.correspondence;
-  if (corr.empty()) {
-    corr = B + "/correspondence.json";
-    PlanStep& c = add(StepKind::PerPair, "correspond", "correspond",
-                      {corr, B + "/correspondence.png"}, {S.rig, T.rig}, {exe("correspond")},
-                      {exe("correspond"), S.rig, T.rig, "-o", corr, "--image",
-                       B + "/correspondence.png", "--force", "--quiet"},
-                      "correspond");
-    if (!shot.edits.empty()) {
-      c.argv.insert(c.argv.end(), {"--edit", shot.edits});
-      c.inputs.push_back(shot.edits);
-    }
-  }
-  const std::string unified = B + "/unified.json";
-  // The unified rig's topology is the same for every t; blend re-places it at each frame's t.
-  add(StepKind::PerPair, "unify", "unify", {unified, B + "/unified_rig.glb"}, {corr, S.rig, T.rig},
-      {exe("unify")},
-      {exe("unify"), corr, "--source", S.rig, "--target", T.rig, "--t", "0.5", "-o", unified,
-       "--export-rig", B + "/unified_rig.glb", "--quiet"},
-      "unify");
+  // A compare shot runs charmix only when it is one of the compared methods.
+  const ShotCompare& cmp = shot.compare;
+  const bool withCharmix = !cmp.enabled || cmp.has("charmix");
 
-  // Per frame: pose, blend at the frame's t, render.
+  // Per pair: the correspondence (automatic or the user's file), then the unified rig.
+  const std::string unified = B + "/unified.json";
+  if (withCharmix) {
+    std::string corr = shot.correspondence;
+    if (corr.empty()) {
+      corr = B + "/correspondence.json";
+      PlanStep& c = add(StepKind::PerPair, "correspond", "correspond",
+                        {corr, B + "/correspondence.png"}, {S.rig, T.rig}, {exe("correspond")},
+                        {exe("correspond"), S.rig, T.rig, "-o", corr, "--image",
+                         B + "/correspondence.png", "--force", "--quiet"},
+                        "correspond");
+      if (!shot.edits.empty()) {
+        c.argv.insert(c.argv.end(), {"--edit", shot.edits});
+        c.inputs.push_back(shot.edits);
+      }
+    }
+    // The unified rig's topology is the same for every t; blend re-places it at each frame's t.
+    add(StepKind::PerPair, "unify", "unify", {unified, B + "/unified_rig.glb"},
+        {corr, S.rig, T.rig}, {exe("unify")},
+        {exe("unify"), corr, "--source", S.rig, "--target", T.rig, "--t", "0.5", "-o", unified,
+         "--export-rig", B + "/unified_rig.glb", "--quiet"},
+        "unify");
+  }
+
+  // One render command, the same camera and settings for every method of a frame.
+  auto renderWords = [&](const std::string& mesh, const std::string& exr, int f,
+                         const std::string& t) {
+    std::vector<std::string> w{exe("render"), mesh,
+                               "-o",          exr,
+                               "--width",     std::to_string(shot.width),
+                               "--height",    std::to_string(shot.height),
+                               "--spp",       std::to_string(shot.spp),
+                               "--material",  shot.material,
+                               "--frame",     std::to_string(f),
+                               "--t",         t,
+                               "--source",    fs::path(shot.source).stem().string(),
+                               "--target",    fs::path(shot.target).stem().string(),
+                               "--quiet"};
+    std::vector<std::string> cam = cameraWords(shot.camera);
+    w.insert(w.end(), cam.begin(), cam.end());
+    return w;
+  };
+
+  // Per frame: pose, blend at the frame's t, render; in a compare shot also each baseline
+  // at the same t and its render, then the frame's labelled grid of every method.
   std::vector<std::string> videoFrames;
+  std::vector<std::vector<std::string>> methodFrames(cmp.methods.size());  // [method][frame]
   for (int f = shot.frameStart; f <= shot.frameEnd; ++f) {
     const std::string num = frameNumber(f);
-    const std::string pose = B + "/frames/pose." + num + ".json";
-    const std::string vdb = B + "/frames/blend." + num + ".vdb";
-    const std::string ply = B + "/frames/blend." + num + ".ply";
-    const std::string exr = shot.framePath(f);
     const std::string t = formatT(shot.t.at(f));
+    std::vector<std::string> cells;  // this frame's EXR per compared method
+    if (withCharmix) {
+      const std::string pose = B + "/frames/pose." + num + ".json";
+      const std::string vdb = B + "/frames/blend." + num + ".vdb";
+      const std::string ply = B + "/frames/blend." + num + ".ply";
+      const std::string exr = cmp.enabled ? shot.methodFramePath("charmix", f) : shot.framePath(f);
 
-    // pose reads the clip from the original characters (or the rig file) through the rigs.
-    std::vector<std::string> words{
-        exe("pose"), unified,
-        "--frame",   std::to_string(shot.poseFrame >= 0 ? shot.poseFrame : f),
-        "--fps",     formatT(shot.fps),
-        "-o",        pose,
-        "--quiet"};
-    if (!shot.clip.empty()) {
-      words.insert(words.end(), {"--clip", shot.clip});
-      if (!shot.loop) words.push_back("--no-loop");
-      if (shot.rootMotion != "keep") words.insert(words.end(), {"--root-motion", shot.rootMotion});
+      // pose reads the clip from the original characters (or the rig file) through the rigs.
+      std::vector<std::string> words{
+          exe("pose"), unified,
+          "--frame",   std::to_string(shot.poseFrame >= 0 ? shot.poseFrame : f),
+          "--fps",     formatT(shot.fps),
+          "-o",        pose,
+          "--quiet"};
+      if (!shot.clip.empty()) {
+        words.insert(words.end(), {"--clip", shot.clip});
+        if (!shot.loop) words.push_back("--no-loop");
+        if (shot.rootMotion != "keep")
+          words.insert(words.end(), {"--root-motion", shot.rootMotion});
+      }
+      std::vector<std::string> poseImplicit{S.rig, T.rig, exe("pose")};
+      poseImplicit.insert(poseImplicit.end(), S.files.begin(), S.files.end());
+      poseImplicit.insert(poseImplicit.end(), T.files.begin(), T.files.end());
+      if (!shot.clipFile.empty()) poseImplicit.push_back(shot.clipFile);
+      add(StepKind::PerFrame, "pose", "pose." + num, {pose}, {unified}, poseImplicit, words,
+          "pose " + num)
+          .frame = f;
+
+      words = {exe("blend"),
+               "--pose",
+               pose,
+               "--t",
+               t,
+               "--source-parts",
+               S.parts,
+               "--target-parts",
+               T.parts,
+               "--mode",
+               shot.blendMode,
+               "-o",
+               vdb,
+               "--mesh",
+               ply,
+               "--quiet"};
+      if (shot.blendVoxelSize > 0)
+        words.insert(words.end(), {"--voxel-size", formatT(shot.blendVoxelSize)});
+      add(StepKind::PerFrame, "blend", "blend." + num, {vdb, ply}, {pose, S.parts, T.parts},
+          {unified, S.rig, T.rig, exe("blend")}, words, "blend " + num + " t=" + t)
+          .frame = f;
+
+      words = renderWords(ply, exr, f, t);
+      std::vector<std::string> outputs{exr};
+      // The render composites each frame for the video as it renders it (in parallel, per
+      // frame): beside the EXR with render.preview, else under build/. A compare shot's
+      // video is made of its grids instead.
+      if (!cmp.enabled || shot.preview) {
+        const std::string png = cmp.enabled    ? exr.substr(0, exr.size() - 4) + ".png"
+                                : shot.preview ? shot.framePath(f, ".png")
+                                               : B + "/frames/video." + num + ".png";
+        words.insert(words.end(), {"--preview", png});
+        outputs.push_back(png);
+        if (!cmp.enabled) videoFrames.push_back(png);
+      }
+      add(StepKind::PerFrame, "render", "render." + num, outputs, {ply}, {exe("render")}, words,
+          "render " + num)
+          .frame = f;
+      if (!cmp.enabled) plan.frames.push_back(exr);
     }
-    std::vector<std::string> poseImplicit{S.rig, T.rig, exe("pose")};
-    poseImplicit.insert(poseImplicit.end(), S.files.begin(), S.files.end());
-    poseImplicit.insert(poseImplicit.end(), T.files.begin(), T.files.end());
-    if (!shot.clipFile.empty()) poseImplicit.push_back(shot.clipFile);
-    add(StepKind::PerFrame, "pose", "pose." + num, {pose}, {unified}, poseImplicit, words,
-        "pose " + num)
-        .frame = f;
-
-    words = {exe("blend"),
-             "--pose",
-             pose,
-             "--t",
-             t,
-             "--source-parts",
-             S.parts,
-             "--target-parts",
-             T.parts,
-             "--mode",
-             shot.blendMode,
-             "-o",
-             vdb,
-             "--mesh",
-             ply,
-             "--quiet"};
-    if (shot.blendVoxelSize > 0)
-      words.insert(words.end(), {"--voxel-size", formatT(shot.blendVoxelSize)});
-    add(StepKind::PerFrame, "blend", "blend." + num, {vdb, ply}, {pose, S.parts, T.parts},
-        {unified, S.rig, T.rig, exe("blend")}, words, "blend " + num + " t=" + t)
-        .frame = f;
-
-    words = {exe("render"), ply,
-             "-o",          exr,
-             "--width",     std::to_string(shot.width),
-             "--height",    std::to_string(shot.height),
-             "--spp",       std::to_string(shot.spp),
-             "--material",  shot.material,
-             "--frame",     std::to_string(f),
-             "--t",         t,
-             "--source",    fs::path(shot.source).stem().string(),
-             "--target",    fs::path(shot.target).stem().string(),
-             "--quiet"};
-    std::vector<std::string> cam = cameraWords(shot.camera);
-    words.insert(words.end(), cam.begin(), cam.end());
-    // The render composites each frame for the video as it renders it (in parallel, per
-    // frame): beside the EXR with render.preview, else under build/.
-    const std::string png =
-        shot.preview ? shot.framePath(f, ".png") : B + "/frames/video." + num + ".png";
-    words.insert(words.end(), {"--preview", png});
-    add(StepKind::PerFrame, "render", "render." + num, {exr, png}, {ply}, {exe("render")}, words,
-        "render " + num)
-        .frame = f;
-    plan.frames.push_back(exr);
-    videoFrames.push_back(png);
+    for (size_t m = 0; m < cmp.methods.size(); ++m) {
+      const std::string& method = cmp.methods[m];
+      const std::string exr = shot.methodFramePath(method, f);
+      cells.push_back(exr);
+      methodFrames[m].push_back(exr);
+      if (method == "charmix") continue;  // rendered above
+      // The baselines read the segment and voxelize outputs, as blend does: rest shapes.
+      const std::string vdb = B + "/frames/" + method + "." + num + ".vdb";
+      const std::string ply = B + "/frames/" + method + "." + num + ".ply";
+      std::vector<std::string> words{
+          exe("baseline"), "--method", method, "--source", S.rig,    "--target", T.rig,
+          "--t",           t,          "-o",   vdb,        "--mesh", ply,        "--quiet"};
+      if (cmp.resolution > 0)
+        words.insert(words.end(), {"--resolution", std::to_string(cmp.resolution)});
+      if (method == "conv-wasserstein") {
+        if (cmp.sigma > 0) words.insert(words.end(), {"--sigma", formatT(cmp.sigma)});
+        if (cmp.iterations > 0)
+          words.insert(words.end(), {"--iterations", std::to_string(cmp.iterations)});
+      }
+      add(StepKind::PerFrame, "baseline", method + "." + num, {vdb, ply},
+          {S.rig, S.parts, T.rig, T.parts}, {exe("baseline")}, words,
+          method + " " + num + " t=" + t)
+          .frame = f;
+      words = renderWords(ply, exr, f, t);
+      std::vector<std::string> outputs{exr};
+      if (shot.preview) {
+        const std::string png = exr.substr(0, exr.size() - 4) + ".png";
+        words.insert(words.end(), {"--preview", png});
+        outputs.push_back(png);
+      }
+      add(StepKind::PerFrame, "render", "render." + method + "." + num, outputs, {ply},
+          {exe("render")}, words, "render " + method + " " + num)
+          .frame = f;
+    }
+    if (cmp.enabled) {
+      // The frame's grid: every method's render with the same camera, row-major in the
+      // shot's method order, each cell at the render's own size.
+      const std::string grid = shot.framePath(f, ".png");
+      std::vector<std::string> words{(scripts / "contact-sheet").string(), "--columns",
+                                     std::to_string(cmp.columns()), "--width",
+                                     std::to_string(shot.width)};
+      for (size_t m = 0; m < cells.size(); ++m) {
+        char label[96];
+        std::snprintf(label, sizeof label, "%s  t=%.2f", cmp.methods[m].c_str(), shot.t.at(f));
+        // A blank label, not none: contact-sheet names an unlabelled tile after its file.
+        words.insert(words.end(),
+                     {"-l", cmp.labels ? std::string(label) : std::string(" "), cells[m]});
+      }
+      words.insert(words.end(), {"-o", grid});
+      add(StepKind::PerFrame, "grid", "grid." + num, {grid}, cells,
+          {(scripts / "contact-sheet").string()}, words, "grid " + num)
+          .frame = f;
+      plan.frames.push_back(grid);
+      videoFrames.push_back(grid);
+    }
   }
+  plan.frameStage = cmp.enabled ? "grid" : "render";
 
-  // Assembly, beside the frames: the MP4 of every frame's composite at the shot's rate (only
-  // encoding is left: one serial oiiotool composite per frame cost more than the frames'
-  // blends), and a contact sheet of up to 8 frames spread over the shot, each labelled with
-  // its frame and t.
+  // Assembly, beside the frames: the MP4 of every frame's composite (a compare shot: its
+  // grid) at the shot's rate (only encoding is left: one serial oiiotool composite per frame
+  // cost more than the frames' blends), and a contact sheet of up to 8 frames spread over
+  // the shot, each labelled with its frame and t (a compare shot: a row per method).
   const std::string folder = fs::path(shot.output).parent_path().string();
   const std::string prefix = folder.empty() ? "" : folder + "/";
   plan.video = prefix + shot.name + ".mp4";
@@ -287,16 +368,35 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
       {(scripts / "png-to-mp4").string()}, words, "video " + plan.video);
 
   const int n = int(plan.frames.size());
-  const int shown = std::min(n, 8);
-  words = {(scripts / "contact-sheet").string(), "--columns", std::to_string(std::min(shown, 4))};
+  const int shown = std::min(n, cmp.enabled ? 6 : 8);
+  auto spread = [&](int i) {
+    return shown > 1 ? int(std::lround(double(i) * (n - 1) / (shown - 1))) : 0;
+  };
   std::vector<std::string> sheetFrames;
-  for (int i = 0; i < shown; ++i) {
-    int k = shown > 1 ? int(std::lround(double(i) * (n - 1) / (shown - 1))) : 0;
-    int f = shot.frameStart + k;
-    char label[64];
-    std::snprintf(label, sizeof label, "frame %d  t=%.2f", f, shot.t.at(f));
-    words.insert(words.end(), {"-l", label, plan.frames[size_t(k)]});
-    sheetFrames.push_back(plan.frames[size_t(k)]);
+  if (cmp.enabled) {
+    // A row per method, up to six frames spread over the shot as columns.
+    words = {(scripts / "contact-sheet").string(), "--columns", std::to_string(shown), "--width",
+             std::to_string(std::min(shot.width, 320))};
+    for (size_t m = 0; m < cmp.methods.size(); ++m)
+      for (int i = 0; i < shown; ++i) {
+        int k = spread(i);
+        char label[96];
+        std::snprintf(label, sizeof label, "%s  t=%.2f", cmp.methods[m].c_str(),
+                      shot.t.at(shot.frameStart + k));
+        words.insert(words.end(), {"-l", cmp.labels ? std::string(label) : std::string(" "),
+                                   methodFrames[m][size_t(k)]});
+        sheetFrames.push_back(methodFrames[m][size_t(k)]);
+      }
+  } else {
+    words = {(scripts / "contact-sheet").string(), "--columns", std::to_string(std::min(shown, 4))};
+    for (int i = 0; i < shown; ++i) {
+      int k = spread(i);
+      int f = shot.frameStart + k;
+      char label[64];
+      std::snprintf(label, sizeof label, "frame %d  t=%.2f", f, shot.t.at(f));
+      words.insert(words.end(), {"-l", label, plan.frames[size_t(k)]});
+      sheetFrames.push_back(plan.frames[size_t(k)]);
+    }
   }
   words.insert(words.end(), {"-o", plan.contactSheet});
   add(StepKind::Assembly, "contact-sheet", "contact_sheet", {plan.contactSheet}, sheetFrames,

@@ -28,14 +28,14 @@ struct PlanSettings {
 enum class StepKind {
   PerCharacter,  ///< once per character (segment, voxelize)
   PerPair,       ///< once per shot (correspond, unify)
-  PerFrame,      ///< once per frame (pose, blend, render): a farm's job array
+  PerFrame,      ///< once per frame (pose, blend, render; baseline, grid): a farm's job array
   Assembly,      ///< after every frame it reads (MP4, contact sheet)
 };
 
 struct PlanStep {
   StepKind kind = StepKind::PerPair;
-  std::string
-      stage;  ///< segment, voxelize, correspond, unify, pose, blend, render, video, contact-sheet
+  std::string stage;  ///< segment, voxelize, correspond, unify, pose, blend, baseline, render,
+                      ///< grid, video, contact-sheet
   std::string id;  ///< unique, a file-name-safe word: segment_source, pose.0003, video
   int frame = -1;  ///< PerFrame: the shot frame number
   std::vector<std::string> outputs;  ///< written by the command, first = the step's name in logs
@@ -48,12 +48,16 @@ struct PlanStep {
 
 struct ShotPlan {
   std::string shotName;
-  std::string buildDir;             ///< build/<name>, relative to the run folder
-  std::vector<PlanStep> steps;      ///< in an order that runs every step after its inputs' steps
-  std::vector<std::string> frames;  ///< every frame's EXR, in frame order
-  std::string video;                ///< the MP4 beside the frames: <frames folder>/<name>.mp4, from
-                                    ///< the render steps' composites (--preview PNGs)
-  std::string contactSheet;         ///< <frames folder>/contact_sheet.png
+  std::string buildDir;         ///< build/<name>, relative to the run folder
+  std::vector<PlanStep> steps;  ///< in an order that runs every step after its inputs' steps
+  std::vector<std::string>
+      frames;  ///< every frame's EXR (a compare shot: its grid PNG), in frame order
+  /// The stage whose steps finish a frame (progress counts them): render, or grid in a
+  /// compare shot, whose per-method EXRs are <frames folder>/<method>/.
+  std::string frameStage = "render";
+  std::string video;         ///< the MP4 beside the frames: <frames folder>/<name>.mp4, from
+                             ///< the render steps' composites (--preview PNGs)
+  std::string contactSheet;  ///< <frames folder>/contact_sheet.png
 };
 
 /// The steps of a validated shot. Pure: reads only the character files' sidecar lists

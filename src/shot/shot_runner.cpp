@@ -29,13 +29,14 @@ RunResult runPlan(const Plan& plan, const RunSettings& rs) {
     if (line.rfind("@charmix ", 0) == 0) {
       auto desc = line.find("] ");
       std::string what = desc == std::string::npos ? line : line.substr(desc + 2);
-      if (what.rfind("render ", 0) == 0) {
+      const std::string finisher = plan.graph.frameStage + " ";
+      if (what.rfind(finisher, 0) == 0) {
         ++res.framesDone;
         if (!rs.quiet) {
           double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           // frames still to go at this run's mean pace (frames already built are skipped)
           double eta = s / res.framesDone * double(total > size_t(res.framesDone) ? total - res.framesDone : 0);
-          std::string frame = what.substr(7);
+          std::string frame = what.substr(finisher.size());
           while (!frame.empty() && (frame.back() == '\n' || frame.back() == '\r')) frame.pop_back();
           std::printf("frame %s done (%d this run, %zu in shot), %.1f s, ETA <= %.0f s\n", frame.c_str(),
                       res.framesDone, total, s, eta);

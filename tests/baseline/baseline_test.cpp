@@ -89,14 +89,52 @@ TEST(BaselinesRealPair, EveryMethodKeepsItsEndpoints) {
                   "%d iterations, %.2f s\n",
                   method, t, d.outToRef, d.refToOut, r.voxelSize, m.triangles.size(), r.iterations, r.seconds);
       EXPECT_GT(m.triangles.size(), 1000u);
-      if (std::string(method) == "levelset-morph" && t == 1) {
-        // The front stalls short of CesiumMan's arms and neck (thinner than the morph's
-        // narrow band at this lattice): every point it reaches is on the target, but it
-        // does not cover the target. That is the method, measured, not a tolerance.
-        EXPECT_LE(d.outToRef, 1.5);
-      } else {
-        EXPECT_LE(d.symmetric(), 1.5) << method << " t=" << t;
-      }
+      // levelset-morph stalls short of CesiumMan's arms and neck; past the share of the way
+      // the front covered, a lerp into the target finishes it, so t = 1 is the target.
+      EXPECT_LE(d.symmetric(), 1.5) << method << " t=" << t;
+    }
+}
+
+TEST(BaselinesRealPair, HorseIntoCowKeepsBothEndpoints) {
+  // The pair where conv-wasserstein lost the horse's legs at t = 0 (sharpened only to the
+  // larger cow's entropy): each endpoint is now sharpened to its own input's.
+  testing::TempDir dir;
+  const std::string chars = std::string(CHARMIX_TEST_DATA) + "/characters";
+  std::string side[2];
+  for (int e = 0; e < 2; ++e) {
+    side[e] = dir.file(e == 0 ? "horse" : "cow");
+    testing::segmentAndVoxelize(chars + (e == 0 ? "/quaternius_horse/Horse.gltf" : "/quaternius_cow/Cow.gltf"),
+                                side[e]);
+  }
+  WholeCharacter whole[2] = {WholeCharacter::load(side[0], 128), WholeCharacter::load(side[1], 128)};
+  PlyMesh ref[2];
+  for (int e = 0; e < 2; ++e) {
+    BaselineSettings s;
+    s.method = "reference";
+    s.source = side[e];
+    s.outputPath = dir.file("ref" + std::to_string(e) + ".vdb");
+    s.meshPath = dir.file("ref" + std::to_string(e) + ".ply");
+    runBaseline(s);
+    ref[e] = readPly(s.meshPath);
+  }
+  for (const char* method : {"levelset-morph", "conv-wasserstein"})
+    for (double t : {0.0, 1.0}) {
+      BaselineSettings s;
+      s.method = method;
+      s.source = side[0];
+      s.target = side[1];
+      s.t = t;
+      s.resolution = std::string(method) == "conv-wasserstein" ? 32 : 40;  // scripts/compare-baselines' lattices
+      s.sigma = 0.5;
+      s.iterations = 40;
+      s.outputPath = dir.file(std::string(method) + ".vdb");
+      s.meshPath = dir.file(std::string(method) + ".ply");
+      s.force = true;
+      BaselineResult r = runBaseline(s);
+      Endpoint d = endpointP95(readPly(s.meshPath), whole[t == 0 ? 0 : 1], ref[t == 0 ? 0 : 1], r.voxelSize);
+      std::printf("[ endpoint ] horse->cow %s t=%g: p95 out->ref %.3f, ref->out %.3f voxels, %.2f s\n", method, t,
+                  d.outToRef, d.refToOut, r.seconds);
+      EXPECT_LE(d.symmetric(), 1.5) << method << " t=" << t;
     }
 }
 

@@ -130,6 +130,70 @@ TEST(LevelSetMorph, FullMorphReachesTheTargetAndZeroStaysTheSource) {
   EXPECT_NEAR(meanRadius(start, {11, 15.5, 15.5}, nullptr), 5, 0.1);
 }
 
+/// Lattice points where two fields disagree on inside and outside.
+size_t signMismatch(const DenseField& a, const DenseField& b) {
+  size_t n = 0;
+  for (size_t x = 0; x < a.size(); ++x) n += (a.values[x] < 0) != (b.values[x] < 0);
+  return n;
+}
+
+/// The union (min) of two fields.
+DenseField unite(DenseField a, const DenseField& b) {
+  for (size_t x = 0; x < a.size(); ++x) a.values[x] = std::min(a.values[x], b.values[x]);
+  return a;
+}
+
+TEST(LevelSetMorph, AStalledFrontIsFinishedIntoTheTargetContinuously) {
+  // The target has a second ball the front cannot reach (speed > 0 all the way to it):
+  // advection stalls, and a lerp into the target covers the rest of t.
+  const int n = 40;
+  DenseField src = ball(n, {12, 19.5, 19.5}, 6);
+  DenseField dst = unite(ball(n, {12, 19.5, 19.5}, 7), ball(n, {31, 19.5, 19.5}, 4));
+  MorphStats st;
+  DenseField end = morphLevelSet(src, dst, 1.0, {}, &st);
+  std::printf("[ morph ] stalled: T* %.2f, finish t %.3f, residual %.2f voxels, end mismatch %zu points\n",
+              st.totalTime, st.finishT, st.residual, signMismatch(end, dst));
+  EXPECT_FALSE(st.converged);
+  EXPECT_GT(st.finishT, 0.1);
+  EXPECT_LT(st.finishT, 0.9);
+  EXPECT_EQ(signMismatch(end, dst), 0u);  // t = 1 is the target
+  EXPECT_EQ(signMismatch(morphLevelSet(src, dst, 0.0, {}, nullptr), src), 0u);
+  // No jump where advection hands over: just before and after finishT differ by a sliver
+  // of the whole way (the symmetric difference is the measure t follows).
+  DenseField before = morphLevelSet(src, dst, st.finishT - 0.01, {}, nullptr);
+  DenseField after = morphLevelSet(src, dst, st.finishT + 0.01, {}, nullptr);
+  const double whole = double(signMismatch(src, dst));
+  std::printf("[ morph ] across finish t: %zu of %.0f points change\n", signMismatch(before, after), whole);
+  EXPECT_LT(signMismatch(before, after), 0.1 * whole);
+}
+
+TEST(ConvWasserstein, EndpointsAreTheInputsEvenForThinParts) {
+  // A ball with a rod two voxels thick, into a larger ball: sharpened to the entropy of
+  // the input it stands on and cut where the density is, each endpoint keeps its shape
+  // (sharpened only to the larger input's entropy, the rod eroded at t = 0).
+  const int n = 32;
+  DenseField rod = ball(n, {10, 15.5, 15.5}, 5);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        Vec3 p = rod.position(i, j, k);
+        double d = std::max({std::abs(p.y - 15.5) - 1.0, std::abs(p.z - 15.5) - 1.0, std::abs(p.x - 20) - 8.0});
+        float& v = rod.values[rod.index(i, j, k)];
+        v = std::min(v, static_cast<float>(d));
+      }
+  DenseField other = ball(n, {15.5, 15.5, 15.5}, 7);
+  const double whole = double(signMismatch(rod, other));
+  WassersteinSettings s;
+  s.sigma = 1;
+  for (double t : {0.0, 1.0}) {
+    WassersteinStats st;
+    const size_t off = signMismatch(convWassersteinInterpolate(rod, other, t, s, &st), t == 0 ? rod : other);
+    std::printf("[ cw ] t=%g: %zu points off the input of %.0f between them (%d iterations)\n", t, off, whole,
+                st.iterations);
+    EXPECT_LT(off, 0.05 * whole) << "t=" << t;
+  }
+}
+
 PartSpec ballCharacter(double r, Vec3 head) {
   PartSpec p;
   p.name = "ball";

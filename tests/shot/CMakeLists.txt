@@ -3,6 +3,7 @@ charmix_test(shot_tests
   shot_file_test.cpp
   ninja_plan_test.cpp
   slurm_plan_test.cpp
+  compare_test.cpp
   end_to_end_test.cpp)
 # A real single-node Slurm cluster (scripts/slurm-local): its own binary, so the rest of the
 # shot tests run where Slurm is not installed; it fails there with the reason.

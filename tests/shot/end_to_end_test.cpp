@@ -4,7 +4,9 @@
 // file, the last frame's the target's) and exact (a second ninja does nothing).
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <utility>
 
 #include "core/pose.h"
 #include "io/character_reader.h"
@@ -166,6 +168,69 @@ TEST(ShotEndToEnd, TinyShotRendersEveryFrameAndASecondNinjaDoesNothing) {
   EXPECT_EQ(out.find("pose "), std::string::npos) << out;
   rc = runCommand("cd '" + dir.path() + "' && make -q -f build/tiny/Makefile", &out, &err);
   EXPECT_EQ(rc, 1) << "make should see the changed render commands through their stamps";
+}
+
+// Width and height from a PNG's IHDR chunk (big-endian, bytes 16-23).
+std::pair<int, int> pngSize(const std::string& path) {
+  std::string b = testing::readText(path);
+  if (b.size() < 24 || b.compare(12, 4, "IHDR") != 0) return {0, 0};
+  auto be = [&](size_t at) {
+    return (int(uint8_t(b[at])) << 24) | (int(uint8_t(b[at + 1])) << 16) |
+           (int(uint8_t(b[at + 2])) << 8) | int(uint8_t(b[at + 3]));
+  };
+  return {be(16), be(20)};
+}
+
+TEST(ShotEndToEnd, CompareShotAssemblesOneGridPerFrameAndASecondNinjaDoesNothing) {
+  TempDir dir;
+  writeText(
+      dir.file("cmp.yaml"),
+      "version: 1\nname: cmp\nsource: " + kSource + "\ntarget: " + kTarget +
+          "\nframes: {start: 0, end: 1}\nt: {keys: [[0, 0.0], [1, 1.0]]}\nvoxel: {resolution: 48}\n"
+          "compare: {methods: [charmix, sdf-lerp, levelset-morph, conv-wasserstein], layout: grid, "
+          "labels: true, resolution: 20, sigma: 0.5, iterations: 10}\n"
+          "camera: {position: [" +
+          std::string(kPosition) + "], look_at: [" + kLookAt +
+          "], fov: 32}\n"
+          "render: {width: " +
+          std::to_string(kWidth) + ", height: " + std::to_string(kHeight) +
+          ", spp: 1, material: clay}\n");
+  std::string out, err;
+  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run cmp.yaml -j 2",
+                      &out, &err);
+  ASSERT_EQ(rc, 0) << out << err;
+  EXPECT_NE(out.find("2 frames rendered"), std::string::npos) << out;
+  for (int f = 0; f < 2; ++f) {
+    for (const char* m : {"charmix", "sdf-lerp", "levelset-morph", "conv-wasserstein"}) {
+      const std::string exr =
+          dir.file("renders/cmp/" + std::string(m) + "/beauty.000" + std::to_string(f) + ".exr");
+      ASSERT_TRUE(std::filesystem::exists(exr)) << exr;
+      ExrFrame fr = readExr(exr);
+      EXPECT_EQ(fr.width, kWidth);
+      EXPECT_NEAR(fr.t, f, 1e-3);
+      double coverage = 0;
+      for (size_t i = 3; i < fr.rgba.size(); i += 4) coverage += fr.rgba[i];
+      EXPECT_GT(coverage, 50) << exr << " shows no character";
+    }
+    // 2 x 2 cells at the render's size, 4 pixels apart.
+    const std::string grid = dir.file("renders/cmp/beauty.000" + std::to_string(f) + ".png");
+    ASSERT_TRUE(std::filesystem::exists(grid)) << grid;
+    EXPECT_EQ(pngSize(grid), std::make_pair(2 * kWidth + 4, 2 * kHeight + 4)) << grid;
+  }
+  rc = runCommand(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
+      "-of csv=p=0 '" +
+          dir.file("renders/cmp/cmp.mp4") + "'",
+      &out, &err);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_EQ(std::stoi(out), 2) << out;
+  EXPECT_GT(std::filesystem::file_size(dir.file("renders/cmp/contact_sheet.png")), 1000u);
+  std::string timing = testing::readText(dir.file("build/cmp/timing.md"));
+  for (const char* stage : {"| baseline | 6 |", "| render | 8 |", "| grid | 2 |"})
+    EXPECT_NE(timing.find(stage), std::string::npos) << stage << "\n" << timing;
+  rc = runCommand("cd '" + dir.path() + "' && ninja -f build/cmp/build.ninja", &out, &err);
+  ASSERT_EQ(rc, 0) << out << err;
+  EXPECT_NE(out.find("ninja: no work to do."), std::string::npos) << out;
 }
 
 TEST(ShotEndToEnd, BadShotExitsTwoWithOneLineNamingFileKeyAndLine) {
