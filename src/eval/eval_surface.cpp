@@ -4,6 +4,7 @@
 
 #include "core/errors.h"
 #include "io/ply.h"
+#include "io/vdb_file_check.h"
 #include "render/level_set_mesh.h"
 
 namespace charmix {
@@ -17,13 +18,14 @@ bool endsWith(const std::string& s, const std::string& tail) {
 /// metadata only, so the tree is not read twice.
 double levelSetVoxelSize(const std::string& path) {
   openvdb::initialize();
+  checkVdbFile(path);
   openvdb::GridPtrVecPtr grids;
   try {
     openvdb::io::File file(path);
-    file.open();
+    file.open(/*delayLoad=*/false);
     grids = file.readAllGridMetadata();
     file.close();
-  } catch (const openvdb::Exception& e) {
+  } catch (const std::exception& e) {
     throw InputError(path, "", std::string("cannot read as OpenVDB: ") + e.what());
   }
   openvdb::GridBase::Ptr pick;

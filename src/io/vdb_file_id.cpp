@@ -30,6 +30,23 @@ bool looksLikeUuid(const unsigned char* p) {
   return true;
 }
 
+/// The version-8 UUID of `bytes`: the SHA-256 of every byte outside the UUID field.
+std::string contentId(const std::vector<unsigned char>& bytes) {
+  Sha256 sha;
+  sha.update(bytes.data(), kUuidOffset);
+  sha.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
+  std::string hex = sha.hexDigest();  // 64 lowercase hex digits
+  hex[12] = '8';                      // version 8 (custom), RFC 9562
+  hex[16] = "89ab"[std::strtol(hex.substr(16, 1).c_str(), nullptr, 16) & 3];  // variant 10
+  return hex.substr(0, 8) + "-" + hex.substr(8, 4) + "-" + hex.substr(12, 4) + "-" +
+         hex.substr(16, 4) + "-" + hex.substr(20, 12);
+}
+
+bool hasUuidHeader(const std::vector<unsigned char>& bytes) {
+  return bytes.size() >= kUuidOffset + kUuidSize && std::memcmp(bytes.data(), kMagic, 4) == 0 &&
+         looksLikeUuid(bytes.data() + kUuidOffset);
+}
+
 }  // namespace
 
 void stampVdbFileId(const std::string& path) {
@@ -39,23 +56,22 @@ void stampVdbFileId(const std::string& path) {
   } catch (const InputError& e) {
     throw IoError(path, std::string("cannot reread: ") + e.what());
   }
-  if (bytes.size() < kUuidOffset + kUuidSize || std::memcmp(bytes.data(), kMagic, 4) != 0 ||
-      !looksLikeUuid(bytes.data() + kUuidOffset))
-    throw IoError(path, "not an OpenVDB file with a UUID header");
-  Sha256 sha;
-  sha.update(bytes.data(), kUuidOffset);
-  sha.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
-  std::string hex = sha.hexDigest();  // 64 lowercase hex digits
-  hex[12] = '8';                      // version 8 (custom), RFC 9562
-  hex[16] = "89ab"[std::strtol(hex.substr(16, 1).c_str(), nullptr, 16) & 3];  // variant 10
-  const std::string uuid = hex.substr(0, 8) + "-" + hex.substr(8, 4) + "-" + hex.substr(12, 4) +
-                           "-" + hex.substr(16, 4) + "-" + hex.substr(20, 12);
+  if (!hasUuidHeader(bytes)) throw IoError(path, "not an OpenVDB file with a UUID header");
+  const std::string uuid = contentId(bytes);
   int fd = ::open(path.c_str(), O_WRONLY);
   if (fd < 0) throw IoError(path, std::string("cannot reopen: ") + std::strerror(errno));
   ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
   int err = errno;
   if (::close(fd) != 0 || n != static_cast<ssize_t>(kUuidSize))
     throw IoError(path, std::string("cannot rewrite the file id: ") + std::strerror(err));
+}
+
+VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes) {
+  if (!hasUuidHeader(bytes)) return VdbFileId::kNone;
+  const char* stored = reinterpret_cast<const char*>(bytes.data() + kUuidOffset);
+  if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
+  return contentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
+                                                                         : VdbFileId::kMismatch;
 }
 
 }  // namespace charmix

@@ -1,9 +1,11 @@
 /// @file vdb_file_id.h
 /// @brief OpenVDB stamps every file with a random UUID; charmix replaces it with one
-/// derived from the file's own bytes, so the same grids give a bit-identical file.
+/// derived from the file's own bytes, so the same grids give a bit-identical file, and a
+/// reader can tell a charmix file that lost or changed bytes since it was written.
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace charmix {
 
@@ -12,5 +14,16 @@ namespace charmix {
 /// name-based one: the SHA-256 of every other byte of the file, laid out as a version-8
 /// UUID. @throws IoError when the file is not an OpenVDB file or cannot be rewritten.
 void stampVdbFileId(const std::string& path);
+
+/// What the UUID field of an OpenVDB file's bytes says about the rest of them.
+enum class VdbFileId {
+  kNone,      ///< no UUID where charmix's writer puts it (too short, or another layout)
+  kForeign,   ///< a UUID charmix did not derive (OpenVDB's own are random, version 4)
+  kMatches,   ///< charmix's id, equal to the SHA-256 of the other bytes
+  kMismatch,  ///< charmix's id, but the other bytes are not those it was derived from
+};
+
+/// Checks `bytes` (a whole OpenVDB file) against the id stampVdbFileId() gave them.
+VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes);
 
 }  // namespace charmix

@@ -15,6 +15,7 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "io/vdb_file_check.h"
 #include "io/vdb_file_id.h"
 #include "core/version.h"
 
@@ -200,7 +201,10 @@ PartFieldSet PartFieldSet::read(const std::string& path) {
   PartFieldSet set;
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "cannot open: no such file");
+  checkVdbFile(path);
   try {
+    // Not delayed: the blend samples parts from worker threads, where a leaf that failed
+    // to load on first access would be corrupt rather than an error (vdb_file_check.h).
     openvdb::io::File file(path);
     file.open(/*delayLoad=*/false);  // every voxel is read at once: no per-leaf locking
     openvdb::MetaMap::Ptr meta = file.getMetadata();

@@ -4,18 +4,22 @@
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include "core/errors.h"
+#include "io/vdb_file_check.h"
 
 namespace charmix {
 
 RenderMesh meshLevelSet(const std::string& path) {
   openvdb::initialize();
+  checkVdbFile(path);
   openvdb::GridPtrVecPtr grids;
   try {
+    // Not delayed: every leaf is read here, where a failure is an error, rather than on
+    // first access inside the mesher's worker threads (see vdb_file_check.h).
     openvdb::io::File file(path);
-    file.open();
+    file.open(/*delayLoad=*/false);
     grids = file.getGrids();
     file.close();
-  } catch (const openvdb::Exception& e) {
+  } catch (const std::exception& e) {
     throw InputError(path, "", std::string("cannot read as OpenVDB: ") + e.what());
   }
   // The blend stage names its output grid `surface`; otherwise take the first level set.

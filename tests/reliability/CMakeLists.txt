@@ -5,4 +5,5 @@ charmix_test(reliability_tests
   shape_extremes_test.cpp
   determinism_test.cpp
   atomic_output_test.cpp
+  truncated_vdb_test.cpp
   fuzz_regression_test.cpp)

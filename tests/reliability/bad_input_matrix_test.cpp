@@ -302,9 +302,8 @@ std::vector<Case> cases() {
   c.push_back({"blend_unknown_mode", ble + "--mode melt", nullptr, 2, "", "--mode"});
 
   // ---- charmix-render
-  // Known open bug, not yet a case: charmix-render on a frame.vdb truncated to half its
-  // size sometimes hangs (seen once in two full runs: killed by the 120 s timeout) instead
-  // of exiting 2. Until the VDB reader is fixed the case would make the suite flaky.
+  c.push_back({"render_truncated_vdb", ren + "{D}/frame.vdb",
+               [](const std::string& D) { testing::truncateFile(D + "/frame.vdb", 0.5); }, 2, "frame.vdb", ""});
   c.push_back({"render_random_vdb", ren + "{D}/frame.vdb",
                [](const std::string& D) { testing::randomBytes(D + "/frame.vdb", 4000, 9); }, 2, "frame.vdb", ""});
   c.push_back({"render_unknown_input_format", ren + "{D}/frame.exr", nullptr, 3, "frame.exr", ""});
