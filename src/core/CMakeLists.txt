@@ -1,5 +1,6 @@
 target_sources(charmix PRIVATE
   cli.cpp
+  content_hash.cpp
   clip_sampler.cpp
   pose.cpp
   math.cpp

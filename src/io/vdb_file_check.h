@@ -15,7 +15,7 @@ namespace charmix {
 /// Checks the OpenVDB file at `path` as bytes in memory, with every size bounded by the
 /// file: the header (magic, a file format version this OpenVDB reads, grid offsets), the
 /// file metadata, and each grid's descriptor and byte range [start, end), which must lie in
-/// the file and follow each other. A file charmix wrote also carries the SHA-256 of its
+/// the file and follow each other. A file charmix wrote also carries a hash of its
 /// bytes in its id (vdb_file_id.h), which must match, so any truncation or change of it is
 /// caught. What passes holds every byte OpenVDB will seek to; the grids' contents are left
 /// to OpenVDB.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/content_hash.h"
 #include "core/sha256.h"
 #include "io/file_bytes.h"
 
@@ -30,16 +31,28 @@ bool looksLikeUuid(const unsigned char* p) {
   return true;
 }
 
-/// The version-8 UUID of `bytes`: the SHA-256 of every byte outside the UUID field.
-std::string contentId(const std::vector<unsigned char>& bytes) {
-  Sha256 sha;
-  sha.update(bytes.data(), kUuidOffset);
-  sha.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
-  std::string hex = sha.hexDigest();  // 64 lowercase hex digits
-  hex[12] = '8';                      // version 8 (custom), RFC 9562
+/// A version-8 UUID (RFC 9562) from 32 hex digits.
+std::string asUuid(std::string hex) {
+  hex[12] = '8';  // version 8 (custom)
   hex[16] = "89ab"[std::strtol(hex.substr(16, 1).c_str(), nullptr, 16) & 3];  // variant 10
   return hex.substr(0, 8) + "-" + hex.substr(8, 4) + "-" + hex.substr(12, 4) + "-" +
          hex.substr(16, 4) + "-" + hex.substr(20, 12);
+}
+
+/// The version-8 UUID of `bytes`: the content hash of every byte outside the UUID field.
+std::string contentId(const std::vector<unsigned char>& bytes) {
+  ContentHash h;
+  h.update(bytes.data(), kUuidOffset);
+  h.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
+  return asUuid(h.hexDigest());
+}
+
+/// The id files written before the content hash carried: the same from SHA-256.
+std::string legacyContentId(const std::vector<unsigned char>& bytes) {
+  Sha256 sha;
+  sha.update(bytes.data(), kUuidOffset);
+  sha.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
+  return asUuid(sha.hexDigest().substr(0, 32));
 }
 
 bool hasUuidHeader(const std::vector<unsigned char>& bytes) {
@@ -70,8 +83,10 @@ VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes) {
   if (!hasUuidHeader(bytes)) return VdbFileId::kNone;
   const char* stored = reinterpret_cast<const char*>(bytes.data() + kUuidOffset);
   if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
-  return contentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
-                                                                         : VdbFileId::kMismatch;
+  if (contentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
+  // A file from before the content hash is checked the slow way, and only then.
+  return legacyContentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
+                                                                               : VdbFileId::kMismatch;
 }
 
 }  // namespace charmix

@@ -11,15 +11,16 @@ namespace charmix {
 
 /// Rewrites, in place, the 36-character UUID of the OpenVDB file at `path` (the header
 /// field after magic, file version, library version and the grid-offsets flag) with a
-/// name-based one: the SHA-256 of every other byte of the file, laid out as a version-8
-/// UUID. @throws IoError when the file is not an OpenVDB file or cannot be rewritten.
+/// name-based one: the content hash (core/content_hash.h) of every other byte of the
+/// file, laid out as a version-8 UUID. @throws IoError when the file is not an OpenVDB file or cannot be rewritten.
 void stampVdbFileId(const std::string& path);
 
 /// What the UUID field of an OpenVDB file's bytes says about the rest of them.
 enum class VdbFileId {
   kNone,      ///< no UUID where charmix's writer puts it (too short, or another layout)
   kForeign,   ///< a UUID charmix did not derive (OpenVDB's own are random, version 4)
-  kMatches,   ///< charmix's id, equal to the SHA-256 of the other bytes
+  kMatches,   ///< charmix's id, equal to the content hash of the other bytes (or, for
+              ///< files written before it, their SHA-256)
   kMismatch,  ///< charmix's id, but the other bytes are not those it was derived from
 };
 
