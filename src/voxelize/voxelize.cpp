@@ -1,5 +1,6 @@
 #include "voxelize/voxelize.h"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -220,20 +221,29 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     if (nearestTri[c] >= 0) front.push_back(c);
   std::vector<uint8_t> queued(total, 0);  // a voxel joins at most one layer
   for (int layer = 0; layer < out.extension; ++layer) {
+    // The next layer, gathered in parallel (a character of few parts has one huge part):
+    // an atomic flag gives each voxel to one thread. The layer's order does not matter, as
+    // each voxel's value depends only on earlier layers.
+    tbb::enumerable_thread_specific<std::vector<size_t>> found;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, front.size(), 1024), [&](const auto& r) {
+      std::vector<size_t>& mine = found.local();
+      for (size_t n = r.begin(); n != r.end(); ++n) {
+        const size_t c = front[n];
+        int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+        for (int di = -1; di <= 1; ++di)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int dk = -1; dk <= 1; ++dk) {
+              int a = i + di, b = j + dj, cc = k + dk;
+              if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+              size_t x = at(a, b, cc);
+              if (nearestTri[x] >= 0 || __atomic_load_n(&queued[x], __ATOMIC_RELAXED)) continue;
+              if (__atomic_exchange_n(&queued[x], uint8_t(1), __ATOMIC_RELAXED)) continue;
+              mine.push_back(x);
+            }
+      }
+    });
     std::vector<size_t> next;
-    for (size_t c : front) {
-      int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-      for (int di = -1; di <= 1; ++di)
-        for (int dj = -1; dj <= 1; ++dj)
-          for (int dk = -1; dk <= 1; ++dk) {
-            int a = i + di, b = j + dj, cc = k + dk;
-            if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-            size_t x = at(a, b, cc);
-            if (nearestTri[x] >= 0 || queued[x]) continue;
-            queued[x] = 1;
-            next.push_back(x);
-          }
-    }
+    for (const std::vector<size_t>& part : found) next.insert(next.end(), part.begin(), part.end());
     std::vector<float> nd(next.size());
     std::vector<int> nt(next.size());
     std::vector<int8_t> ns(next.size());
@@ -272,16 +282,25 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     front.swap(next);
   }
 
-  size_t stored = 0;
-  for (size_t c = 0; c < total; ++c) stored += nearestTri[c] >= 0;
-  out.ijk.reserve(stored);
-  out.values.reserve(stored);
-  for (size_t c = 0; c < total; ++c) {
-    if (nearestTri[c] < 0) continue;
-    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-    out.ijk.push_back({i, j, k});
-    out.values.push_back(sign[c] * dist[c]);
-  }
+  // The stored voxels in index order, each i-plane counted and then filled in parallel.
+  const size_t plane = size_t(dim[1]) * dim[2];
+  std::vector<size_t> offset(dim[0] + 1, 0);
+  tbb::parallel_for(0, dim[0], [&](int i) {
+    size_t n = 0;
+    for (size_t c = i * plane; c < (i + 1) * plane; ++c) n += nearestTri[c] >= 0;
+    offset[i + 1] = n;
+  });
+  for (int i = 0; i < dim[0]; ++i) offset[i + 1] += offset[i];
+  out.ijk.resize(offset[dim[0]]);
+  out.values.resize(offset[dim[0]]);
+  tbb::parallel_for(0, dim[0], [&](int i) {
+    size_t o = offset[i];
+    for (size_t c = i * plane; c < (i + 1) * plane; ++c) {
+      if (nearestTri[c] < 0) continue;
+      out.ijk[o] = {i, int(c / dim[2] % dim[1]), int(c % dim[2])};
+      out.values[o++] = sign[c] * dist[c];
+    }
+  });
   return out;
 }
 
