@@ -15,7 +15,7 @@
 #include <Imath/half.h>
 #include <cstdio>
 #include <filesystem>
-#include <algorithm>
+#include <iterator>
 #include <limits>
 
 #include "core/errors.h"
@@ -38,11 +38,31 @@ Mat4 fromImath(const float in[16]) {
   return m;
 }
 
+/// Where each channel lives in an ExrFrame: the buffer, its floats per pixel and the
+/// channel's place among them. Z and partid are stored as exact floats, the rest as half.
+struct ChannelLayout {
+  const char* name;
+  std::vector<float> ExrFrame::*buffer;
+  int stride, offset;
+  bool full;
+};
+
+constexpr ChannelLayout kLayout[] = {
+    {"R", &ExrFrame::rgba, 4, 0, false},     {"G", &ExrFrame::rgba, 4, 1, false},
+    {"B", &ExrFrame::rgba, 4, 2, false},     {"A", &ExrFrame::rgba, 4, 3, false},
+    {"Z", &ExrFrame::depth, 1, 0, true},     {"N.x", &ExrFrame::normal, 3, 0, false},
+    {"N.y", &ExrFrame::normal, 3, 1, false}, {"N.z", &ExrFrame::normal, 3, 2, false},
+    {"partid", &ExrFrame::partId, 1, 0, true}, {"shadow", &ExrFrame::shadow, 1, 0, false},
+};
+
 }  // namespace
 
 const std::vector<std::string>& exrChannelNames() {
-  static const std::vector<std::string> names = {"R",   "G",   "B",   "A",      "Z",
-                                                 "N.x", "N.y", "N.z", "partid", "shadow"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const ChannelLayout& c : kLayout) v.push_back(c.name);
+    return v;
+  }();
   return names;
 }
 
@@ -56,18 +76,12 @@ void writeExr(const std::string& path, const ExrFrame& f) {
   try {
     Imf::Header header(f.width, f.height);
     header.compression() = Imf::ZIP_COMPRESSION;
-    const auto& names = exrChannelNames();
-    for (size_t c = 0; c < names.size(); ++c) {
-      const bool full = names[c] == "Z" || names[c] == "partid";  // exact floats
-      header.channels().insert(names[c], Imf::Channel(full ? Imf::FLOAT : Imf::HALF));
-    }
+    for (const ChannelLayout& c : kLayout)
+      header.channels().insert(c.name, Imf::Channel(c.full ? Imf::FLOAT : Imf::HALF));
     header.insert("Software", Imf::StringAttribute("charmix " + f.version));
-    float m[16];
     Imath::M44f w2c, w2n;
-    toImath(f.worldToCamera, m);
-    std::copy(m, m + 16, &w2c[0][0]);
-    toImath(f.worldToNdc, m);
-    std::copy(m, m + 16, &w2n[0][0]);
+    toImath(f.worldToCamera, &w2c[0][0]);
+    toImath(f.worldToNdc, &w2n[0][0]);
     header.insert("worldToCamera", Imf::M44fAttribute(w2c));
     header.insert("worldToNDC", Imf::M44fAttribute(w2n));
     header.insert("charmix:frame", Imf::IntAttribute(f.frame));
@@ -80,29 +94,21 @@ void writeExr(const std::string& path, const ExrFrame& f) {
     // copy (OpenEXR converts types when reading, not when writing).
     Imf::FrameBuffer fb;
     std::vector<std::vector<Imath::half>> halves;
-    halves.reserve(names.size());
-    auto slice = [&](const char* name, const std::vector<float>& v, int stride, int c) {
-      if (header.channels().findChannel(name)->type == Imf::FLOAT) {
-        const size_t xs = sizeof(float) * stride;
-        fb.insert(name, Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(v.data() + c)),
-                                   xs, xs * size_t(f.width)));
-        return;
+    halves.reserve(std::size(kLayout));
+    for (const ChannelLayout& c : kLayout) {
+      const std::vector<float>& v = f.*c.buffer;
+      if (c.full) {
+        const size_t xs = sizeof(float) * c.stride;
+        fb.insert(c.name, Imf::Slice(Imf::FLOAT,
+                                     const_cast<char*>(reinterpret_cast<const char*>(v.data() + c.offset)),
+                                     xs, xs * size_t(f.width)));
+        continue;
       }
       std::vector<Imath::half>& hv = halves.emplace_back(n);
-      for (size_t i = 0; i < n; ++i) hv[i] = Imath::half(v[i * stride + c]);
-      fb.insert(name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data()), sizeof(Imath::half),
-                                 sizeof(Imath::half) * size_t(f.width)));
-    };
-    slice("R", f.rgba, 4, 0);
-    slice("G", f.rgba, 4, 1);
-    slice("B", f.rgba, 4, 2);
-    slice("A", f.rgba, 4, 3);
-    slice("Z", f.depth, 1, 0);
-    slice("N.x", f.normal, 3, 0);
-    slice("N.y", f.normal, 3, 1);
-    slice("N.z", f.normal, 3, 2);
-    slice("partid", f.partId, 1, 0);
-    slice("shadow", f.shadow, 1, 0);
+      for (size_t i = 0; i < n; ++i) hv[i] = Imath::half(v[i * c.stride + c.offset]);
+      fb.insert(c.name, Imf::Slice(Imf::HALF, reinterpret_cast<char*>(hv.data()), sizeof(Imath::half),
+                                   sizeof(Imath::half) * size_t(f.width)));
+    }
     Imf::OutputFile out(tmp.tempPath().c_str(), header);
     out.setFrameBuffer(fb);
     out.writePixels(f.height);
@@ -128,23 +134,14 @@ ExrFrame readExr(const std::string& path) {
     f.partId.assign(n, 0.f);
     f.shadow.assign(n, 0.f);
     Imf::FrameBuffer fb;
-    auto slice = [&](const char* name, std::vector<float>& v, int stride, int c) {
-      if (!hd.channels().findChannel(name)) throw InputError(path, std::string("channel ") + name, "missing");
-      const size_t xs = sizeof(float) * stride, ys = xs * size_t(f.width);
+    for (const ChannelLayout& c : kLayout) {
+      if (!hd.channels().findChannel(c.name)) throw InputError(path, std::string("channel ") + c.name, "missing");
+      std::vector<float>& v = f.*c.buffer;
+      const size_t xs = sizeof(float) * c.stride, ys = xs * size_t(f.width);
       // The buffer's origin sits at data-window pixel (0, 0).
-      char* base = reinterpret_cast<char*>(v.data() + c) - dw.min.x * ptrdiff_t(xs) - dw.min.y * ptrdiff_t(ys);
-      fb.insert(name, Imf::Slice(Imf::FLOAT, base, xs, ys));
-    };
-    slice("R", f.rgba, 4, 0);
-    slice("G", f.rgba, 4, 1);
-    slice("B", f.rgba, 4, 2);
-    slice("A", f.rgba, 4, 3);
-    slice("Z", f.depth, 1, 0);
-    slice("N.x", f.normal, 3, 0);
-    slice("N.y", f.normal, 3, 1);
-    slice("N.z", f.normal, 3, 2);
-    slice("partid", f.partId, 1, 0);
-    slice("shadow", f.shadow, 1, 0);
+      char* base = reinterpret_cast<char*>(v.data() + c.offset) - dw.min.x * ptrdiff_t(xs) - dw.min.y * ptrdiff_t(ys);
+      fb.insert(c.name, Imf::Slice(Imf::FLOAT, base, xs, ys));
+    }
     in.setFrameBuffer(fb);
     in.readPixels(dw.min.y, dw.max.y);
     auto matrix = [&](const char* name, Mat4& dst) {

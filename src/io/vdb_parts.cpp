@@ -135,7 +135,7 @@ void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
 namespace {
 
 /// A stored part grid's description (transform and metadata as PartGridWriter wrote them).
-PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g) {
+PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g, const openvdb::CoordBBox& bb) {
   PartFieldSet::Part p;
   p.bone = g->getName();
   p.voxelSize = g->metaValue<double>("voxel_size");
@@ -147,7 +147,6 @@ PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g) {
                            Vec3{m(2, 0), m(2, 1), m(2, 2)} / p.voxelSize);
   p.indexOrigin = fromVdb(g->metaValue<openvdb::Vec3d>("index_origin"));
   p.head = Vec3{m(3, 0), m(3, 1), m(3, 2)} - p.frame * (p.indexOrigin * p.voxelSize);
-  openvdb::CoordBBox bb = g->evalActiveVoxelBoundingBox();
   p.activeLocal.min =
       (Vec3{double(bb.min().x()), double(bb.min().y()), double(bb.min().z())} + p.indexOrigin) *
       p.voxelSize;
@@ -169,9 +168,8 @@ struct DenseField {
   }
 };
 
-DenseField densify(const openvdb::FloatGrid& g) {
+DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
   DenseField d;
-  const openvdb::CoordBBox bb = g.evalActiveVoxelBoundingBox();
   if (bb.empty()) return d;
   for (int a = 0; a < 3; ++a) {
     d.lo[a] = bb.min()[a];
@@ -191,6 +189,18 @@ DenseField densify(const openvdb::FloatGrid& g) {
 struct PartFieldSet::Impl {
   std::vector<DenseField> dense;  // per part
 };
+
+namespace {
+
+/// A part's description and dense copy, from one walk for its active box.
+void addPart(std::vector<PartFieldSet::Part>& parts, std::vector<DenseField>& dense,
+             const openvdb::FloatGrid& g) {
+  const openvdb::CoordBBox bb = g.evalActiveVoxelBoundingBox();
+  parts.push_back(describeGrid(&g, bb));
+  dense.push_back(densify(g, bb));
+}
+
+}  // namespace
 
 PartFieldSet::PartFieldSet() : impl_(std::make_unique<Impl>()) {}
 PartFieldSet::PartFieldSet(PartFieldSet&&) noexcept = default;
@@ -224,8 +234,7 @@ PartFieldSet PartFieldSet::read(const std::string& path) {
       auto g = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
       if (!g || g->getGridClass() != openvdb::GRID_LEVEL_SET)
         throw InputError(path, "grid " + base->getName(), "not a float level set");
-      set.parts_.push_back(describeGrid(g.get()));
-      set.impl_->dense.push_back(densify(*g));
+      addPart(set.parts_, set.impl_->dense, *g);
     }
     file.close();
   } catch (const InputError&) {
@@ -242,8 +251,7 @@ PartFieldSet PartFieldSet::fromBands(const std::vector<PartBand>& bands, const P
   set.info_ = info;
   for (const PartBand& b : bands) {
     openvdb::FloatGrid::Ptr g = bandToGrid(b);
-    set.parts_.push_back(describeGrid(g.get()));
-    set.impl_->dense.push_back(densify(*g));
+    addPart(set.parts_, set.impl_->dense, *g);
   }
   return set;
 }

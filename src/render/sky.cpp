@@ -103,7 +103,7 @@ RgbImage readRadiance(const std::string& path) {
       const unsigned char* p = &scan[size_t(x) * 4];
       const float scale = p[3] ? std::ldexp(1.f, int(p[3]) - 136) : 0.f;  // 2^(e-128) / 256
       float* o = &img.rgb[(size_t(y) * img.width + x) * 3];
-      for (int c = 0; c < 3; ++c) o[c] = (p[c] + 0.5f) * scale * (p[3] ? 1.f : 0.f);
+      for (int c = 0; c < 3; ++c) o[c] = (p[c] + 0.5f) * scale;
     }
   }
   return img;

@@ -138,9 +138,9 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
           }
     }
   });
-  std::vector<size_t> cand;
+  std::vector<size_t> inBand;  // the band's voxels, in index order
   for (size_t c = 0; c < total; ++c)
-    if (nearestTri[c] >= 0) cand.push_back(c);
+    if (nearestTri[c] >= 0) inBand.push_back(c);
   TriangleBvh bvh(mesh.positions, mesh.triangles);
 
   // Signs. The segment between two voxels cannot cross the surface if it lies in either
@@ -149,12 +149,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // checked rather than trusted: the winding number at up to kChecks of a set's voxels
   // must agree, else (a hole let the set reach both sides) every voxel gets its own.
   std::vector<int> slot(total, -1);  // band voxel -> index in `inBand`
-  std::vector<size_t> inBand;
-  for (size_t c : cand)
-    if (nearestTri[c] >= 0) {
-      slot[c] = static_cast<int>(inBand.size());
-      inBand.push_back(c);
-    }
+  for (size_t q = 0; q < inBand.size(); ++q) slot[inBand[q]] = static_cast<int>(q);
   std::vector<int> parent(inBand.size());
   for (size_t q = 0; q < parent.size(); ++q) parent[q] = static_cast<int>(q);
   auto root = [&](int q) {
@@ -216,9 +211,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   });
 
   // --- 2. extension by closest-triangle propagation
-  std::vector<size_t> front;
-  for (size_t c : cand)
-    if (nearestTri[c] >= 0) front.push_back(c);
+  std::vector<size_t> front = std::move(inBand);  // the band is done with
   std::vector<uint8_t> queued(total, 0);  // a voxel joins at most one layer
   for (int layer = 0; layer < out.extension; ++layer) {
     // The next layer, gathered in parallel (a character of few parts has one huge part):
