@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
                       "world units per voxel for voxel figures (default: the level set's, else "
                       "1/128 of the largest extent)"},
                      {"samples", "N", "50000", "area-uniform points per surface for distances"},
+                     {"scale-a", "S", "1",
+                      "multiply --a's positions by S about the origin first (shapes at a common size)"},
+                     {"scale-b", "S", "1", "the same for --b"},
                      {"drop-pockets", "", "",
                       "distances between outer surfaces: leave out sealed inner pockets"},
                      {"correspondence", "FILE", "", "correspondence.json to score"},
@@ -41,6 +44,8 @@ int main(int argc, char** argv) {
     if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-12, 1e12);
     s.samples = cli.integer("samples", 1, 100000000);
     s.dropPockets = cli.flag("drop-pockets");
+    s.scaleA = cli.number("scale-a", 1e-12, 1e12);
+    s.scaleB = cli.number("scale-b", 1e-12, 1e12);
     s.correspondence = cli.value("correspondence");
     s.labels = cli.value("labels");
     s.alphaA = cli.value("alpha-a");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -26,6 +27,9 @@ void checkSettings(const EvalSettings& s) {
     throw ConfigError("--alpha-a and --alpha-b go together");
   if (!(s.voxelSize >= 0)) throw ConfigError("--voxel-size must be positive");
   if (s.samples < 1) throw ConfigError("--samples must be at least 1");
+  if (!(s.scaleA > 0 && std::isfinite(s.scaleA))) throw ConfigError("--scale-a must be positive");
+  if (!(s.scaleB > 0 && std::isfinite(s.scaleB))) throw ConfigError("--scale-b must be positive");
+  if (s.scaleB != 1 && s.b.empty()) throw ConfigError("--scale-b needs --b");
   if (!(s.alphaThreshold > 0 && s.alphaThreshold < 1))
     throw ConfigError("--alpha-threshold must lie in (0, 1)");
 }
@@ -95,6 +99,13 @@ EvalReport runEval(const EvalSettings& s) {
   std::optional<EvalSurface> a, b;
   if (!s.a.empty()) a = loadEvalSurface(s.a);
   if (!s.b.empty()) b = loadEvalSurface(s.b);
+  auto scale = [](EvalSurface& surface, double f) {
+    if (f == 1) return;
+    for (Vec3& p : surface.positions) p = p * f;
+    surface.voxelSize *= f;
+  };
+  if (a) scale(*a, s.scaleA);
+  if (b) scale(*b, s.scaleB);
   std::optional<Correspondence> corr;
   std::optional<CorrespondenceLabels> labels;
   if (!s.correspondence.empty()) {
@@ -151,6 +162,8 @@ nlohmann::ordered_json evalReportJson(const EvalReport& r) {
   if (r.shapeA) {
     j["voxel_size"] = r.voxelSize;
     j["voxel_size_from"] = r.voxelSizeFrom;
+    if (r.settings.scaleA != 1) j["scale_a"] = r.settings.scaleA;
+    if (r.settings.scaleB != 1) j["scale_b"] = r.settings.scaleB;
     j["a"] = shapeJson(*r.shapeA);
   }
   if (r.shapeB) j["b"] = shapeJson(*r.shapeB);

@@ -27,6 +27,10 @@ struct EvalSettings {
   /// Distances between the outer surfaces only: sealed inner pockets (negative-volume
   /// components, e.g. cavities between capped parts of a blend) are left out.
   bool dropPockets = false;
+  /// Positions of a / b are multiplied by these about the world origin before anything is
+  /// measured (and a level set's voxel size with them): shapes compared at a common size,
+  /// e.g. the steps of a blend whose height changes with t.
+  double scaleA = 1, scaleB = 1;
   std::string correspondence, labels;  ///< correspondence.json scored against a label file
   std::string alphaA, alphaB;          ///< two EXR frames (charmix-render) for silhouette IoU
   double alphaThreshold = 0.5;         ///< coverage above which a pixel is inside

@@ -78,6 +78,41 @@ TEST(EvalCli, MeshAgainstTranslatedMeshWritesTheReportAndTable) {
   EXPECT_FALSE(readJson(dir.file("r.json")).contains("chamfer"));
 }
 
+// Shapes compared at a common size: a sphere against one twice its size scaled by a half
+// is the same sphere; a level set's voxel size scales with its positions.
+TEST(EvalCli, ScalesBringTwoSizesOfOneShapeTogether) {
+  testing::TempDir dir;
+  writeSphere(dir.file("small.ply"), {0, 0, 0}, 1.0);
+  writeSphere(dir.file("big.ply"), {0, 0, 0}, 2.0);
+  writeSphereLevelSet(dir.file("big.vdb"), 2.0, 0.1);
+  std::string out, err;
+  ASSERT_EQ(testing::runCommand(kEval + " --a " + dir.file("small.ply") + " --b " + dir.file("big.ply") +
+                                    " --scale-b 0.5 --voxel-size 0.05 --samples 20000 -o " + dir.file("r.json"),
+                                &out, &err),
+            0)
+      << err;
+  nlohmann::json j = readJson(dir.file("r.json"));
+  EXPECT_LT(j["chamfer"]["max"].get<double>(), 2e-3);
+  EXPECT_EQ(j["scale_b"], 0.5);
+  EXPECT_FALSE(j.contains("scale_a"));
+  // Unscaled, the spheres are their radii apart (20 voxels).
+  ASSERT_EQ(testing::runCommand(kEval + " --a " + dir.file("small.ply") + " --b " + dir.file("big.ply") +
+                                    " --voxel-size 0.05 --samples 20000 -o " + dir.file("r.json"),
+                                &out, &err),
+            0)
+      << err;
+  EXPECT_NEAR(readJson(dir.file("r.json"))["chamfer"]["mean_voxels"].get<double>(), 20.0, 0.1);
+  ASSERT_EQ(testing::runCommand(kEval + " --a " + dir.file("big.vdb") + " --scale-a 0.5 -o " + dir.file("r.json"),
+                                &out, &err),
+            0)
+      << err;
+  j = readJson(dir.file("r.json"));
+  EXPECT_NEAR(j["voxel_size"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(j["a"]["volume"].get<double>(), 4.18879, 0.05);
+  EXPECT_EQ(testing::runCommand(kEval + " --a " + dir.file("small.ply") + " --scale-a 0", &out, &err), 2);
+  EXPECT_NE(err.find("--scale-a"), std::string::npos) << err;
+}
+
 TEST(EvalCli, LevelSetAgainstMeshUsesTheGridsVoxels) {
   testing::TempDir dir;
   writeSphereLevelSet(dir.file("s.vdb"), 0.8, 0.04);
