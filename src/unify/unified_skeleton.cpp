@@ -287,6 +287,27 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       const double along = hasSource ? 1 - t : t;
       Vec3 head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
       Vec3 dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
+      if (anchor) {
+        // Carried by the anchor's own box mapping at t, the way the blend maps the anchor's
+        // part, and drawn toward the anchor's box centre as it shrinks: the virtual subtree
+        // is the image of its own side's under a scaling by `along` about that centre, so
+        // its parts stay joined to each other and sink into the anchor. A lerp of world
+        // positions (above) is right only at the ends: where the anchor turns between them
+        // (a horse's level Body onto a man's upright hips) the joint leaves the anchor's
+        // surface and the shrinking part floats free.
+        const Bone& ab = hasSource ? S.bones[anchor->source.bone] : D.bones[anchor->target.bone];
+        const Box& from = hasSource ? anchor->sourceBox : anchor->targetBox;
+        auto carried = [&](Vec3 p0) {
+          const Vec3 l = transpose(ab.frame) * (p0 - ab.head);
+          const Vec3 cf = from.center(), ef = from.extents(), ck = anchor->box.center(), ek = anchor->box.extents();
+          Vec3 m;
+          for (int a = 0; a < 3; ++a) m[a] = ck[a] + (l[a] - cf[a]) * ek[a] / ef[a];
+          return anchor->head + anchor->frame * m;
+        };
+        const Vec3 centre = anchor->head + anchor->frame * anchor->box.center();
+        head = centre + (carried(h0) - centre) * along;
+        dir = carried(tl0) - carried(h0);
+      }
       double len = length(tl - h) * along;
       k.head = head;
       k.tail = head + normalize(dir) * len;

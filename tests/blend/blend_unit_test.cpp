@@ -127,14 +127,15 @@ TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
     for (const Vec3& v : mesh.positions) top = std::max(top, v.y);
     return top;
   };
-  // At t = 0.5 the unified height is 1.5 (a is 2 tall, b 1): the body's top sits at
-  // 1.5 * lerp(1/2, 1/1, 0.5) = 1.125 and the half-length tail (a's 1 at a's scale 0.75,
-  // halved) reaches 1.125 + 0.375 = 1.5.
-  EXPECT_NEAR(tailTop(m[0]), 2.0, 0.75 * h);   // the whole tail
-  EXPECT_NEAR(tailTop(m[1]), 1.5, 0.75 * h);   // half as long, still on its joint
+  // At t = 0.5 the unified height is 1.5 (a is 2 tall, b 1): the body spans y 0..1.125
+  // (1.5 * lerp(1/2, 1/1, 0.5)), centre 0.5625. The tail is a's scaled by one half about
+  // that centre: its joint (on the body's top, 1.125) at 0.5625 + 0.5 * 0.5625 = 0.84375,
+  // its length (a's 1 at a's scale 0.75) halved to 0.375: the top at 1.21875.
+  EXPECT_NEAR(tailTop(m[0]), 2.0, 0.75 * h);      // the whole tail
+  EXPECT_NEAR(tailTop(m[1]), 1.21875, 0.75 * h);  // half as long, sinking into the body
   EXPECT_NEAR(tailTop(m[2]), 1.0, 0.75 * h);   // gone: only the body's top remains
   // Attached while it shrinks: the tail's surface starts right at the body's top
-  // (shrinking about its centre would leave a gap and a floating tail).
+  // (shrinking about its own centre would leave a gap and a floating tail).
   const double bodyTop = 1.125;
   double lowest = 1e9;
   for (const Vec3& v : m[1].positions)
