@@ -1,6 +1,14 @@
 #include "core/skeleton.h"
 
+#include <algorithm>
+
 namespace charmix {
+
+bool hasPartGeometry(const Bone& b, double restHeight) {
+  if (b.partVertices == 0 || b.part.empty()) return false;
+  const Vec3 e = b.part.extents();
+  return std::max({e.x, e.y, e.z}) >= restHeight / 256;
+}
 
 int Skeleton::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i)

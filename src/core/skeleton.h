@@ -45,6 +45,13 @@ struct Bone {
   int partVertices = 0;  ///< number of rest vertices labelled with this bone
 };
 
+/// Whether a bone's part has geometry of its own: labelled vertices whose box reaches
+/// 1/256 of the rest height (half a voxel at the default resolution) on some axis. A few
+/// coincident vertices (the fox's thighs: six at the knee) give no box to map through and
+/// no solid the neighbouring patches, which hold every triangle touching them, lack; such
+/// a part is treated as empty by voxelize (no grid) and unify (a thin box on the bone).
+bool hasPartGeometry(const Bone& bone, double restHeight);
+
 struct Skeleton {
   /// Parents precede their children (depth-first pre-order).
   std::vector<Bone> bones;

@@ -12,9 +12,10 @@
 
 namespace charmix {
 
-Box mappingBox(const Bone& b, double minExtent) {
+Box mappingBox(const Bone& b, double restHeight) {
+  const double minExtent = 1e-3 * std::max(restHeight, 1e-12);
   Box box = b.part;
-  if (box.empty()) {  // no geometry: a thin box along the bone
+  if (!hasPartGeometry(b, restHeight)) {  // a thin box along the bone
     box.min = {0, 0, 0};
     box.max = {0, b.length, 0};
   }
@@ -46,13 +47,13 @@ struct RefGeometry {
   Box boneBox;   // in the whole bone's frame
 };
 
-RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double minExtent) {
+RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double restHeight) {
   const Bone& b = sk.bones[r.bone];
   Vec3 y = b.frame.col(1);
   RefGeometry g;
   g.head = b.head + y * (b.length * r.from);
   g.tail = b.head + y * (b.length * r.to);
-  Box box = mappingBox(b, minExtent);
+  Box box = mappingBox(b, restHeight);
   if (r.from > 0 || r.to < 1) {  // split the box along y in the same proportion
     double y0 = box.min.y + (box.max.y - box.min.y) * r.from;
     double y1 = box.min.y + (box.max.y - box.min.y) * r.to;
@@ -244,11 +245,11 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     Box ownS, ownD;
     Vec3 hs, ts, hd, td;
     if (!k.source.empty()) {
-      RefGeometry g = refGeometry(S, k.source, minExtS);
+      RefGeometry g = refGeometry(S, k.source, src.height);
       hs = g.head * toS, ts = g.tail * toS, ownS = scaled(g.ownBox, toS), k.sourceBox = g.boneBox;
     }
     if (!k.target.empty()) {
-      RefGeometry g = refGeometry(D, k.target, minExtD);
+      RefGeometry g = refGeometry(D, k.target, dst.height);
       hd = g.head * toD, td = g.tail * toD, ownD = scaled(g.ownBox, toD), k.targetBox = g.boneBox;
     }
     Vec3 frameDir;  // the bone's direction, kept even where a virtual bone has shrunk to 0

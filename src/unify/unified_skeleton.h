@@ -22,8 +22,9 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
                                      const RigFile& target, double t,
                                      const std::string& correspondenceFile);
 
-/// A character's bone box used for mapping: empty parts become a thin box about the bone
-/// axis, and every extent is at least `minExtent` (bounding-box mapping divides by it).
-Box mappingBox(const Bone& bone, double minExtent);
+/// A character's bone box used for mapping: parts without geometry (hasPartGeometry)
+/// become a thin box about the bone axis, and every extent is at least 1e-3 of the rest
+/// height (bounding-box mapping divides by it).
+Box mappingBox(const Bone& bone, double restHeight);
 
 }  // namespace charmix

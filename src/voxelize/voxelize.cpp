@@ -328,7 +328,7 @@ VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
   info.voxelSize = h;
   std::vector<int> withGeometry;
   for (int b = 0; b < sk.size(); ++b) {
-    if (parts[b].patchTriangles == 0) {
+    if (parts[b].patchTriangles == 0 || !hasPartGeometry(sk.bones[b], rig.height)) {
       info.bonesWithoutGeometry.push_back(sk.bones[b].name);
     } else {
       withGeometry.push_back(b);

@@ -13,6 +13,7 @@
 #include "testkit/pair_fixture.h"
 #include "testkit/procedural_gltf.h"
 #include "testkit/temp_dir.h"
+#include "unify/unified_skeleton.h"
 #include "unify/unify.h"
 
 namespace charmix {
@@ -279,6 +280,45 @@ TEST(UnifyScale, ACharacterAgainstItsScaledCopyKeepsItsShape) {
       EXPECT_NEAR(share, 0.5 * (1 / 2.6 + 250 / 410.0), 1e-6);
     }
   }
+}
+
+// A part of a few coincident vertices (the fox's thighs: six at the knee) has no box to
+// map through: it counts as without geometry and maps through a thin box on its bone,
+// while a small real part keeps its own box.
+TEST(MappingBox, PointPartsMapThroughTheBoneAxis) {
+  Bone b;
+  b.length = 2;
+  b.partVertices = 6;
+  b.part.extend({0.3, 1.9, -0.2});
+  EXPECT_FALSE(hasPartGeometry(b, 10.0));
+  Box m = mappingBox(b, 10.0);
+  EXPECT_NEAR(m.min.y, 0.0, 1e-12);
+  EXPECT_NEAR(m.max.y, 2.0, 1e-12);
+  EXPECT_NEAR(m.extents().x, 0.01, 1e-12);  // clamped to 1e-3 of the height
+  EXPECT_NEAR(m.center().x, 0.0, 1e-12);
+  b.part.extend({0.3, 1.9 + 10.0 / 200, -0.2});  // reaches 1/200 of the height
+  EXPECT_TRUE(hasPartGeometry(b, 10.0));
+  m = mappingBox(b, 10.0);
+  EXPECT_NEAR(m.center().x, 0.3, 1e-12);
+  EXPECT_NEAR(m.min.y, 1.9, 1e-12);
+  b.partVertices = 0;
+  EXPECT_FALSE(hasPartGeometry(b, 10.0));
+}
+
+// The fox's thighs are such parts (voxelize gives them no grid): the unified thigh follows
+// CesiumMan's through the thin box, so it spans the whole bone instead of a speck's share.
+TEST(MappingBox, FoxThighsCountAsEmptyAndSpanTheirBone) {
+  const testing::SegmentedPair& p = foxToMan();
+  RigFile fox = readRigJson(p.sourceRig);
+  const Bone& thigh = fox.skeleton.bones[fox.skeleton.find("b_LeftLeg01_015")];
+  EXPECT_EQ(thigh.partVertices, 6);
+  EXPECT_FALSE(hasPartGeometry(thigh, fox.height));
+  UnifiedFile u = unifyAt(p, 0.8);
+  for (const UnifiedBone& k : u.skeleton.bones)
+    if (k.name == "b_LeftLeg01_015") {
+      EXPECT_LT(k.box.min.y, 0.01 * k.length);
+      EXPECT_GT(k.box.max.y, 0.99 * k.length);
+    }
 }
 
 }  // namespace
