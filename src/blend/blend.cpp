@@ -31,6 +31,12 @@ namespace {
 
 constexpr int kHalfWidth = 3;  // voxels of narrow band written
 constexpr int kCoarse = 4;     // coarse-to-fine factor
+// How far past its box (in box diagonals) a part's solid may widen its culling box, where
+// the mapping does not magnify it. Bounding-box mapping extrapolates affinely beyond the
+// box, magnifying by the ratio of the unified box to the part's: a solid that reaches far
+// past a small box (the cow's Tail3, long triangles on 16 vertices) magnified so turned
+// into a dozen spurious pieces at in-between t of horse -> cow.
+constexpr double kSolidReach = 0.5;
 
 /// One unified bone, ready to evaluate.
 struct BoneField {
@@ -245,6 +251,10 @@ BlendField::BlendField(const BlendSettings& s) {
     impl_->srcDeformedBox = boxes(*ev.srcAdvect, src.parts().size());
     impl_->dstDeformedBox = boxes(*ev.dstAdvect, dst.parts().size());
   }
+  // Unify scales each side by H(t) / its rest height (the common-size lerp).
+  const double heightS = readRigJson(ufr.sourceRig).height, heightD = readRigJson(ufr.targetRig).height;
+  const double heightT = heightS + (heightD - heightS) * t;
+  const double toSource = heightS > 0 ? heightT / heightS : 1, toTarget = heightD > 0 ? heightT / heightD : 1;
   for (size_t k = 0; k < UU.bones.size(); ++k) {
     const UnifiedBone& ub = UU.bones[k];
     BoneField b;
@@ -277,6 +287,34 @@ BlendField::BlendField(const BlendSettings& s) {
     };
     take(b.srcPart, impl_->srcDeformedBox, b.srcBox);
     take(b.dstPart, impl_->dstDeformedBox, b.dstBox);
+    // The part's solid reaches past its box by the triangles that touch its vertices (a
+    // low-poly fox's Spine01 by 11 voxels into the chest): culling it there would leave a
+    // hollow inside the union. A piece of a split bone keeps to its own slab along y.
+    auto solid = [&](int part, const PartFieldSet& side, const BoneRef& ref, const Box& sideBox, double toSide) {
+      if (part < 0 || sideBox.empty()) return;
+      Box s = side.parts()[part].solidLocal;
+      if (s.empty()) return;
+      if (ref.from > 0 || ref.to < 1) {
+        s.min.y = std::max(s.min.y, sideBox.min.y);
+        s.max.y = std::min(s.max.y, sideBox.max.y);
+        if (s.empty()) return;
+      }
+      // Widening the box by the solid is safe where the mapping does not magnify the part
+      // (its own side at its own end, where the unified box is the part's box); where it
+      // does, the reach shrinks with the magnification, in the shape's common size.
+      double magnify = 1;
+      for (int a = 0; a < 3; ++a)
+        magnify = std::max(magnify, ub.box.extents()[a] / (sideBox.extents()[a] * toSide));
+      const double reach = kSolidReach * length(sideBox.extents()) / magnify;
+      for (int a = 0; a < 3; ++a) {
+        s.min[a] = std::max(s.min[a], sideBox.min[a] - reach);
+        s.max[a] = std::min(s.max[a], sideBox.max[a] + reach);
+      }
+      b.padded.extend(mapBox(s.min, sideBox, ub.box));
+      b.padded.extend(mapBox(s.max, sideBox, ub.box));
+    };
+    solid(b.srcPart, src, ub.source, b.srcBox, toSource);
+    solid(b.dstPart, dst, ub.target, b.dstBox, toTarget);
     b.padded.min -= Vec3{pad, pad, pad};
     b.padded.max += Vec3{pad, pad, pad};
     const double ek = length(ub.box.extents());

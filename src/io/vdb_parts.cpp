@@ -7,6 +7,7 @@
 #include <openvdb/tools/SignedFloodFill.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -198,6 +199,22 @@ void addPart(std::vector<PartFieldSet::Part>& parts, std::vector<DenseField>& de
   const openvdb::CoordBBox bb = g.evalActiveVoxelBoundingBox();
   parts.push_back(describeGrid(&g, bb));
   dense.push_back(densify(g, bb));
+  const DenseField& d = dense.back();
+  PartFieldSet::Part& p = parts.back();
+  int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
+  size_t n = 0;
+  for (int i = 0; i < d.dim[0]; ++i)
+    for (int j = 0; j < d.dim[1]; ++j)
+      for (int k = 0; k < d.dim[2]; ++k, ++n)
+        if (d.values[n] < 0) {
+          const int c[3] = {i, j, k};
+          for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+        }
+  if (lo[0] <= hi[0])
+    for (int a = 0; a < 3; ++a) {
+      p.solidLocal.min[a] = (d.lo[a] + lo[a] + p.indexOrigin[a]) * p.voxelSize;
+      p.solidLocal.max[a] = (d.lo[a] + hi[a] + p.indexOrigin[a]) * p.voxelSize;
+    }
 }
 
 }  // namespace

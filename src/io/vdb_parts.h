@@ -75,6 +75,10 @@ class PartFieldSet {
     double voxelSize = 0;
     Box part;            ///< bone-local, world units
     Box activeLocal;     ///< bone-local box of the stored voxels
+    /// Bone-local box of the voxels inside the part (negative): the part's solid, which
+    /// reaches past `part` (the box of the bone's own vertices) by the triangles that
+    /// touch them. Empty when no voxel is inside.
+    Box solidLocal;
     Vec3 indexOrigin;    ///< bone-local position of index (0,0,0) in voxels
     double background = 0;
   };

@@ -119,6 +119,28 @@ TEST(Blend, RestEndpointsMatchSourceAndTarget) {
   }
 }
 
+testing::SegmentedPair& foxMan() {
+  static auto& p = voxelized(&testing::foxToMan());
+  return p;
+}
+
+// The other direction: the blend's outer surface at t=0 lies on the source's rest mesh.
+// A part's solid reaches past its box (the box of its own vertices) by the triangles that
+// touch them; the low-poly fox's Spine01 reaches 11 voxels into the chest, and culling it
+// at its box had left a hollow there joined to the outer surface (p95 4.5 voxels).
+TEST(Blend, FoxRestUnionLiesOnTheFoxMesh) {
+  BlendResult r;
+  PlyMesh m = blendRest(foxMan(), 0.0, &r);
+  RigFile rig = readRigJson(foxMan().sourceRig);
+  PlyMesh rest = readPly(rigMeshPath(foxMan().sourceRig, rig));
+  EvalSurface outer = withoutPockets(surface(m));
+  std::vector<Vec3> points = sampleSurface(outer, 20000);
+  EvalSurface restSurface = surface(rest);
+  DistanceStats d = pointDistances(points, restSurface);
+  std::printf("[ fox t=0  ] blend -> rest p95 %.3f voxels, max %.3f\n", d.p95 / r.voxelSize, d.max / r.voxelSize);
+  EXPECT_LE(d.p95 / r.voxelSize, 1.0);
+}
+
 /// Mean of the vertex-to-surface distances both ways (world units).
 double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
   EvalSurface sa = surface(a), sb = surface(b);
