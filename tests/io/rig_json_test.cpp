@@ -29,7 +29,9 @@ TEST(RigJson, RoundTripKeepsBonesLabelsAndClips) {
     EXPECT_DOUBLE_EQ(a.tail.x, b.tail.x);
     EXPECT_DOUBLE_EQ(a.frame.m[0][1], b.frame.m[0][1]);
     EXPECT_EQ(a.part.empty(), b.part.empty());
-    if (!a.part.empty()) EXPECT_DOUBLE_EQ(a.part.max.y, b.part.max.y);
+    if (!a.part.empty()) {
+      EXPECT_DOUBLE_EQ(a.part.max.y, b.part.max.y);
+    }
   }
   EXPECT_EQ(in.labels, ch.mesh.labels);
   EXPECT_EQ(in.source.sha256, ch.source.sha256);
