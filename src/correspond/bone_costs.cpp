@@ -75,7 +75,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     Mat3 parentFrame = b.parent >= 0 ? sk.bones[b.parent].frame : Mat3{};
     n.direction = transpose(parentFrame) * dir;
   }
-  // The spine frame: X stays left-right; Y points from the body root to the highest head.
+  // The spine frame: X stays left-right; Y runs along the body.
   Vec3 top{0, 1, 0};
   double best = -1;
   for (int i = 0; i < c.bones; ++i)
@@ -85,10 +85,30 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     }
   Vec3 up = normalize(Vec3{0, top.y, top.z});
   if (up.y <= 0) up = {0, 1, 0};
+  if (ns.bodyAxisFromStance) {
+    // Feet planted front and back make the body horizontal; a biped's feet stand side
+    // by side. Heads and tails near the floor, in height units.
+    double floor = 1e300;
+    for (const Bone& b : sk.bones) floor = std::min({floor, b.head.y, b.tail.y});
+    double zmin = 1e300, zmax = -1e300;
+    for (const Bone& b : sk.bones)
+      for (Vec3 p : {b.head, b.tail})
+        if ((p.y - floor) / height < 0.05) {
+          zmin = std::min(zmin, p.z / height);
+          zmax = std::max(zmax, p.z / height);
+        }
+    const bool horizontal = zmax - zmin > 0.35;
+    up = horizontal ? Vec3{0, 0, top.z >= 0 ? 1.0 : -1.0} : Vec3{0, 1, 0};
+  }
   const Vec3 forward{0, -up.z, up.y};  // X × up: right-handed with X and up
   for (int i = 0; i < c.bones; ++i) {
     Vec3 h = c.nodes[i].head;
     c.nodes[i].headInSpineFrame = {h.x, dot(h, up), dot(h, forward)};
+  }
+  {
+    Box box;
+    for (int i = 0; i < c.bones; ++i) box.extend(c.nodes[i].headInSpineFrame);
+    if (!box.empty()) c.spineExtent = box.extents();
   }
   {
     Box box;
@@ -134,10 +154,14 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
   auto sign = [&](double x, double zone) { return x > zone ? 1 : (x < -zone ? -1 : 0); };
   int mismatches = 0;
   double soft = 0;
-  const bool perAxis = s_.deadZonePerAxis && s_.octantFrame == CostSettings::OctantFrame::World;
+  using F = CostSettings::OctantFrame;
+  const bool perAxis = s_.deadZonePerAxis && s_.octantFrame != F::RootBone;
+  const Vec3 ea = s_.octantFrame == F::Spine ? src_.spineExtent : src_.extent;
+  const Vec3 eb = s_.octantFrame == F::Spine ? dst_.spineExtent : dst_.extent;
   for (int k = 0; k < 3; ++k) {
-    double za = s_.octantDeadZone * (perAxis ? src_.extent[k] : 1.0);
-    double zb = s_.octantDeadZone * (perAxis ? dst_.extent[k] : 1.0);
+    double za = s_.octantDeadZone * (perAxis ? ea[k] : 1.0);
+    double zb = s_.octantDeadZone * (perAxis ? eb[k] : 1.0);
+    if (k == 0 && s_.lateralDeadZone >= 0) za = zb = s_.lateralDeadZone;  // X: left-right
     if (s_.octantRule == OctantRule::SoftMismatches) {
       auto ramp = [](double x, double zone) {
         return zone > 0 ? std::clamp(x / zone, -1.0, 1.0) : (x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0);

@@ -24,9 +24,9 @@ struct CorrSkeleton {
     int level = 0;              ///< hierarchy level (see NormaliseSettings)
     Vec3 head;                  ///< normalised head, world axes, origin at the root head
     Vec3 headInRootFrame;       ///< `head` in the body root's bone axes
-    /// `head` turned about the world X axis so that the direction from the body root to
-    /// the highest head (a head, for bipeds and quadrupeds alike) is +Y: a quadruped's
-    /// forelegs then sit on the same side (+Y) as a biped's arms.
+    /// `head` turned about the world X axis so that +Y runs along the body (see
+    /// NormaliseSettings::bodyAxisFromStance): a quadruped's forelegs then sit on the same
+    /// side (+Y) as a biped's arms, and its hind legs on the side of a biped's legs.
     Vec3 headInSpineFrame;
     double length = 0;          ///< normalised length (length / height)
     Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
@@ -34,6 +34,8 @@ struct CorrSkeleton {
   std::vector<Node> nodes;  ///< bones + 1
   /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
   Vec3 extent{1, 1, 1};
+  /// Extent of all heads along the spine frame's axes (Node::headInSpineFrame), normalised.
+  Vec3 spineExtent{1, 1, 1};
   int bones = 0;
   int virtualRoot() const { return bones; }
   bool isLeaf(int i) const { return nodes[i].children.empty(); }
@@ -65,6 +67,14 @@ struct NormaliseSettings {
   /// and voiding them dwarfs every other cost. Measured: 13/21 (91.1%) against 13/21
   /// (90.8%): the same pairs fail, so DESIGN.md's rest height stays.
   bool scaleByLargestExtent = false;
+  /// The spine frame's +Y (the body axis): world +Z (forward) when the character stands
+  /// on feet spread front to back — the points within 0.05 height of the floor span more
+  /// than 0.35 height along Z (quadrupeds 0.56–0.96, the spider 1.15, bipeds 0–0.20) —
+  /// else world +Y. Off: +Y points from the body root to the highest head, which tilts
+  /// 48° for the horse but 62° for the llama (a longer neck), so two quadrupeds get
+  /// different frames and their legs different octants. Measured with the spine frame
+  /// and per-axis dead zones: on 13/21 (93.6%), off 12/21 (93.2%, llama->cow fails).
+  bool bodyAxisFromStance = true;
 };
 
 /// Builds the normalised view of `skeleton`. `height` is the rest height in world units
@@ -102,7 +112,9 @@ enum class VoidRule {
 
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
-/// at a time from the defaults, which reach 13/21 pairs fully right, 90.8% of bones).
+/// at a time from the defaults, which reach 13/21 pairs fully right, 93.6% of bones).
+/// Measurements of the older settings below were taken with the defaults of their
+/// time (world octant axes, one 0.1 dead zone: 13/21, 90.8%) unless restated.
 struct CostSettings {
   // Terms of supplement Eq. 1, each weighted 1 when on (Table 1's ablation switches).
   bool length = true, position = true, level = true, octant = true;
@@ -124,15 +136,29 @@ struct CostSettings {
   /// count as sign 0 on that axis. Measured: 0 gives 12/21 (87.4%), the authors' 0.05
   /// 12/21 (90.8%), 0.1 13/21 (90.8%); a tie in bones, one pair apart, so weak evidence.
   double octantDeadZone = 0.1;
-  /// Scale the dead zone on each axis by the skeleton's extent along it, so a narrow
-  /// animal's legs (x = ±0.09 height) are not taken for its midline.
-  bool deadZonePerAxis = false;
+  /// Scale the dead zone on each axis by the skeleton's extent along it (in the octant
+  /// frame), so a short rig's limbs and a long one's are split alike. Measured: on 13/21
+  /// (93.6%), off 12/21 (92.5%).
+  bool deadZonePerAxis = true;
+  /// When >= 0, the left-right (X) axis uses this dead zone (height units) instead: every
+  /// shared rig is mirror-symmetric with its midline bones within ±0.011 of X = 0 and its
+  /// limbs at ±0.038 or more, while a dead zone from 0.1 or from the X extent (a T-posed
+  /// biped's arms make it 0.8 wide) swallows narrow legs (the mannequin's at ±0.078, the
+  /// fox's at ±0.088), which then pair with midline bones (the horse's Hips-Torso stub).
+  /// Measured: 0.03 13/21 (93.6%), 0.02 and 0.05 the same, off (-1) 13/21 (93.2%).
+  double lateralDeadZone = 0.03;
   /// Axes of the octant term: the paper's root-bone axes, world axes, or the spine frame
-  /// (CorrSkeleton::Node::headInSpineFrame). Measured: world 13/21 (90.8%), root bone
-  /// 13/21 (89.6%), spine 12/21 (91.0%). The shared rigs' root bones point wherever
+  /// (CorrSkeleton::Node::headInSpineFrame). The shared rigs' root bones point wherever
   /// the mean of their children lies (down for the knight, back for the robot), so
-  /// their axes carry no meaning; glTF's Y-up world does.
-  enum class OctantFrame { RootBone, World, Spine } octantFrame = OctantFrame::World;
+  /// their axes carry no meaning. In world axes a biped's legs (below its hips) and a
+  /// quadruped's hind legs (behind its body root) share no octant, and nor do arms and
+  /// forelegs; the spine frame turns the quadruped so both do (supplement §1.2: "the arm
+  /// and front leg bones are in the same octant"). Measured: spine 13/21 (93.6%), world
+  /// 12/21 (88.2%), root bone 12/21 (90.3%); before the stance body axis, per-axis and
+  /// lateral dead zones: world 13/21 (90.8%), spine 12/21 (91.0%). Against those earlier
+  /// defaults, fox->horse goes from 31 to 46 of 52 bones right, mannequin->horse from 38
+  /// to 49 of 51.
+  enum class OctantFrame { RootBone, World, Spine } octantFrame = OctantFrame::Spine;
   /// The position term also compares heads in the spine frame.
   bool positionInSpineFrame = false;
   /// Measured: α·L 12/21 (90.6%), round(α)·L 12/21 (90.5%) — rounding alone changes
@@ -157,6 +183,20 @@ struct CostSettings {
   /// Post-processing: void runs between two pairs join the parent's pair (see
   /// groupVoidChains).
   bool absorbInteriorRuns = true;
+  /// Post-processing: a void run from a root down to a paired bone joins that pair (the
+  /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
+  /// 13/21 (93.7%), off 13/21 (93.6%). Off: the one-to-many pair it makes at the top of
+  /// the skeleton (fox _rootJoint, b_Root_00, b_Hip_01 -> CesiumMan's torso_joint_1) is
+  /// not posed right downstream (tests/pose Pose.CesiumWalkRoundTripsAtOne is then off by
+  /// 0.063 heights, and BlendModes.PosedEndpointsFollowTheSkinnedCharacters fails).
+  bool absorbRootRuns = false;
+  /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
+  /// paper groups chains under a pair of corresponding bones; the virtual roots are no
+  /// such pair, and their void "chains" are detached IK targets, which it pairs with
+  /// whatever void root is left (the spider's leg IK roots with the fox's helper roots
+  /// _rootJoint/b_Root_00 or the mannequin's and horse's floor bone `root`). Measured:
+  /// off 13/21 (93.6%), on 13/21 (93.0%).
+  bool groupForestRoots = false;
   /// Two branches may pair while all their children go to void (Xu et al. forbid it:
   /// their children's assignment must hold a real pair). Measured: on 12/21 (83.8%),
   /// off 13/21 (90.8%). Subtrees a user forced wholly to void are exempt either way.

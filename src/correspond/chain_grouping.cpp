@@ -34,9 +34,9 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
                                       const std::function<double(int, int)>& chainCost,
                                       const std::vector<int>& keepVoidSource,
                                       const std::vector<int>& keepVoidTarget,
-                                      bool absorbInteriorRuns) {
+                                      const ChainGroupingOptions& options) {
   // isVoid marks bones still free to group; the virtual roots are a 1-to-1 pair so that
-  // void roots of a forest are grouped too.
+  // void roots of a forest can be grouped too (options.groupForestRoots).
   std::vector<char> voidS(src.bones + 1, 1), voidD(dst.bones + 1, 1);
   voidS[src.bones] = voidD[dst.bones] = 0;
   for (auto [s, d] : initial) voidS[s] = voidD[d] = 0;
@@ -58,6 +58,7 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
   }
   for (size_t w = 0; w < work.size(); ++w) {  // grows: Algorithm 1 line 17 adds pairs
     auto [s, d] = work[w];
+    if (s == src.bones && !options.groupForestRoots) continue;
     auto sc = voidChains(src, s, freeS);
     auto dc = voidChains(dst, d, freeD);
     if (sc.empty() || dc.empty()) continue;
@@ -88,13 +89,19 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
   }
   std::vector<BonePair> out = ones;
   out.insert(out.end(), many.begin(), many.end());
-  if (absorbInteriorRuns) {
+  if (options.absorbInteriorRuns || options.absorbRootRuns) {
     auto absorb = [&](const CorrSkeleton& sk, std::vector<char>& isVoid, const std::vector<char>& keep,
                       bool sourceSide) {
       std::vector<int> pairOf(sk.bones, -1);
-      for (size_t k = 0; k < out.size(); ++k)
-        for (int b : sourceSide ? out[k].source : out[k].target) pairOf[b] = int(k);
-      for (int v = 0; v < sk.bones; ++v) {
+      for (size_t k = 0; k < out.size(); ++k) {
+        const BonePair& q = out[k];
+        const bool fixed = q.source.size() == 1 && q.target.size() == 1 &&
+                           std::find(options.fixedPairs.begin(), options.fixedPairs.end(),
+                                     std::make_pair(q.source[0], q.target[0])) != options.fixedPairs.end();
+        if (fixed) continue;  // a user's pair: nothing joins it
+        for (int b : sourceSide ? q.source : q.target) pairOf[b] = int(k);
+      }
+      for (int v = 0; v < sk.bones && options.absorbInteriorRuns; ++v) {
         int p = sk.nodes[v].parent;
         if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || pairOf[p] < 0) continue;
         BonePair& pair = out[pairOf[p]];
@@ -107,11 +114,47 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
                !keep[sk.nodes[w].children[0]])
           run.push_back(w = sk.nodes[w].children[0]);
         if (sk.nodes[w].children.size() != 1) continue;  // ends in a leaf or a fork
-        if (sk.nodes[p].children.size() != 1) continue;  // a branch's side chain, not a run
+        if (sk.nodes[p].children.size() != 1) {
+          // The parent forks (the knight's Body: Hips and both legs): the run cannot join
+          // its pair without limbs hanging from the middle of a chain, so it joins the
+          // pair below, which then starts one-to-chain at the fork (Hips, Abdomen ->
+          // CesiumMan's torso_joint_2). Left void, the bridge grows from nothing and the
+          // in-between splits there.
+          const int below = sk.nodes[w].children[0];
+          if (isVoid[below] || pairOf[below] < 0) continue;
+          BonePair& lower = out[pairOf[below]];
+          std::vector<int>& chain = sourceSide ? lower.source : lower.target;
+          const std::vector<int>& single = sourceSide ? lower.target : lower.source;
+          if (single.size() != 1 || chain.front() != below) continue;
+          chain.insert(chain.begin(), run.begin(), run.end());
+          for (int r : run) isVoid[r] = 0;
+          lower.cost = -1;
+          continue;
+        }
         for (int r : run) {
           mine.push_back(r);
           isVoid[r] = 0;
         }
+        pair.cost = -1;
+      }
+      // A run above the body: from a void root through single children to a paired bone
+      // that tops a one-to-one or one-to-chain pair.
+      for (int r : sk.nodes[sk.bones].children) {
+        if (!options.absorbRootRuns || !isVoid[r] || keep[r]) continue;
+        std::vector<int> run{r};
+        int w = r;
+        while (sk.nodes[w].children.size() == 1 && isVoid[sk.nodes[w].children[0]] &&
+               !keep[sk.nodes[w].children[0]])
+          run.push_back(w = sk.nodes[w].children[0]);
+        if (sk.nodes[w].children.size() != 1) continue;  // a leaf or a fork: not above a pair
+        const int below = sk.nodes[w].children[0];
+        if (isVoid[below] || pairOf[below] < 0) continue;
+        BonePair& pair = out[pairOf[below]];
+        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
+        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
+        if (other.size() != 1 || mine.front() != below) continue;  // must stay one-to-chain
+        mine.insert(mine.begin(), run.begin(), run.end());
+        for (int b : run) isVoid[b] = 0;
         pair.cost = -1;
       }
     };

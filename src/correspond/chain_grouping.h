@@ -18,13 +18,25 @@ struct BonePair {
   double cost = -1;  ///< the pair's cost when known (1-to-1 pairs), else -1
 };
 
+/// Extensions of Algorithm 1 (CostSettings holds the measured defaults).
+struct ChainGroupingOptions {
+  /// A run of void bones on one side *between* two paired bones (a three-bone neck
+  /// against a one-bone neck) joins its parent's pair as a chain, since Algorithm 1 only
+  /// groups chains that hang under a pair on both sides. Runs that end in a leaf (a
+  /// tail, toes) stay void.
+  bool absorbInteriorRuns = true;
+  /// A void run from a root of the skeleton down to a paired bone joins that pair at
+  /// its top (helper joints above the body: the fox's _rootJoint).
+  bool absorbRootRuns = false;
+  /// Also group the void roots of the two forests as chains under the virtual roots.
+  bool groupForestRoots = false;
+  /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
+  std::vector<std::pair<int, int>> fixedPairs;
+};
+
 /// Groups void bones of `initial` (1-to-1 pairs from the recursion; every bone not in a
 /// pair is void). `chainCost(s, d)` is the branch-to-branch cost between the chains'
 /// top bones (supplement §1.5). Bones in `keepVoid` (user edits) are never grouped.
-/// `absorbInteriorRuns` (our extension): a run of void bones on one side *between* two
-/// paired bones (a three-bone neck against a one-bone neck) joins its parent's pair as a
-/// chain, since Algorithm 1 only groups chains that hang under a pair on both sides.
-/// Runs that end in a leaf (a tail, toes) stay void.
 /// Returns every bone of both skeletons in exactly one pair: 1-to-1 first, then
 /// 1-to-many, then 1-to-void.
 std::vector<BonePair> groupVoidChains(const CorrSkeleton& source, const CorrSkeleton& target,
@@ -33,6 +45,6 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& source, const CorrSkel
                                       const std::function<double(int, int)>& chainCost,
                                       const std::vector<int>& keepVoidSource,
                                       const std::vector<int>& keepVoidTarget,
-                                      bool absorbInteriorRuns = true);
+                                      const ChainGroupingOptions& options = {});
 
 }  // namespace charmix

@@ -24,9 +24,10 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     double c = matcher.subtreeCost(a, b);
     return c >= kForbidden ? kForbidden : c + costs.branchTerm(a, b);
   };
-  out.pairs = groupVoidChains(s, d, initial.pairs, initial.pairCost, chainCost,
-                              constraints.sourceVoid, constraints.targetVoid,
-                              settings.absorbInteriorRuns);
+  out.pairs = groupVoidChains(
+      s, d, initial.pairs, initial.pairCost, chainCost, constraints.sourceVoid,
+      constraints.targetVoid,
+      {settings.absorbInteriorRuns, settings.absorbRootRuns, settings.groupForestRoots, constraints.pairs});
   return out;
 }
 

@@ -44,7 +44,8 @@ TEST(Ablation, BranchTermHelpsOnAverageOverTableOneCombinations) {
     sumWithout += acc[0];
   }
   // The paper finds Eq. 2 "essential"; on our set it helps on average over the nine
-  // combinations (it does not make the four-term row the best one: see the report).
+  // combinations. With it the four-term row ties for the most pairs (0.62, with "pos",
+  // "oct" and "len, pos") and has the most bones right (93.7%, parent-direction term off).
   EXPECT_GT(sumWith, sumWithout);
 }
 

@@ -35,9 +35,14 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
          c.octantRule = OctantRule::SoftMismatches;
          c.octantDeadZone = 0.2;
        }},
+      {"octant dead zone per axis off", [](CostSettings& c) { c.deadZonePerAxis = false; }},
+      {"octant lateral dead zone off", [](CostSettings& c) { c.lateralDeadZone = -1; }},
+      {"octant lateral dead zone 0.02", [](CostSettings& c) { c.lateralDeadZone = 0.02; }},
+      {"octant lateral dead zone 0.05", [](CostSettings& c) { c.lateralDeadZone = 0.05; }},
       {"octant axes: world", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::World; }},
       {"octant axes: root bone", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::RootBone; }},
       {"octant axes: spine frame", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
+      {"spine frame: up to the highest head", [](CostSettings& c) { c.normalise.bodyAxisFromStance = false; }},
       {"octant + position: spine frame", [](CostSettings& c) {
          c.octantFrame = CostSettings::OctantFrame::Spine;
          c.positionInSpineFrame = true;
@@ -53,6 +58,8 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"charge skipped branches off", [](CostSettings& c) { c.chargeSkippedBranches = false; }},
       {"absorb interior void runs on", [](CostSettings& c) { c.absorbInteriorRuns = true; }},
       {"absorb interior void runs off", [](CostSettings& c) { c.absorbInteriorRuns = false; }},
+      {"absorb root void runs on", [](CostSettings& c) { c.absorbRootRuns = true; }},
+      {"group void forest roots (virtual root pair)", [](CostSettings& c) { c.groupForestRoots = true; }},
       {"pair with all children void on", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
       {"pair with all children void off", [](CostSettings& c) { c.pairWithAllChildrenVoid = false; }},
       {"flatten forks on", [](CostSettings& c) { c.flattenForks = true; }},
