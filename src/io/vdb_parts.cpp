@@ -83,6 +83,15 @@ openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
   grid->insertMeta("exact_band_voxels", openvdb::Int32Metadata(b.exactBand));
   grid->insertMeta("extension_voxels", openvdb::Int32Metadata(b.extension));
   grid->insertMeta("index_origin", openvdb::Vec3DMetadata(toVdb(origin)));
+  // The solid's box: the band's inside voxels enclose every deeper one.
+  Box solid;
+  for (size_t i = 0; i < b.ijk.size(); ++i)
+    if (b.values[i] < 0)
+      solid.extend((Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])} + origin) * b.voxelSize);
+  if (!solid.empty()) {
+    grid->insertMeta("solid_min", openvdb::Vec3DMetadata(toVdb(solid.min)));
+    grid->insertMeta("solid_max", openvdb::Vec3DMetadata(toVdb(solid.max)));
+  }
   grid->pruneGrid();
   return grid;
 }
@@ -199,8 +208,15 @@ void addPart(std::vector<PartFieldSet::Part>& parts, std::vector<DenseField>& de
   const openvdb::CoordBBox bb = g.evalActiveVoxelBoundingBox();
   parts.push_back(describeGrid(&g, bb));
   dense.push_back(densify(g, bb));
-  const DenseField& d = dense.back();
   PartFieldSet::Part& p = parts.back();
+  const openvdb::MetaMap& meta = g;
+  if (meta["solid_min"] && meta["solid_max"]) {  // written since the culling boxes use it
+    p.solidLocal.min = fromVdb(g.metaValue<openvdb::Vec3d>("solid_min"));
+    p.solidLocal.max = fromVdb(g.metaValue<openvdb::Vec3d>("solid_max"));
+    return;
+  }
+  // Older files: the inside voxels of the dense copy.
+  const DenseField& d = dense.back();
   int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
   size_t n = 0;
   for (int i = 0; i < d.dim[0]; ++i)
