@@ -172,7 +172,10 @@ PartFieldSet::Part describeGrid(const openvdb::FloatGrid* g, const openvdb::Coor
 /// else a sample does, and the parts are small (a few MB per character at 128).
 struct DenseField {
   int lo[3] = {0, 0, 0}, dim[3] = {0, 0, 0};
-  std::vector<float> values;
+  // Not a std::vector: zero-filling it first cost 5% of a blend frame, and copyToDense
+  // writes every value of the box anyway.
+  std::unique_ptr<float[]> values;
+  size_t count = 0;
   float at(int i, int j, int k) const {
     return values[(size_t(i - lo[0]) * dim[1] + (j - lo[1])) * dim[2] + (k - lo[2])];
   }
@@ -185,9 +188,10 @@ DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
     d.lo[a] = bb.min()[a];
     d.dim[a] = bb.max()[a] - bb.min()[a] + 1;
   }
-  d.values.resize(size_t(d.dim[0]) * d.dim[1] * d.dim[2]);
+  d.count = size_t(d.dim[0]) * d.dim[1] * d.dim[2];
+  d.values.reset(new float[d.count]);
   // Every voxel of the box, active or not (interior tiles read -background).
-  openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(bb, d.values.data());
+  openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(bb, d.values.get());
   openvdb::tools::copyToDense(g, dense, /*serial=*/false);
   return d;
 }
@@ -307,7 +311,7 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   // clamped point lies in the active box, so every corner is inside the array but the
   // upper ones on its last plane, which clamp to it.
   const DenseField& d = impl_->dense[i];
-  if (d.values.empty()) return p.background + outside;
+  if (d.count == 0) return p.background + outside;
   int i0[3], i1[3];
   double f[3];
   for (int a = 0; a < 3; ++a) {
