@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -269,6 +270,28 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       // (Mapped in the characters' own units, then scaled like everything else.)
       const double own = hasSource ? toS : toD, other = hasSource ? toD : toS;
       const Vec3 h0 = h / own, tl0 = tl / own;
+      // A detached root (a quadruped's IK foot beside the body tree) finds no anchor, or
+      // one without a part (the floor bone): the nearest pair already placed whose bone
+      // on this side has a part carries it instead, so the shrinking foot sinks into its
+      // leg rather than into the floor (horse -> mannequin: four specks by the hooves).
+      const double ownHeight = hasSource ? src.height : dst.height;
+      auto sideBone = [&](const UnifiedBone& u) -> const Bone& {
+        return hasSource ? S.bones[u.source.bone] : D.bones[u.target.bone];
+      };
+      if (!anchor || !hasPartGeometry(sideBone(*anchor), ownHeight)) {
+        double best = std::numeric_limits<double>::infinity();
+        for (size_t j = 0; j < i; ++j) {
+          const UnifiedBone& c = U.bones[j];
+          if (c.source.empty() || c.target.empty()) continue;
+          const Bone& cb = sideBone(c);
+          if (!hasPartGeometry(cb, ownHeight)) continue;
+          const Vec3 seg = cb.tail - cb.head;
+          const double len2 = dot(seg, seg);
+          const double u = len2 > 0 ? std::clamp(dot(h0 - cb.head, seg) / len2, 0.0, 1.0) : 0.0;
+          const double dist = length(h0 - (cb.head + seg * u));
+          if (dist < best) best = dist, anchor = &c;
+        }
+      }
       if (anchor) {
         const Bone& as = S.bones[anchor->source.bone];
         const Bone& ad = D.bones[anchor->target.bone];
