@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <memory>
 
 #include "blend/blend.h"
 #include "core/pose.h"
@@ -54,7 +55,8 @@ std::vector<Vec3> outerSkinned(const Character& ch, const std::vector<Mat4>& pos
 TEST(BlendModes, PosedEndpointsFollowTheSkinnedCharacters) {
   std::map<std::string, std::vector<double>> worst;  // mode -> p95 per case and end
   for (const PosedCase& c : kCases) {
-    testing::SegmentedPair* p = testing::makeSegmentedPair(c.source, c.target);
+    // Owned here: each case's folder is removed when the case is done.
+    std::unique_ptr<testing::SegmentedPair> p(testing::makeSegmentedPair(c.source, c.target));
     for (const std::string& rig : {p->sourceRig, p->targetRig}) {
       VoxelizeSettings v;
       v.rigPath = rig;
