@@ -141,6 +141,31 @@ TEST(Blend, FoxRestUnionLiesOnTheFoxMesh) {
   EXPECT_LE(d.p95 / r.voxelSize, 1.0);
 }
 
+testing::SegmentedPair& horseMannequin() {
+  static auto& p = voxelized(testing::makeSegmentedPair(
+      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
+  return p;
+}
+
+// Halfway from a horse to a biped the horse's unmatched parts shrink: its tail, its front
+// legs and the IK foot roots beside its legs. They must shrink into the body, not float:
+// carried by their anchor's box mapping, scaled toward its centre, and a foot root (under
+// the part-less floor bone) by its leg. Solid pieces of at least one voxel's volume (the
+// meshed zero crossing also leaves single-voxel specks); feet carried by the floor bone: 3
+// at t=0.5; world-lerped virtual heads: 21.
+TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
+  for (double t : {0.3, 0.5}) {
+    BlendResult r;
+    PlyMesh m = blendRest(horseMannequin(), t, &r);
+    SurfaceComponents pieces = surfaceComponents(surface(m));
+    int big = 0;
+    for (double v : pieces.volumes) big += v >= r.voxelSize * r.voxelSize * r.voxelSize;
+    std::printf("[ pieces   ] horse->mannequin t=%.1f: %d solid pieces, %d of at least a voxel\n", t,
+                pieces.solids, big);
+    EXPECT_EQ(big, 1) << t;
+  }
+}
+
 /// Mean of the vertex-to-surface distances both ways (world units).
 double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
   EvalSurface sa = surface(a), sb = surface(b);
