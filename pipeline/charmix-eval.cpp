@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
                      {"scale-a", "S", "1",
                       "multiply --a's positions by S about the origin first (shapes at a common size)"},
                      {"scale-b", "S", "1", "the same for --b"},
+                     {"normalise", "", "",
+                      "then centre each surface at its bounding box and scale it to unit height"},
                      {"drop-pockets", "", "",
                       "distances between outer surfaces: leave out sealed inner pockets"},
                      {"correspondence", "FILE", "", "correspondence.json to score"},
@@ -46,6 +48,7 @@ int main(int argc, char** argv) {
     s.dropPockets = cli.flag("drop-pockets");
     s.scaleA = cli.number("scale-a", 1e-12, 1e12);
     s.scaleB = cli.number("scale-b", 1e-12, 1e12);
+    s.normalise = cli.flag("normalise");
     s.correspondence = cli.value("correspondence");
     s.labels = cli.value("labels");
     s.alphaA = cli.value("alpha-a");

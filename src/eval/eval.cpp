@@ -106,6 +106,19 @@ EvalReport runEval(const EvalSettings& s) {
   };
   if (a) scale(*a, s.scaleA);
   if (b) scale(*b, s.scaleB);
+  auto normalise = [](EvalSurface& surface) {
+    Box box;
+    for (const Vec3& p : surface.positions) box.extend(p);
+    const double height = box.extents().y;
+    if (!(height > 0)) throw InputError(surface.file, "vertex", "no height to normalise by");
+    const Vec3 c = box.center();
+    for (Vec3& p : surface.positions) p = (p - c) / height;
+    surface.voxelSize = 0;
+  };
+  if (s.normalise) {
+    if (a) normalise(*a);
+    if (b) normalise(*b);
+  }
   std::optional<Correspondence> corr;
   std::optional<CorrespondenceLabels> labels;
   if (!s.correspondence.empty()) {
@@ -164,6 +177,7 @@ nlohmann::ordered_json evalReportJson(const EvalReport& r) {
     j["voxel_size_from"] = r.voxelSizeFrom;
     if (r.settings.scaleA != 1) j["scale_a"] = r.settings.scaleA;
     if (r.settings.scaleB != 1) j["scale_b"] = r.settings.scaleB;
+    if (r.settings.normalise) j["normalised"] = "bounding-box centre, unit height";
     j["a"] = shapeJson(*r.shapeA);
   }
   if (r.shapeB) j["b"] = shapeJson(*r.shapeB);

@@ -31,6 +31,10 @@ struct EvalSettings {
   /// measured (and a level set's voxel size with them): shapes compared at a common size,
   /// e.g. the steps of a blend whose height changes with t.
   double scaleA = 1, scaleB = 1;
+  /// Each surface moved to its bounding box's centre and scaled to unit height (Y extent)
+  /// first, after the scales: shapes compared whatever their place and size (methods that
+  /// put an in-between at different places compare alike). Voxel figures then use 1/128.
+  bool normalise = false;
   std::string correspondence, labels;  ///< correspondence.json scored against a label file
   std::string alphaA, alphaB;          ///< two EXR frames (charmix-render) for silhouette IoU
   double alphaThreshold = 0.5;         ///< coverage above which a pixel is inside

@@ -109,6 +109,16 @@ TEST(EvalCli, ScalesBringTwoSizesOfOneShapeTogether) {
   j = readJson(dir.file("r.json"));
   EXPECT_NEAR(j["voxel_size"].get<double>(), 0.05, 1e-9);
   EXPECT_NEAR(j["a"]["volume"].get<double>(), 4.18879, 0.05);
+  // Normalised: a sphere moved and doubled is the same unit-height sphere.
+  writeSphere(dir.file("moved.ply"), {5, -3, 1}, 2.0);
+  ASSERT_EQ(testing::runCommand(kEval + " --a " + dir.file("small.ply") + " --b " + dir.file("moved.ply") +
+                                    " --normalise --samples 20000 -o " + dir.file("r.json"),
+                                &out, &err),
+            0)
+      << err;
+  j = readJson(dir.file("r.json"));
+  EXPECT_LT(j["chamfer"]["max"].get<double>(), 1e-3);
+  EXPECT_NEAR(j["a"]["volume"].get<double>(), 4.18879 / 8, 0.01);  // radius 1/2
   EXPECT_EQ(testing::runCommand(kEval + " --a " + dir.file("small.ply") + " --scale-a 0", &out, &err), 2);
   EXPECT_NE(err.find("--scale-a"), std::string::npos) << err;
 }
