@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <exception>
 #include <optional>
 
 #include "core/errors.h"
@@ -132,6 +133,32 @@ struct Evaluator {
   }
 };
 
+/// Runs the two sides' work at once; an error of either is rethrown once both are done
+/// (the source's first). Letting it escape parallel_invoke would cancel the other side's
+/// task group mid-way, and with it the parallel loops OpenVDB runs while reading a grid,
+/// which then leave half-built trees behind (LeakSanitizer: 270 KB nodes per grid).
+template <class F, class G>
+void bothSides(const F& source, const G& target) {
+  std::exception_ptr a, b;
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          source();
+        } catch (...) {
+          a = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          target();
+        } catch (...) {
+          b = std::current_exception();
+        }
+      });
+  if (a) std::rethrow_exception(a);
+  if (b) std::rethrow_exception(b);
+}
+
 std::string besideRig(const std::string& rig) {
   return (std::filesystem::path(rig).parent_path() / "parts.vdb").string();
 }
@@ -186,7 +213,7 @@ BlendField::BlendField(const BlendSettings& s) {
 
   // The two sides are independent up to the union: read (and below, deform) them at once.
   std::optional<PartFieldSet> srcRead, dstRead;
-  tbb::parallel_invoke(
+  bothSides(
       [&] { srcRead.emplace(PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts)); },
       [&] { dstRead.emplace(PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts)); });
   PartFieldSet srcParts = std::move(*srcRead), dstParts = std::move(*dstRead);
@@ -202,7 +229,7 @@ BlendField::BlendField(const BlendSettings& s) {
     // Each side's parts voxelized again from its skinned mesh, in place of the rest parts.
     std::optional<PartFieldSet> a, b;
     std::vector<Box> sb, db;
-    tbb::parallel_invoke(
+    bothSides(
         [&] {
           DeformedCharacter ds(uf.sourceRig, pose.source.world, srcParts, padVoxels);
           a.emplace(ds.revoxelize());
@@ -237,7 +264,7 @@ BlendField::BlendField(const BlendSettings& s) {
   // Deformed patches reach beyond their rest boxes near joints: the culling boxes take
   // them in (mapped into the unified bone's box like any sample point).
   if (s.mode == "advect") {
-    tbb::parallel_invoke(
+    bothSides(
         [&] {
           impl_->srcDeformed = std::make_unique<DeformedCharacter>(ufr.sourceRig, impl_->pose.source.world, src, padVoxels);
           impl_->srcDeformed->prepareAdvection();
