@@ -78,6 +78,20 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   auto world = [&](int i, int j, int k) {
     return bone.head + bone.frame * (Vec3{double(i + lo[0]), double(j + lo[1]), double(k + lo[2])} * h);
   };
+  auto coords = [&](size_t c) {
+    return std::array<int, 3>{int(c / (size_t(dim[1]) * dim[2])), int(c / dim[2] % dim[1]), int(c % dim[2])};
+  };
+  /// Calls f(index) for every voxel of the block in the 3x3x3 cube about voxel c.
+  auto forCube = [&](size_t c, const auto& f) {
+    const auto [i, j, k] = coords(c);
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int dk = -1; dk <= 1; ++dk) {
+          const int a = i + di, b = j + dj, cc = k + dk;
+          if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
+          f(at(a, b, cc));
+        }
+  };
 
   // --- 1. exact band, by rasterising each triangle into the voxels within the band of
   // it (in voxel units, bone-local): a voxel within the band of the surface is within it
@@ -159,7 +173,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   const double margin = 1e-6 * h;
   for (size_t q = 0; q < inBand.size(); ++q) {
     const size_t c = inBand[q];
-    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+    const auto [i, j, k] = coords(c);
     // The 13 forward neighbours of the 26: each pair is looked at once.
     for (int di = 0; di <= 1; ++di)
       for (int dj = (di ? -1 : 0); dj <= 1; ++dj)
@@ -188,8 +202,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   }
   constexpr size_t kChecks = 8;
   auto windingAt = [&](int q) {
-    const size_t c = inBand[q];
-    int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
+    const auto [i, j, k] = coords(inBand[q]);
     return static_cast<int8_t>(bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1);
   };
   tbb::parallel_for(size_t(0), sets.size(), [&](size_t si) {
@@ -221,18 +234,11 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     tbb::parallel_for(tbb::blocked_range<size_t>(0, front.size(), 1024), [&](const auto& r) {
       std::vector<size_t>& mine = found.local();
       for (size_t n = r.begin(); n != r.end(); ++n) {
-        const size_t c = front[n];
-        int i = int(c / (size_t(dim[1]) * dim[2])), j = int(c / dim[2] % dim[1]), k = int(c % dim[2]);
-        for (int di = -1; di <= 1; ++di)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int dk = -1; dk <= 1; ++dk) {
-              int a = i + di, b = j + dj, cc = k + dk;
-              if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-              size_t x = at(a, b, cc);
-              if (nearestTri[x] >= 0 || __atomic_load_n(&queued[x], __ATOMIC_RELAXED)) continue;
-              if (__atomic_exchange_n(&queued[x], uint8_t(1), __ATOMIC_RELAXED)) continue;
-              mine.push_back(x);
-            }
+        forCube(front[n], [&](size_t x) {
+          if (nearestTri[x] >= 0 || __atomic_load_n(&queued[x], __ATOMIC_RELAXED)) return;
+          if (__atomic_exchange_n(&queued[x], uint8_t(1), __ATOMIC_RELAXED)) return;
+          mine.push_back(x);
+        });
       }
     });
     std::vector<size_t> next;
@@ -242,26 +248,21 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     std::vector<int8_t> ns(next.size());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, next.size(), 512), [&](const auto& r) {
       for (size_t n = r.begin(); n != r.end(); ++n) {
-        size_t x = next[n];
-        int i = int(x / (size_t(dim[1]) * dim[2])), j = int(x / dim[2] % dim[1]), k = int(x % dim[2]);
-        Vec3 q = world(i, j, k);
+        const size_t x = next[n];
+        const auto [i, j, k] = coords(x);
+        const Vec3 q = world(i, j, k);
         double best = 1e300;
         int bestTri = -1, tried[27], ntried = 0;
         int8_t sg = 1;
-        for (int di = -1; di <= 1; ++di)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int dk = -1; dk <= 1; ++dk) {
-              int a = i + di, b = j + dj, cc = k + dk;
-              if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-              size_t y = at(a, b, cc);
-              int t = nearestTri[y];
-              if (t < 0) continue;
-              sg = sign[y];
-              if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
-              tried[ntried++] = t;
-              double d = bvh.triangleDistance(t, q);
-              if (d < best) best = d, bestTri = t;
-            }
+        forCube(x, [&](size_t y) {
+          const int t = nearestTri[y];
+          if (t < 0) return;
+          sg = sign[y];
+          if (std::find(tried, tried + ntried, t) != tried + ntried) return;
+          tried[ntried++] = t;
+          const double d = bvh.triangleDistance(t, q);
+          if (d < best) best = d, bestTri = t;
+        });
         nd[n] = static_cast<float>(best);
         nt[n] = bestTri;
         ns[n] = sg;
