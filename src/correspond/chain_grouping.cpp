@@ -101,6 +101,28 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         if (fixed) continue;  // a user's pair: nothing joins it
         for (int b : sourceSide ? q.source : q.target) pairOf[b] = int(k);
       }
+      // The void run from `start` down through single void children (not kept void).
+      auto voidRun = [&](int start) {
+        std::vector<int> run{start};
+        int w = start;
+        while (sk.nodes[w].children.size() == 1 && isVoid[sk.nodes[w].children[0]] &&
+               !keep[sk.nodes[w].children[0]])
+          run.push_back(w = sk.nodes[w].children[0]);
+        return run;
+      };
+      // Puts `run` on top of the pair of the bone below its end, when that bone tops a
+      // one-to-one or one-to-chain pair on this side (which stays one-to-chain).
+      auto joinBelow = [&](const std::vector<int>& run) {
+        const int below = sk.nodes[run.back()].children[0];
+        if (isVoid[below] || pairOf[below] < 0) return;
+        BonePair& pair = out[pairOf[below]];
+        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
+        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
+        if (other.size() != 1 || mine.front() != below) return;
+        mine.insert(mine.begin(), run.begin(), run.end());
+        for (int b : run) isVoid[b] = 0;
+        pair.cost = -1;
+      };
       for (int v = 0; v < sk.bones && options.absorbInteriorRuns; ++v) {
         int p = sk.nodes[v].parent;
         if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || pairOf[p] < 0) continue;
@@ -108,27 +130,15 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         std::vector<int>& mine = sourceSide ? pair.source : pair.target;
         const std::vector<int>& other = sourceSide ? pair.target : pair.source;
         if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
-        std::vector<int> run{v};
-        int w = v;
-        while (sk.nodes[w].children.size() == 1 && isVoid[sk.nodes[w].children[0]] &&
-               !keep[sk.nodes[w].children[0]])
-          run.push_back(w = sk.nodes[w].children[0]);
-        if (sk.nodes[w].children.size() != 1) continue;  // ends in a leaf or a fork
+        const std::vector<int> run = voidRun(v);
+        if (sk.nodes[run.back()].children.size() != 1) continue;  // ends in a leaf or a fork
         if (sk.nodes[p].children.size() != 1) {
           // The parent forks (the knight's Body: Hips and both legs): the run cannot join
           // its pair without limbs hanging from the middle of a chain, so it joins the
           // pair below, which then starts one-to-chain at the fork (Hips, Abdomen ->
           // CesiumMan's torso_joint_2). Left void, the bridge grows from nothing and the
           // in-between splits there.
-          const int below = sk.nodes[w].children[0];
-          if (isVoid[below] || pairOf[below] < 0) continue;
-          BonePair& lower = out[pairOf[below]];
-          std::vector<int>& chain = sourceSide ? lower.source : lower.target;
-          const std::vector<int>& single = sourceSide ? lower.target : lower.source;
-          if (single.size() != 1 || chain.front() != below) continue;
-          chain.insert(chain.begin(), run.begin(), run.end());
-          for (int r : run) isVoid[r] = 0;
-          lower.cost = -1;
+          joinBelow(run);
           continue;
         }
         for (int r : run) {
@@ -141,21 +151,9 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
       // that tops a one-to-one or one-to-chain pair.
       for (int r : sk.nodes[sk.bones].children) {
         if (!options.absorbRootRuns || !isVoid[r] || keep[r]) continue;
-        std::vector<int> run{r};
-        int w = r;
-        while (sk.nodes[w].children.size() == 1 && isVoid[sk.nodes[w].children[0]] &&
-               !keep[sk.nodes[w].children[0]])
-          run.push_back(w = sk.nodes[w].children[0]);
-        if (sk.nodes[w].children.size() != 1) continue;  // a leaf or a fork: not above a pair
-        const int below = sk.nodes[w].children[0];
-        if (isVoid[below] || pairOf[below] < 0) continue;
-        BonePair& pair = out[pairOf[below]];
-        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
-        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
-        if (other.size() != 1 || mine.front() != below) continue;  // must stay one-to-chain
-        mine.insert(mine.begin(), run.begin(), run.end());
-        for (int b : run) isVoid[b] = 0;
-        pair.cost = -1;
+        const std::vector<int> run = voidRun(r);
+        if (sk.nodes[run.back()].children.size() != 1) continue;  // a leaf or a fork: not above a pair
+        joinBelow(run);
       }
     };
     absorb(src, voidS, keepS, true);
