@@ -68,9 +68,10 @@ RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double restHeight)
   return g;
 }
 
-/// Per-axis bounding-box mapping of a world point from one bone box to another (§7.1).
-Vec3 mapThroughBoxes(Vec3 p, const Bone& from, const Box& fromBox, const Bone& to,
-                     const Box& toBox) {
+/// Per-axis bounding-box mapping of a world point from one bone box to another (§7.1);
+/// `from` and `to` are anything with a head and a frame (a character's or a unified bone).
+template <class From, class To>
+Vec3 mapThroughBoxes(Vec3 p, const From& from, const Box& fromBox, const To& to, const Box& toBox) {
   Vec3 l = transpose(from.frame) * (p - from.head);
   Vec3 cf = fromBox.center(), ct = toBox.center(), ef = fromBox.extents(), et = toBox.extents();
   Vec3 m{ct.x + (l.x - cf.x) * et.x / ef.x, ct.y + (l.y - cf.y) * et.y / ef.y,
@@ -260,10 +261,10 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.box = lerpBox(ownS, ownD, t);
       frameDir = k.tail - k.head;
     } else {
-      // The missing side's head and tail: through the parent's box mapping onto the other
-      // character (DESIGN.md), or the whole characters' boxes without such a parent.
+      // The missing side's head and tail: through the anchor's box mapping at t (below), or
+      // the whole characters' boxes without any anchor.
       const bool hasSource = !k.source.empty();
-      Vec3 h = hasSource ? hs : hd, tl = hasSource ? ts : td, mh, mt;
+      const Vec3 h = hasSource ? hs : hd, tl = hasSource ? ts : td;
       const UnifiedBone* anchor = parent;
       while (anchor && (anchor->source.empty() || anchor->target.empty()))
         anchor = anchor->parent >= 0 ? &U.bones[anchor->parent] : nullptr;
@@ -292,45 +293,28 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
           if (dist < best) best = dist, anchor = &c;
         }
       }
-      if (anchor) {
-        const Bone& as = S.bones[anchor->source.bone];
-        const Bone& ad = D.bones[anchor->target.bone];
-        mh = hasSource ? mapThroughBoxes(h0, as, anchor->sourceBox, ad, anchor->targetBox)
-                       : mapThroughBoxes(h0, ad, anchor->targetBox, as, anchor->sourceBox);
-        mt = hasSource ? mapThroughBoxes(tl0, as, anchor->sourceBox, ad, anchor->targetBox)
-                       : mapThroughBoxes(tl0, ad, anchor->targetBox, as, anchor->sourceBox);
-      } else {
-        mh = characterMap(h0, hasSource);
-        mt = characterMap(tl0, hasSource);
-      }
-      mh = mh * other;
-      mt = mt * other;
       // A virtual bone exists fully on its own side and shrinks to nothing on the other:
-      // the box is lerped to a zero box at the bone's head (paper: lerp_box(b, b_0, t)),
-      // so a shrinking tail stays attached to its joint instead of floating free.
+      // the box is lerped to a zero box at the bone's head (paper: lerp_box(b, b_0, t)).
       const double along = hasSource ? 1 - t : t;
-      Vec3 head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
-      Vec3 dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
+      Vec3 head, dir;
       if (anchor) {
         // Carried by the anchor's own box mapping at t, the way the blend maps the anchor's
         // part, and drawn toward the anchor's box centre as it shrinks: the virtual subtree
         // is the image of its own side's under a scaling by `along` about that centre, so
         // its parts stay joined to each other and sink into the anchor. A lerp of world
-        // positions (above) is right only at the ends: where the anchor turns between them
-        // (a horse's level Body onto a man's upright hips) the joint leaves the anchor's
-        // surface and the shrinking part floats free.
-        const Bone& ab = hasSource ? S.bones[anchor->source.bone] : D.bones[anchor->target.bone];
+        // positions between the two characters is right only at the ends: where the anchor
+        // turns between them (a horse's level Body onto a man's upright hips) the joint
+        // leaves the anchor's surface and the shrinking part floats free.
+        const Bone& ab = sideBone(*anchor);
         const Box& from = hasSource ? anchor->sourceBox : anchor->targetBox;
-        auto carried = [&](Vec3 p0) {
-          const Vec3 l = transpose(ab.frame) * (p0 - ab.head);
-          const Vec3 cf = from.center(), ef = from.extents(), ck = anchor->box.center(), ek = anchor->box.extents();
-          Vec3 m;
-          for (int a = 0; a < 3; ++a) m[a] = ck[a] + (l[a] - cf[a]) * ek[a] / ef[a];
-          return anchor->head + anchor->frame * m;
-        };
+        const Vec3 mh = mapThroughBoxes(h0, ab, from, *anchor, anchor->box);
         const Vec3 centre = anchor->head + anchor->frame * anchor->box.center();
-        head = centre + (carried(h0) - centre) * along;
-        dir = carried(tl0) - carried(h0);
+        head = centre + (mh - centre) * along;
+        dir = mapThroughBoxes(tl0, ab, from, *anchor, anchor->box) - mh;
+      } else {
+        const Vec3 mh = characterMap(h0, hasSource) * other, mt = characterMap(tl0, hasSource) * other;
+        head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
+        dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
       }
       double len = length(tl - h) * along;
       k.head = head;
