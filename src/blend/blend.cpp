@@ -307,10 +307,15 @@ BlendField::BlendField(const BlendSettings& s) {
     b.srcBox = ub.sourceBox;
     b.dstBox = ub.targetBox;
     // Revoxelized parts and advected queries both reach the deformed patch.
+    // A box of a side's part, mapped into the unified bone's box (the mapping is per axis
+    // and increasing, so the corners map to corners).
+    auto takeIn = [&](const Box& sideLocal, const Box& sideBox) {
+      b.padded.extend(mapBox(sideLocal.min, sideBox, ub.box));
+      b.padded.extend(mapBox(sideLocal.max, sideBox, ub.box));
+    };
     auto take = [&](int part, const std::vector<Box>& deformed, const Box& sideBox) {
       if (part < 0 || deformed.empty() || sideBox.empty() || deformed[part].empty()) return;
-      b.padded.extend(mapBox(deformed[part].min, sideBox, ub.box));
-      b.padded.extend(mapBox(deformed[part].max, sideBox, ub.box));
+      takeIn(deformed[part], sideBox);
     };
     take(b.srcPart, impl_->srcDeformedBox, b.srcBox);
     take(b.dstPart, impl_->dstDeformedBox, b.dstBox);
@@ -337,8 +342,7 @@ BlendField::BlendField(const BlendSettings& s) {
         s.min[a] = std::max(s.min[a], sideBox.min[a] - reach);
         s.max[a] = std::min(s.max[a], sideBox.max[a] + reach);
       }
-      b.padded.extend(mapBox(s.min, sideBox, ub.box));
-      b.padded.extend(mapBox(s.max, sideBox, ub.box));
+      takeIn(s, sideBox);
     };
     solid(b.srcPart, src, ub.source, b.srcBox, toSource);
     solid(b.dstPart, dst, ub.target, b.dstBox, toTarget);
