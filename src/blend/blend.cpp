@@ -6,7 +6,6 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -39,6 +38,22 @@ constexpr int kCoarse = 4;     // coarse-to-fine factor
 // into a dozen spurious pieces at in-between t of horse -> cow.
 constexpr double kSolidReach = 0.5;
 
+/// Bounding-box mapping (§7.1) from one box onto another, per axis: centre onto centre,
+/// extents scaled (an axis without extent maps onto the target's centre).
+struct BoxMap {
+  Vec3 fromCentre, toCentre, scale;
+  BoxMap() = default;
+  BoxMap(const Box& from, const Box& to) : fromCentre(from.center()), toCentre(to.center()) {
+    const Vec3 ef = from.extents(), et = to.extents();
+    for (int a = 0; a < 3; ++a) scale[a] = ef[a] > 0 ? et[a] / ef[a] : 0;
+  }
+  Vec3 operator()(Vec3 p) const {
+    Vec3 r;
+    for (int a = 0; a < 3; ++a) r[a] = toCentre[a] + (p[a] - fromCentre[a]) * scale[a];
+    return r;
+  }
+};
+
 /// One unified bone, ready to evaluate.
 struct BoneField {
   Mat4 worldToBone;  // posed
@@ -47,16 +62,12 @@ struct BoneField {
   Box padded;        // box grown by the band, for culling
   int srcPart = -1, dstPart = -1;
   Box srcBox, dstBox;
+  BoxMap toSrc, toDst;  // box -> srcBox, box -> dstBox (per sample: set once here)
   double weightDst = 0;  // lerp weight of the target side; 0 or 1 for one-sided bones
   double srcScale = 1, dstScale = 1;  // unified-box size / part-box size (diagonals)
 };
 
-Vec3 mapBox(Vec3 p, const Box& from, const Box& to) {
-  Vec3 cf = from.center(), ct = to.center(), ef = from.extents(), et = to.extents();
-  Vec3 r;
-  for (int a = 0; a < 3; ++a) r[a] = ct[a] + (p[a] - cf[a]) * (ef[a] > 0 ? et[a] / ef[a] : 0);
-  return r;
-}
+Vec3 mapBox(Vec3 p, const Box& from, const Box& to) { return BoxMap(from, to)(p); }
 
 /// Polynomial smooth minimum of radius k (k = 0: min): equal to min where |a - b| >= k,
 /// below both by at most k/4 where they meet.
@@ -87,12 +98,12 @@ struct Evaluator {
     // right zero set).
     double vs = 0, vd = 0;
     if (b.weightDst < 1) {
-      Vec3 q = mapBox(p, b.box, b.srcBox);
+      Vec3 q = b.toSrc(p);
       if (srcAdvect) q = srcAdvect->advect(b.srcPart, q);
       vs = b.srcScale * src.sampleLocal(b.srcPart, q);
     }
     if (b.weightDst > 0) {
-      Vec3 q = mapBox(p, b.box, b.dstBox);
+      Vec3 q = b.toDst(p);
       if (dstAdvect) q = dstAdvect->advect(b.dstPart, q);
       vd = b.dstScale * dst.sampleLocal(b.dstPart, q);
     }
@@ -306,6 +317,8 @@ BlendField::BlendField(const BlendSettings& s) {
     b.padded = ub.box;
     b.srcBox = ub.sourceBox;
     b.dstBox = ub.targetBox;
+    b.toSrc = BoxMap(b.box, b.srcBox);
+    b.toDst = BoxMap(b.box, b.dstBox);
     // Revoxelized parts and advected queries both reach the deformed patch.
     // A box of a side's part, mapped into the unified bone's box (the mapping is per axis
     // and increasing, so the corners map to corners).
@@ -414,7 +427,6 @@ BlendResult runBlend(const BlendSettings& s) {
               Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse), double(lo[2] + k * kCoarse)} * h,
               near.data(), near.size()));
   });
-  std::atomic<size_t> evaluated{coarse.size()};
   // A fine voxel lies within 2 sqrt(3) voxels (half a coarse cell's diagonal) of a corner;
   // it can be in the written band only if that corner is within the band plus that distance
   // times the field's slope. The slope is 1 for a distance field; bounding-box mapping
@@ -422,6 +434,7 @@ BlendResult runBlend(const BlendSettings& s) {
   // twice as wide, fox -> CesiumMan frames in all three modes kept exactly the same band.)
   const double reach = ((kHalfWidth + 1) + 2.0 * 0.5 * kCoarse * std::sqrt(3.0)) * h;
   std::vector<SurfaceBand> slabs(n[0]);
+  std::vector<size_t> evaluated(n[0], 0);  // per slab: one shared atomic counter costs
   tbb::parallel_for(0, n[0] - 1, [&](int i) {
     SurfaceBand& out = slabs[i];
     std::vector<int> near;
@@ -440,7 +453,7 @@ BlendResult runBlend(const BlendSettings& s) {
             for (int c = 0; c < kCoarse; ++c) {
               std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
               double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, near.data(), near.size());
-              ++evaluated;
+              ++evaluated[i];
               if (std::abs(val) <= (kHalfWidth + 1) * h) {
                 out.ijk.push_back(v);
                 out.values.push_back(static_cast<float>(val));
@@ -453,7 +466,8 @@ BlendResult runBlend(const BlendSettings& s) {
   band.halfWidth = kHalfWidth;
   for (const SurfaceBand& slab : slabs) band.append(slab);
   if (band.ijk.empty()) throw InputError(s.posePath, "", "the blended surface is empty at this t");
-  res.evaluated = evaluated;
+  res.evaluated = coarse.size();
+  for (size_t e : evaluated) res.evaluated += e;
   res.bandVoxels = band.ijk.size();
 
   SurfaceMesh mesh;

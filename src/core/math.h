@@ -34,11 +34,15 @@ inline Vec3 normalize(Vec3 a) {
   return l > 0 ? a / l : Vec3{};
 }
 inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + (b - a) * t; }
+/// std::fmin / std::fmax (a NaN operand gives the other), written out so that they inline:
+/// the library calls were 3 % of a blended frame's CPU.
+inline double fminInline(double a, double b) { return b < a || std::isnan(a) ? b : a; }
+inline double fmaxInline(double a, double b) { return b > a || std::isnan(a) ? b : a; }
 inline Vec3 cwiseMin(Vec3 a, Vec3 b) {
-  return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)};
+  return {fminInline(a.x, b.x), fminInline(a.y, b.y), fminInline(a.z, b.z)};
 }
 inline Vec3 cwiseMax(Vec3 a, Vec3 b) {
-  return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)};
+  return {fmaxInline(a.x, b.x), fmaxInline(a.y, b.y), fmaxInline(a.z, b.z)};
 }
 inline bool isFinite(Vec3 a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -71,6 +73,32 @@ void removeStaleTemps(const std::filesystem::path& p) {
 }
 
 }  // namespace
+
+FileView::FileView(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    void* m = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+    if (m != MAP_FAILED) {
+      map_ = m;
+      data_ = static_cast<const unsigned char*>(m);
+      size_ = static_cast<size_t>(st.st_size);
+    }
+  }
+  ::close(fd);
+  if (!map_) {  // pipes, empty files, or a mapping refused
+    copy_ = readFileBytes(path);
+    data_ = copy_.data();
+    size_ = copy_.size();
+  }
+}
+
+FileView::~FileView() {
+  if (map_) ::munmap(map_, size_);
+}
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   static std::atomic<int> counter{0};

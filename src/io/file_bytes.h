@@ -12,6 +12,26 @@ namespace charmix {
 /// The bytes of `path`. @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
+/// A whole file's bytes, read-only, for large inputs that are only looked at: a regular
+/// file is mapped (no buffer to zero and fill: reading an 8 MB parts file into a vector
+/// cost a blend frame 9 % of its CPU), anything else read as by readFileBytes().
+class FileView {
+ public:
+  /// @throws InputError when it cannot be opened or read.
+  explicit FileView(const std::string& path);
+  ~FileView();
+  FileView(const FileView&) = delete;
+  FileView& operator=(const FileView&) = delete;
+  const unsigned char* data() const { return data_; }
+  size_t size() const { return size_; }
+
+ private:
+  void* map_ = nullptr;
+  std::vector<unsigned char> copy_;
+  const unsigned char* data_ = nullptr;
+  size_t size_ = 0;
+};
+
 /// A file being written: `tempPath()` is a unique hidden sibling of `path` with the same
 /// extension (write it yourself, or with write()); commit() renames it over `path`; the
 /// destructor removes the temporary if not committed, so a failed or interrupted writer

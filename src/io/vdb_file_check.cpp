@@ -24,8 +24,7 @@ constexpr uint32_t kSelectiveCompression = 220, kNodeMaskCompression = 222;
 /// what was being read, never a read of memory outside the file.
 class Cursor {
  public:
-  Cursor(const std::vector<unsigned char>& bytes, const std::string& path)
-      : bytes_(bytes), path_(path) {}
+  Cursor(const FileView& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
   size_t pos() const { return pos_; }
   size_t size() const { return bytes_.size(); }
 
@@ -64,7 +63,7 @@ class Cursor {
   }
 
  private:
-  const std::vector<unsigned char>& bytes_;
+  const FileView& bytes_;
   const std::string& path_;
   size_t pos_ = 0;
 };
@@ -82,7 +81,7 @@ void skipMetadata(Cursor& c, const std::string& what) {
 }  // namespace
 
 void checkVdbFile(const std::string& path) {
-  const std::vector<unsigned char> bytes = readFileBytes(path);
+  const FileView bytes(path);
   Cursor c(bytes, path);
   if (bytes.size() < 8)
     throw InputError(path, "", "truncated: " + std::to_string(bytes.size()) +
@@ -130,7 +129,7 @@ void checkVdbFile(const std::string& path) {
   }
   // The layout is checked first so that a truncated file is reported with where it was
   // cut; the id then catches what the layout cannot see: bytes changed inside a grid.
-  if (checkVdbFileId(bytes) == VdbFileId::kMismatch)
+  if (checkVdbFileId(bytes.data(), bytes.size()) == VdbFileId::kMismatch)
     throw InputError(path, "",
                      "corrupt: its bytes do not match the checksum charmix stored in its "
                      "file id (truncated or modified after it was written)");

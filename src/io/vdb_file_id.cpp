@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
@@ -12,7 +13,6 @@
 #include "core/errors.h"
 #include "core/content_hash.h"
 #include "core/sha256.h"
-#include "io/file_bytes.h"
 
 namespace charmix {
 namespace {
@@ -40,52 +40,83 @@ std::string asUuid(std::string hex) {
 }
 
 /// The version-8 UUID of `bytes`: the content hash of every byte outside the UUID field.
-std::string contentId(const std::vector<unsigned char>& bytes) {
+std::string contentId(const unsigned char* bytes, size_t size) {
   ContentHash h;
-  h.update(bytes.data(), kUuidOffset);
-  h.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
+  h.update(bytes, kUuidOffset);
+  h.update(bytes + kUuidOffset + kUuidSize, size - kUuidOffset - kUuidSize);
   return asUuid(h.hexDigest());
 }
 
 /// The id files written before the content hash carried: the same from SHA-256.
-std::string legacyContentId(const std::vector<unsigned char>& bytes) {
+std::string legacyContentId(const unsigned char* bytes, size_t size) {
   Sha256 sha;
-  sha.update(bytes.data(), kUuidOffset);
-  sha.update(bytes.data() + kUuidOffset + kUuidSize, bytes.size() - kUuidOffset - kUuidSize);
+  sha.update(bytes, kUuidOffset);
+  sha.update(bytes + kUuidOffset + kUuidSize, size - kUuidOffset - kUuidSize);
   return asUuid(sha.hexDigest().substr(0, 32));
 }
 
-bool hasUuidHeader(const std::vector<unsigned char>& bytes) {
-  return bytes.size() >= kUuidOffset + kUuidSize && std::memcmp(bytes.data(), kMagic, 4) == 0 &&
-         looksLikeUuid(bytes.data() + kUuidOffset);
+bool hasUuidHeader(const unsigned char* bytes, size_t size) {
+  return size >= kUuidOffset + kUuidSize && std::memcmp(bytes, kMagic, 4) == 0 &&
+         looksLikeUuid(bytes + kUuidOffset);
 }
 
 }  // namespace
 
 void stampVdbFileId(const std::string& path) {
-  std::vector<unsigned char> bytes;
-  try {
-    bytes = readFileBytes(path);
-  } catch (const InputError& e) {
-    throw IoError(path, std::string("cannot reread: ") + e.what());
-  }
-  if (!hasUuidHeader(bytes)) throw IoError(path, "not an OpenVDB file with a UUID header");
-  const std::string uuid = contentId(bytes);
-  int fd = ::open(path.c_str(), O_WRONLY);
+  // Streamed through the hash in 1 MiB pieces on one descriptor: reading the whole file
+  // into a fresh buffer first (its pages zeroed and faulted in) cost a 7.6 MB parts file
+  // 40 ms, more than hashing it.
+  int fd = ::open(path.c_str(), O_RDWR);
   if (fd < 0) throw IoError(path, std::string("cannot reopen: ") + std::strerror(errno));
-  ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
-  int err = errno;
+  auto fail = [&](const std::string& why) {
+    ::close(fd);
+    throw IoError(path, why);
+  };
+  std::vector<unsigned char> piece(size_t(1) << 20);
+  ContentHash h;
+  size_t offset = 0;
+  unsigned char header[kUuidOffset + kUuidSize];
+  size_t headerHave = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, piece.data(), piece.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(std::string("cannot reread: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    // Every byte but the UUID field's goes into the hash, as contentId() does.
+    for (size_t i = 0; i < size_t(n);) {
+      const size_t at = offset + i;
+      if (at < kUuidOffset + kUuidSize) {
+        const size_t upto = std::min(size_t(n) - i, kUuidOffset + kUuidSize - at);
+        std::memcpy(header + at, piece.data() + i, upto);
+        headerHave = at + upto;
+        if (at < kUuidOffset) h.update(piece.data() + i, std::min(upto, kUuidOffset - at));
+        i += upto;
+      } else {
+        h.update(piece.data() + i, size_t(n) - i);
+        i = size_t(n);
+      }
+    }
+    offset += size_t(n);
+  }
+  if (headerHave < kUuidOffset + kUuidSize || std::memcmp(header, kMagic, 4) != 0 ||
+      !looksLikeUuid(header + kUuidOffset))
+    fail("not an OpenVDB file with a UUID header");
+  const std::string uuid = asUuid(h.hexDigest());
+  const ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
+  const int err = errno;
   if (::close(fd) != 0 || n != static_cast<ssize_t>(kUuidSize))
     throw IoError(path, std::string("cannot rewrite the file id: ") + std::strerror(err));
 }
 
-VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes) {
-  if (!hasUuidHeader(bytes)) return VdbFileId::kNone;
-  const char* stored = reinterpret_cast<const char*>(bytes.data() + kUuidOffset);
+VdbFileId checkVdbFileId(const unsigned char* bytes, size_t size) {
+  if (!hasUuidHeader(bytes, size)) return VdbFileId::kNone;
+  const char* stored = reinterpret_cast<const char*>(bytes + kUuidOffset);
   if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
-  if (contentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
+  if (contentId(bytes, size).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
   // A file from before the content hash is checked the slow way, and only then.
-  return legacyContentId(bytes).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
+  return legacyContentId(bytes, size).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
                                                                                : VdbFileId::kMismatch;
 }
 

@@ -25,6 +25,9 @@ enum class VdbFileId {
 };
 
 /// Checks `bytes` (a whole OpenVDB file) against the id stampVdbFileId() gave them.
-VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes);
+VdbFileId checkVdbFileId(const unsigned char* bytes, size_t size);
+inline VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes) {
+  return checkVdbFileId(bytes.data(), bytes.size());
+}
 
 }  // namespace charmix

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "core/errors.h"
 #include "core/voxel_budget.h"
@@ -122,9 +123,12 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     if (L.a0[0] > L.a1[0] || L.a0[1] > L.a1[1] || L.a0[2] > L.a1[2]) continue;
     for (int sl = L.a0[0] / kSlab; sl <= L.a1[0] / kSlab; ++sl) slabTriangles[sl].push_back(static_cast<int>(t));
   }
-  std::vector<float> dist(total, 0.f);
-  std::vector<int> nearestTri(total, -1);  // -1: unknown
-  std::vector<int8_t> sign(total, 0);
+  // Distances and signs are read only where a nearest triangle is known: left
+  // uninitialised, their pages are touched only where stored (zero-filling and faulting in
+  // the whole block was a fifth of the stage's time).
+  std::unique_ptr<float[]> dist(new float[total]);
+  std::vector<int> nearestTri(total, -1);  // -1: unknown, -2: in the layer being gathered
+  std::unique_ptr<int8_t[]> sign(new int8_t[total]);
   tbb::parallel_for(0, slabs, [&](int sl) {
     const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
     const double band2 = bandVox * bandVox;
@@ -225,7 +229,6 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
 
   // --- 2. extension by closest-triangle propagation
   std::vector<size_t> front = std::move(inBand);  // the band is done with
-  std::vector<uint8_t> queued(total, 0);  // a voxel joins at most one layer
   for (int layer = 0; layer < out.extension; ++layer) {
     // The next layer, gathered in parallel (a character of few parts has one huge part):
     // an atomic flag gives each voxel to one thread. The layer's order does not matter, as
@@ -235,8 +238,11 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
       std::vector<size_t>& mine = found.local();
       for (size_t n = r.begin(); n != r.end(); ++n) {
         forCube(front[n], [&](size_t x) {
-          if (nearestTri[x] >= 0 || __atomic_load_n(&queued[x], __ATOMIC_RELAXED)) return;
-          if (__atomic_exchange_n(&queued[x], uint8_t(1), __ATOMIC_RELAXED)) return;
+          // A voxel joins at most one layer: the thread that marks it -2 takes it.
+          int unknown = -1;
+          if (__atomic_load_n(&nearestTri[x], __ATOMIC_RELAXED) != -1 ||
+              !__atomic_compare_exchange_n(&nearestTri[x], &unknown, -2, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
+            return;
           mine.push_back(x);
         });
       }
