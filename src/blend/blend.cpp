@@ -482,11 +482,40 @@ BlendResult runBlend(const BlendSettings& s) {
     ply.positions = mesh.positions;
     ply.triangles = mesh.triangles;
     ply.labels.resize(mesh.positions.size());
-    tbb::parallel_for(size_t(0), mesh.positions.size(), [&](size_t v) {
+    // Each vertex's label is the bone of the minimum (its unified bone index: colours stay
+    // put across frames), found among the bones near its culling block of the lattice, as
+    // in the passes above (every bone tested at every vertex was 3 % of a frame's CPU).
+    const double blockSide = kBlock * kCoarse * h;
+    std::vector<std::vector<int>> byBlock(size_t(nb[0]) * nb[1] * nb[2]);
+    std::vector<int> outside;  // off the lattice (none expected): every bone
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      int b[3];
+      bool in = true;
+      for (int a = 0; a < 3; ++a) {
+        b[a] = static_cast<int>(std::floor((mesh.positions[v][a] / h - lo[a]) / (kBlock * kCoarse)));
+        in = in && b[a] >= 0 && b[a] < nb[a];
+      }
+      if (in) byBlock[(size_t(b[0]) * nb[1] + b[1]) * nb[2] + b[2]].push_back(static_cast<int>(v));
+      else outside.push_back(static_cast<int>(v));
+    }
+    tbb::parallel_for(size_t(0), byBlock.size(), [&](size_t block) {
+      if (byBlock[block].empty()) return;
+      const int bi = int(block / (size_t(nb[1]) * nb[2])), bj = int(block / nb[2] % nb[1]), bk = int(block % nb[2]);
+      const Vec3 centre = Vec3{double(lo[0] + bi * kBlock * kCoarse), double(lo[1] + bj * kBlock * kCoarse),
+                               double(lo[2] + bk * kBlock * kCoarse)} * h + Vec3{blockSide, blockSide, blockSide} * 0.5;
+      std::vector<int> near;
+      ev.bonesNear(centre, blockSide * 0.5 * std::sqrt(3.0), near);
+      for (int v : byBlock[block]) {
+        int arg = 0;
+        ev.value(mesh.positions[v], near.data(), near.size(), &arg);
+        ply.labels[v] = evBone[arg];
+      }
+    });
+    for (int v : outside) {
       int arg = 0;
       ev.value(mesh.positions[v], &arg);
-      ply.labels[v] = evBone[arg];  // unified bone index: colours stay put across frames
-    });
+      ply.labels[v] = evBone[arg];
+    }
     for (int l : ply.labels) ply.colors.push_back(partColor(l));
     writePly(s.meshPath, ply, "blended " + uf.sourceName + " -> " + uf.targetName + " t=" + tbuf);
     res.meshTriangles = mesh.triangles.size();

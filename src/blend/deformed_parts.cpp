@@ -118,11 +118,13 @@ Advection fitAdvection(const std::vector<Vec3>& deformed, const std::vector<Vec3
   // Normalised coordinates keep the system well scaled.
   const int m = static_cast<int>(cp.size()), n = m + 4;
   auto norm = [&](Vec3 p) { return (p - db.min) / scale; };
+  std::vector<Vec3> cn(m);  // the centres, normalised once (the lattice reads each per point)
+  for (int i = 0; i < m; ++i) cn[i] = norm(cp[i]);
   std::vector<double> A(size_t(n) * n, 0.0);
   std::vector<Vec3> b(n, Vec3{});
   for (int i = 0; i < m; ++i) {
-    Vec3 pi = norm(cp[i]);
-    for (int j = 0; j < m; ++j) A[size_t(i) * n + j] = cube(length(pi - norm(cp[j])));
+    Vec3 pi = cn[i];
+    for (int j = 0; j < m; ++j) A[size_t(i) * n + j] = cube(length(pi - cn[j]));
     A[size_t(i) * n + i] += 1e-8;  // a whisper of smoothing against near-duplicate centres
     const double poly[4] = {1, pi.x, pi.y, pi.z};
     for (int c = 0; c < 4; ++c) A[size_t(i) * n + m + c] = A[size_t(m + c) * n + i] = poly[c];
@@ -143,7 +145,7 @@ Advection fitAdvection(const std::vector<Vec3>& deformed, const std::vector<Vec3
       for (int k = 0; k < adv.dim[2]; ++k) {
         Vec3 p = norm(box.min + Vec3{double(i), double(j), double(k)} * spacing);
         Vec3 d = w[m] + w[m + 1] * p.x + w[m + 2] * p.y + w[m + 3] * p.z;
-        for (int c = 0; c < m; ++c) d += w[c] * cube(length(p - norm(cp[c])));
+        for (int c = 0; c < m; ++c) d += w[c] * cube(length(p - cn[c]));
         adv.table[(size_t(i) * adv.dim[1] + j) * adv.dim[2] + k] = d;
       }
   });

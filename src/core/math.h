@@ -34,10 +34,11 @@ inline Vec3 normalize(Vec3 a) {
   return l > 0 ? a / l : Vec3{};
 }
 inline Vec3 lerp(Vec3 a, Vec3 b, double t) { return a + (b - a) * t; }
-/// std::fmin / std::fmax (a NaN operand gives the other), written out so that they inline:
-/// the library calls were 3 % of a blended frame's CPU.
-inline double fminInline(double a, double b) { return b < a || std::isnan(a) ? b : a; }
-inline double fmaxInline(double a, double b) { return b > a || std::isnan(a) ? b : a; }
+/// std::fmin / std::fmax as glibc computes them on x86-64 (a NaN operand gives the other;
+/// of two equal values, +0 and -0 among them, the second), written out so that they
+/// inline: the library calls were 3 % of a blended frame's CPU.
+inline double fminInline(double a, double b) { return a < b || std::isnan(b) ? a : b; }
+inline double fmaxInline(double a, double b) { return a > b || std::isnan(b) ? a : b; }
 inline Vec3 cwiseMin(Vec3 a, Vec3 b) {
   return {fminInline(a.x, b.x), fminInline(a.y, b.y), fminInline(a.z, b.z)};
 }

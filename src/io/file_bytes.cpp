@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -79,25 +78,30 @@ FileView::FileView(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  // The size fstat reports is a first guess: a file that grows is read to its end, in
+  // doubling pieces, like readFileBytes.
   struct stat st {};
-  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
-    void* m = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
-    if (m != MAP_FAILED) {
-      map_ = m;
-      data_ = static_cast<const unsigned char*>(m);
-      size_ = static_cast<size_t>(st.st_size);
+  size_t capacity = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<size_t>(st.st_size) + 1 : 1 << 16;
+  data_.reset(new unsigned char[capacity]);
+  for (;;) {
+    if (size_ == capacity) {
+      std::unique_ptr<unsigned char[]> bigger(new unsigned char[capacity * 2]);
+      std::memcpy(bigger.get(), data_.get(), size_);
+      data_ = std::move(bigger);
+      capacity *= 2;
     }
+    const ssize_t n = ::read(fd, data_.get() + size_, capacity - size_);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, "", std::string("read failed: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    size_ += static_cast<size_t>(n);
   }
-  ::close(fd);
-  if (!map_) {  // pipes, empty files, or a mapping refused
-    copy_ = readFileBytes(path);
-    data_ = copy_.data();
-    size_ = copy_.size();
-  }
-}
-
-FileView::~FileView() {
-  if (map_) ::munmap(map_, size_);
 }
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {

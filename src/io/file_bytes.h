@@ -4,6 +4,7 @@
 /// never see half a file.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,23 +13,21 @@ namespace charmix {
 /// The bytes of `path`. @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
-/// A whole file's bytes, read-only, for large inputs that are only looked at: a regular
-/// file is mapped (no buffer to zero and fill: reading an 8 MB parts file into a vector
-/// cost a blend frame 9 % of its CPU), anything else read as by readFileBytes().
+/// A whole file's bytes, read-only, for large inputs that are only looked at: read into a
+/// buffer that is not zeroed first (filling a vector zeroes it, and reading an 8 MB parts
+/// file so cost a blend frame 9 % of its CPU). Not a mapping: a file cut short by another
+/// process while it is read would end the process with SIGBUS instead of an error.
 class FileView {
  public:
   /// @throws InputError when it cannot be opened or read.
   explicit FileView(const std::string& path);
-  ~FileView();
   FileView(const FileView&) = delete;
   FileView& operator=(const FileView&) = delete;
-  const unsigned char* data() const { return data_; }
+  const unsigned char* data() const { return data_.get(); }
   size_t size() const { return size_; }
 
  private:
-  void* map_ = nullptr;
-  std::vector<unsigned char> copy_;
-  const unsigned char* data_ = nullptr;
+  std::unique_ptr<unsigned char[]> data_;
   size_t size_ = 0;
 };
 

@@ -66,13 +66,16 @@ void stampVdbFileId(const std::string& path) {
   // Streamed through the hash in 1 MiB pieces on one descriptor: reading the whole file
   // into a fresh buffer first (its pages zeroed and faulted in) cost a 7.6 MB parts file
   // 40 ms, more than hashing it.
+  std::vector<unsigned char> piece(size_t(1) << 20);
   int fd = ::open(path.c_str(), O_RDWR);
   if (fd < 0) throw IoError(path, std::string("cannot reopen: ") + std::strerror(errno));
-  auto fail = [&](const std::string& why) {
-    ::close(fd);
-    throw IoError(path, why);
-  };
-  std::vector<unsigned char> piece(size_t(1) << 20);
+  struct Closer {  // closes on every way out, an exception included
+    int& fd;
+    ~Closer() {
+      if (fd >= 0) ::close(fd);
+    }
+  } closer{fd};
+  auto fail = [&](const std::string& why) { throw IoError(path, why); };
   ContentHash h;
   size_t offset = 0;
   unsigned char header[kUuidOffset + kUuidSize];
@@ -106,7 +109,9 @@ void stampVdbFileId(const std::string& path) {
   const std::string uuid = asUuid(h.hexDigest());
   const ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
   const int err = errno;
-  if (::close(fd) != 0 || n != static_cast<ssize_t>(kUuidSize))
+  const int closed = ::close(fd);
+  fd = -1;
+  if (closed != 0 || n != static_cast<ssize_t>(kUuidSize))
     throw IoError(path, std::string("cannot rewrite the file id: ") + std::strerror(err));
 }
 

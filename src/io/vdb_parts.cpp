@@ -175,10 +175,7 @@ struct DenseField {
   // Not a std::vector: zero-filling it first cost 5% of a blend frame, and copyToDense
   // writes every value of the box anyway.
   std::unique_ptr<float[]> values;
-  size_t count = 0;
-  float at(int i, int j, int k) const {
-    return values[(size_t(i - lo[0]) * dim[1] + (j - lo[1])) * dim[2] + (k - lo[2])];
-  }
+  size_t count = 0;  // values, z fastest
 };
 
 DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
@@ -312,19 +309,25 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   // upper ones on its last plane, which clamp to it.
   const DenseField& d = impl_->dense[i];
   if (d.count == 0) return p.background + outside;
-  int i0[3], i1[3];
+  // The lower corner's offset in the array and the step to the upper one per axis (0 on
+  // the last plane).
+  const size_t stride[3] = {size_t(d.dim[1]) * d.dim[2], size_t(d.dim[2]), 1};
+  size_t base = 0, step[3];
   double f[3];
   for (int a = 0; a < 3; ++a) {
     const double u = std::clamp(idx[a], double(d.lo[a]), double(d.lo[a] + d.dim[a] - 1));
-    i0[a] = static_cast<int>(std::floor(u));
-    f[a] = u - i0[a];
-    i1[a] = std::min(i0[a] + 1, d.lo[a] + d.dim[a] - 1);
+    const int i0 = static_cast<int>(std::floor(u));
+    f[a] = u - i0;
+    base += size_t(i0 - d.lo[a]) * stride[a];
+    step[a] = i0 + 1 <= d.lo[a] + d.dim[a] - 1 ? stride[a] : 0;
   }
   auto lerp = [](double a, double b, double w) { return a + (b - a) * w; };
-  const double c00 = lerp(d.at(i0[0], i0[1], i0[2]), d.at(i0[0], i0[1], i1[2]), f[2]);
-  const double c01 = lerp(d.at(i0[0], i1[1], i0[2]), d.at(i0[0], i1[1], i1[2]), f[2]);
-  const double c10 = lerp(d.at(i1[0], i0[1], i0[2]), d.at(i1[0], i0[1], i1[2]), f[2]);
-  const double c11 = lerp(d.at(i1[0], i1[1], i0[2]), d.at(i1[0], i1[1], i1[2]), f[2]);
+  const float* v0 = d.values.get() + base;
+  const float* v1 = v0 + step[0];
+  const double c00 = lerp(v0[0], v0[step[2]], f[2]);
+  const double c01 = lerp(v0[step[1]], v0[step[1] + step[2]], f[2]);
+  const double c10 = lerp(v1[0], v1[step[2]], f[2]);
+  const double c11 = lerp(v1[step[1]], v1[step[1] + step[2]], f[2]);
   const double v = lerp(lerp(c00, c01, f[1]), lerp(c10, c11, f[1]), f[0]);
   return outside > 0 ? std::max(v, p.background) + outside : v;
 }

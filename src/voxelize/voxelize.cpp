@@ -127,7 +127,9 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // uninitialised, their pages are touched only where stored (zero-filling and faulting in
   // the whole block was a fifth of the stage's time).
   std::unique_ptr<float[]> dist(new float[total]);
-  std::vector<int> nearestTri(total, -1);  // -1: unknown, -2: in the layer being gathered
+  // -1: unknown; -2: in the layer being gathered; -3: gathered, no triangle found (only
+  // for degenerate triangles whose distances are not finite).
+  std::vector<int> nearestTri(total, -1);
   std::unique_ptr<int8_t[]> sign(new int8_t[total]);
   tbb::parallel_for(0, slabs, [&](int sl) {
     const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
@@ -231,8 +233,8 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   std::vector<size_t> front = std::move(inBand);  // the band is done with
   for (int layer = 0; layer < out.extension; ++layer) {
     // The next layer, gathered in parallel (a character of few parts has one huge part):
-    // an atomic flag gives each voxel to one thread. The layer's order does not matter, as
-    // each voxel's value depends only on earlier layers.
+    // a compare-exchange on nearestTri gives each voxel to one thread. The layer's order
+    // does not matter, as each voxel's value depends only on earlier layers.
     tbb::enumerable_thread_specific<std::vector<size_t>> found;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, front.size(), 1024), [&](const auto& r) {
       std::vector<size_t>& mine = found.local();
@@ -276,7 +278,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     });
     for (size_t n = 0; n < next.size(); ++n) {
       dist[next[n]] = nd[n];
-      nearestTri[next[n]] = nt[n];
+      nearestTri[next[n]] = nt[n] >= 0 ? nt[n] : -3;  // none found: never gathered again
       sign[next[n]] = ns[n];
     }
     front.swap(next);
