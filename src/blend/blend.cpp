@@ -413,11 +413,16 @@ BlendResult runBlend(const BlendSettings& s) {
   constexpr int kBlock = 4;  // coarse points per side of a culling block
   const int nb[3] = {(n[0] + kBlock - 1) / kBlock, (n[1] + kBlock - 1) / kBlock,
                      (n[2] + kBlock - 1) / kBlock};
+  /// A culling block's indices and the world position of its first coarse point.
+  auto blockAt = [&](size_t block, int& bi, int& bj, int& bk) {
+    bi = int(block / (size_t(nb[1]) * nb[2])), bj = int(block / nb[2] % nb[1]), bk = int(block % nb[2]);
+    return Vec3{double(lo[0] + bi * kBlock * kCoarse), double(lo[1] + bj * kBlock * kCoarse),
+                double(lo[2] + bk * kBlock * kCoarse)} * h;
+  };
   tbb::parallel_for(0, nb[0] * nb[1] * nb[2], [&](int block) {
-    const int bi = block / (nb[1] * nb[2]), bj = block / nb[2] % nb[1], bk = block % nb[2];
+    int bi, bj, bk;
+    const Vec3 corner = blockAt(size_t(block), bi, bj, bk);
     const double side = (kBlock - 1) * kCoarse * h;
-    const Vec3 corner = Vec3{double(lo[0] + bi * kBlock * kCoarse), double(lo[1] + bj * kBlock * kCoarse),
-                             double(lo[2] + bk * kBlock * kCoarse)} * h;
     std::vector<int> near;
     ev.bonesNear(corner + Vec3{side, side, side} * 0.5, side * 0.5 * std::sqrt(3.0), near);
     for (int i = bi * kBlock; i < std::min(n[0], (bi + 1) * kBlock); ++i)
@@ -500,9 +505,8 @@ BlendResult runBlend(const BlendSettings& s) {
     }
     tbb::parallel_for(size_t(0), byBlock.size(), [&](size_t block) {
       if (byBlock[block].empty()) return;
-      const int bi = int(block / (size_t(nb[1]) * nb[2])), bj = int(block / nb[2] % nb[1]), bk = int(block % nb[2]);
-      const Vec3 centre = Vec3{double(lo[0] + bi * kBlock * kCoarse), double(lo[1] + bj * kBlock * kCoarse),
-                               double(lo[2] + bk * kBlock * kCoarse)} * h + Vec3{blockSide, blockSide, blockSide} * 0.5;
+      int bi, bj, bk;
+      const Vec3 centre = blockAt(block, bi, bj, bk) + Vec3{blockSide, blockSide, blockSide} * 0.5;
       std::vector<int> near;
       ev.bonesNear(centre, blockSide * 0.5 * std::sqrt(3.0), near);
       for (int v : byBlock[block]) {

@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -19,29 +18,8 @@
 namespace charmix {
 
 std::vector<unsigned char> readFileBytes(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, "", "is a folder, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  // Block reads (a byte-at-a-time iterator cost more than hashing the bytes): the size the
-  // file system reports is only a first guess, so pipes and growing files read whole too.
-  std::vector<unsigned char> bytes;
-  size_t guess = 0;
-  {
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!ec) guess = static_cast<size_t>(size);
-  }
-  bytes.resize(guess + 1);  // one more than expected, so a full read is seen to end
-  size_t have = 0;
-  while (in) {
-    if (have == bytes.size()) bytes.resize(std::max<size_t>(bytes.size() * 2, 1 << 16));
-    in.read(reinterpret_cast<char*>(bytes.data() + have), static_cast<std::streamsize>(bytes.size() - have));
-    have += static_cast<size_t>(in.gcount());
-  }
-  if (in.bad()) throw InputError(path, "", "read failed");
-  bytes.resize(have);
-  return bytes;
+  const FileView view(path);
+  return std::vector<unsigned char>(view.data(), view.data() + view.size());
 }
 
 namespace {
@@ -82,8 +60,9 @@ FileView::FileView(const std::string& path) {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  // The size fstat reports is a first guess: a file that grows is read to its end, in
-  // doubling pieces, like readFileBytes.
+  // Block reads (a byte-at-a-time iterator cost more than hashing the bytes): the size
+  // fstat reports is only a first guess, so pipes and growing files read whole too, in
+  // doubling pieces.
   struct stat st {};
   size_t capacity = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<size_t>(st.st_size) + 1 : 1 << 16;
   data_.reset(new unsigned char[capacity]);

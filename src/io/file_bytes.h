@@ -10,7 +10,7 @@
 
 namespace charmix {
 
-/// The bytes of `path`. @throws InputError when it cannot be opened or read.
+/// The bytes of `path` (a FileView's, copied). @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
 /// A whole file's bytes, read-only, for large inputs that are only looked at: read into a

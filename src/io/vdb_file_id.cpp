@@ -103,9 +103,7 @@ void stampVdbFileId(const std::string& path) {
     }
     offset += size_t(n);
   }
-  if (headerHave < kUuidOffset + kUuidSize || std::memcmp(header, kMagic, 4) != 0 ||
-      !looksLikeUuid(header + kUuidOffset))
-    fail("not an OpenVDB file with a UUID header");
+  if (!hasUuidHeader(header, headerHave)) fail("not an OpenVDB file with a UUID header");
   const std::string uuid = asUuid(h.hexDigest());
   const ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
   const int err = errno;

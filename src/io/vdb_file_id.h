@@ -5,7 +5,6 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 namespace charmix {
 
@@ -26,8 +25,5 @@ enum class VdbFileId {
 
 /// Checks `bytes` (a whole OpenVDB file) against the id stampVdbFileId() gave them.
 VdbFileId checkVdbFileId(const unsigned char* bytes, size_t size);
-inline VdbFileId checkVdbFileId(const std::vector<unsigned char>& bytes) {
-  return checkVdbFileId(bytes.data(), bytes.size());
-}
 
 }  // namespace charmix
