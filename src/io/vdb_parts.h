@@ -18,6 +18,7 @@
 
 #include "core/math.h"
 #include "core/skeleton.h"
+#include "core/uninitialized_vector.h"
 
 namespace charmix {
 
@@ -35,10 +36,11 @@ struct PartBand {
   /// non-negative keeps each grid under one root child (a part straddling index 0 would
   /// allocate eight top-level nodes, ~2 MB).
   std::array<int, 3> indexOrigin{0, 0, 0};
-  std::vector<std::array<int, 3>> ijk;  ///< voxel indices (index space of the grid)
-  std::vector<float> values;            ///< signed distances, world units (negative inside)
+  /// Voxel indices (index space of the grid); resize leaves new elements unset.
+  UninitializedVector<std::array<int, 3>> ijk;
+  UninitializedVector<float> values;  ///< signed distances, world units (negative inside)
   int exactBand = 3;    ///< voxels of exact distance about the surface
-  int extension = 0;    ///< voxels added by fast sweeping on each side
+  int extension = 0;    ///< voxels added by closest-triangle propagation on each side
 };
 
 struct PartsFileInfo {

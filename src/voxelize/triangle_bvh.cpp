@@ -20,31 +20,6 @@ double boxDistance2(Vec3 lo, Vec3 hi, Vec3 q) {
 
 }  // namespace
 
-// Squared distance from q to triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
-double pointTriangleDistance2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
-  Vec3 ab = b - a, ac = c - a, ap = q - a;
-  double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  auto sq = [](Vec3 v) { return dot(v, v); };
-  if (d1 <= 0 && d2 <= 0) return sq(ap);
-  Vec3 bp = q - b;
-  double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return sq(bp);
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return sq(q - (a + ab * (d1 / (d1 - d3))));
-  Vec3 cp = q - c;
-  double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return sq(cp);
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return sq(q - (a + ac * (d2 / (d2 - d6))));
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return sq(q - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-  double denom = 1 / (va + vb + vc);
-  double v = vb * denom, w = vc * denom;
-  return sq(q - (a + ab * v + ac * w));
-}
-
-
 TriangleBvh::TriangleBvh(std::vector<Vec3> positions, std::vector<std::array<int, 3>> triangles)
     : pos_(std::move(positions)), tris_(std::move(triangles)) {
   order_.resize(tris_.size());

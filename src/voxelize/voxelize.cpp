@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "core/errors.h"
+#include "core/uninitialized_vector.h"
 #include "core/voxel_budget.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
@@ -82,18 +83,6 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   auto coords = [&](size_t c) {
     return std::array<int, 3>{int(c / (size_t(dim[1]) * dim[2])), int(c / dim[2] % dim[1]), int(c % dim[2])};
   };
-  /// Calls f(index) for every voxel of the block in the 3x3x3 cube about voxel c.
-  auto forCube = [&](size_t c, const auto& f) {
-    const auto [i, j, k] = coords(c);
-    for (int di = -1; di <= 1; ++di)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int dk = -1; dk <= 1; ++dk) {
-          const int a = i + di, b = j + dj, cc = k + dk;
-          if (a < 0 || b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-          f(at(a, b, cc));
-        }
-  };
-
   // --- 1. exact band, by rasterising each triangle into the voxels within the band of
   // it (in voxel units, bone-local): a voxel within the band of the surface is within it
   // of its nearest triangle, so the minimum over the triangles that reach it is exact.
@@ -127,9 +116,11 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // uninitialised, their pages are touched only where stored (zero-filling and faulting in
   // the whole block was a fifth of the stage's time).
   std::unique_ptr<float[]> dist(new float[total]);
-  // -1: unknown; -2: in the layer being gathered; -3: gathered, no triangle found (only
-  // for degenerate triangles whose distances are not finite).
-  std::vector<int> nearestTri(total, -1);
+  // -1: unknown; -3: reached by the extension, no triangle found (only for degenerate
+  // triangles whose distances are not finite).
+  UninitializedVector<int> nearestTri(total);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, size_t(1) << 16),
+                    [&](const auto& r) { std::fill(nearestTri.begin() + r.begin(), nearestTri.begin() + r.end(), -1); });
   std::unique_ptr<int8_t[]> sign(new int8_t[total]);
   tbb::parallel_for(0, slabs, [&](int sl) {
     const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
@@ -142,9 +133,20 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
       const double nl = length(n);
       n = nl > 0 ? n / nl : Vec3{};
       const double slab = nl > 0 ? bandVox + 1e-9 : 1e300;
+      const double offset = dot(L.v[0], n);
       for (int i = std::max(i0, L.a0[0]); i <= std::min(i1, L.a1[0]); ++i)
-        for (int j = L.a0[1]; j <= L.a1[1]; ++j)
-          for (int k = L.a0[2]; k <= L.a1[2]; ++k) {
+        for (int j = L.a0[1]; j <= L.a1[1]; ++j) {
+          // The k interval of the row within the plane's slab, widened by a voxel (the
+          // test below stays exact): n.z k lies within slab of offset - n.x i - n.y j.
+          double ka = L.a0[2], kb = L.a1[2];
+          if (std::abs(n.z) > 1e-3) {
+            const double c = offset - n.x * i - n.y * j;
+            double lo = (c - slab) / n.z, hi = (c + slab) / n.z;
+            if (lo > hi) std::swap(lo, hi);
+            ka = std::max(ka, std::floor(lo) - 1), kb = std::min(kb, std::ceil(hi) + 1);
+            if (!(ka <= kb)) continue;  // both now within the box when not empty
+          }
+          for (int k = static_cast<int>(ka); k <= static_cast<int>(kb); ++k) {
             const Vec3 q{double(i), double(j), double(k)};
             if (std::abs(dot(q - L.v[0], n)) > slab) continue;
             const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
@@ -156,6 +158,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
               nearestTri[c] = t;
             }
           }
+        }
     }
   });
   std::vector<size_t> inBand;  // the band's voxels, in index order
@@ -168,7 +171,12 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // share a sign: union them, and each connected set needs its sign only once. Sets are
   // checked rather than trusted: the winding number at up to kChecks of a set's voxels
   // must agree, else (a hole let the set reach both sides) every voxel gets its own.
-  std::vector<int> slot(total, -1);  // band voxel -> index in `inBand`
+  // (Joining voxels whose two balls together cover the segment, which is as sound on a
+  // closed surface, leaves far fewer sets, but through a hole it let the KayKit
+  // mannequin's toe sole pass its checks as outside: 92 voxels wrong.)
+  // Band voxel -> index in `inBand`; read only where nearestTri marks a band voxel, so
+  // left uninitialised elsewhere.
+  std::unique_ptr<int[]> slot(new int[total]);
   for (size_t q = 0; q < inBand.size(); ++q) slot[inBand[q]] = static_cast<int>(q);
   std::vector<int> parent(inBand.size());
   for (size_t q = 0; q < parent.size(); ++q) parent[q] = static_cast<int>(q);
@@ -186,8 +194,9 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
         for (int dk = (di || dj ? -1 : 1); dk <= 1; ++dk) {
           int a = i + di, b = j + dj, cc = k + dk;
           if (b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-          const int other = slot[at(a, b, cc)];
-          if (other < 0) continue;
+          const size_t y = at(a, b, cc);
+          if (nearestTri[y] < 0) continue;
+          const int other = slot[y];
           const double len = h * std::sqrt(double(di * di + dj * dj + dk * dk));
           if (std::max(dist[c], dist[inBand[other]]) <= len + margin) continue;
           int ra = root(static_cast<int>(q)), rb = root(other);
@@ -229,59 +238,100 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     }
   });
 
-  // --- 2. extension by closest-triangle propagation
-  std::vector<size_t> front = std::move(inBand);  // the band is done with
-  for (int layer = 0; layer < out.extension; ++layer) {
-    // The next layer, gathered in parallel (a character of few parts has one huge part):
-    // a compare-exchange on nearestTri gives each voxel to one thread. The layer's order
-    // does not matter, as each voxel's value depends only on earlier layers.
-    tbb::enumerable_thread_specific<std::vector<size_t>> found;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, front.size(), 1024), [&](const auto& r) {
-      std::vector<size_t>& mine = found.local();
-      for (size_t n = r.begin(); n != r.end(); ++n) {
-        forCube(front[n], [&](size_t x) {
-          // A voxel joins at most one layer: the thread that marks it -2 takes it.
-          int unknown = -1;
-          if (__atomic_load_n(&nearestTri[x], __ATOMIC_RELAXED) != -1 ||
-              !__atomic_compare_exchange_n(&nearestTri[x], &unknown, -2, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED))
-            return;
-          mine.push_back(x);
-        });
+  // --- 2. extension by closest-triangle propagation, a layer at a time. Layer l + 1 is
+  // the unknown voxels among the 26 neighbours of the known ones (the band and layers up
+  // to l), found for 64 voxels at a time by dilating a bit mask of the known voxels row by
+  // row; each then takes its value from its known neighbours, in raster order.
+  const int words = (dim[2] + 63) / 64;  // per row of k
+  const size_t rows = size_t(dim[0]) * dim[1];
+  std::vector<uint64_t> known(rows * words, 0), fresh(rows * words, 0);
+  int kLo[2] = {dim[0], dim[1]}, kHi[2] = {-1, -1};  // i and j range of the known voxels
+  for (size_t c : inBand) {
+    const auto [i, j, k] = coords(c);
+    known[(size_t(i) * dim[1] + j) * words + (k >> 6)] |= uint64_t(1) << (k & 63);
+    kLo[0] = std::min(kLo[0], i), kHi[0] = std::max(kHi[0], i);
+    kLo[1] = std::min(kLo[1], j), kHi[1] = std::max(kHi[1], j);
+  }
+  std::vector<size_t>().swap(inBand);  // the band is done with
+  for (int layer = 0; layer < out.extension && kHi[0] >= 0; ++layer) {
+    // The block's padding (exactBand + extension + 1 about the mesh's box) keeps every
+    // voxel the extension reaches, and its neighbours, inside the block; the ranges and
+    // the mask below keep new voxels off the block's faces all the same.
+    const int i0 = std::max(1, kLo[0] - 1), i1 = std::min(dim[0] - 2, kHi[0] + 1);
+    const int j0 = std::max(1, kLo[1] - 1), j1 = std::min(dim[1] - 2, kHi[1] + 1);
+    tbb::parallel_for(i0, i1 + 1, [&](int i) {
+      for (int j = j0; j <= j1; ++j) {
+        uint64_t* row = &fresh[(size_t(i) * dim[1] + j) * words];
+        std::fill(row, row + words, 0);
+        for (int di = -1; di <= 1; ++di)
+          for (int dj = -1; dj <= 1; ++dj) {
+            const int a = i + di, b = j + dj;
+            if (a < 0 || b < 0 || a >= dim[0] || b >= dim[1]) continue;
+            const uint64_t* src = &known[(size_t(a) * dim[1] + b) * words];
+            for (int w = 0; w < words; ++w) {
+              const uint64_t lower = w > 0 ? src[w - 1] >> 63 : 0;
+              const uint64_t upper = w + 1 < words ? src[w + 1] << 63 : 0;
+              row[w] |= src[w] | src[w] << 1 | lower | src[w] >> 1 | upper;
+            }
+          }
+        const uint64_t* mine = &known[(size_t(i) * dim[1] + j) * words];
+        for (int w = 0; w < words; ++w) row[w] &= ~mine[w];
+        row[0] &= ~uint64_t(1);                                         // k = 0
+        row[(dim[2] - 1) >> 6] &= ~(uint64_t(1) << ((dim[2] - 1) & 63));  // k = last
+        if (dim[2] % 64) row[words - 1] &= (uint64_t(1) << (dim[2] % 64)) - 1;
       }
     });
-    std::vector<size_t> next;
-    for (const std::vector<size_t>& part : found) next.insert(next.end(), part.begin(), part.end());
-    std::vector<float> nd(next.size());
-    std::vector<int> nt(next.size());
-    std::vector<int8_t> ns(next.size());
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, next.size(), 512), [&](const auto& r) {
-      for (size_t n = r.begin(); n != r.end(); ++n) {
-        const size_t x = next[n];
-        const auto [i, j, k] = coords(x);
-        const Vec3 q = world(i, j, k);
-        double best = 1e300;
-        int bestTri = -1, tried[27], ntried = 0;
-        int8_t sg = 1;
-        forCube(x, [&](size_t y) {
-          const int t = nearestTri[y];
-          if (t < 0) return;
-          sg = sign[y];
-          if (std::find(tried, tried + ntried, t) != tried + ntried) return;
-          tried[ntried++] = t;
-          const double d = bvh.triangleDistance(t, q);
-          if (d < best) best = d, bestTri = t;
-        });
-        nd[n] = static_cast<float>(best);
-        nt[n] = bestTri;
-        ns[n] = sg;
+    // Each new voxel's value depends only on the known mask (not yet updated), so the
+    // layer's voxels are written in place and in any order.
+    tbb::parallel_for(i0, i1 + 1, [&](int i) {
+      const int nj = dim[1], nk = dim[2];  // locals: the stores below may alias `dim`
+      for (int j = j0; j <= j1; ++j) {
+        const uint64_t* row = &fresh[(size_t(i) * nj + j) * words];
+        for (int w = 0; w < words; ++w)
+          for (uint64_t bits = row[w]; bits; bits &= bits - 1) {
+            const int k = w * 64 + __builtin_ctzll(bits);
+            const Vec3 q{double(i), double(j), double(k)};  // as the band: voxel units, bone-local
+            double best = 1e300;
+            int bestTri = -1, tried[26], ntried = 0;
+            int8_t sg = 1;
+            for (int di = -1; di <= 1; ++di)
+              for (int dj = -1; dj <= 1; ++dj) {
+                const size_t r = size_t(i + di) * nj + (j + dj);
+                const uint64_t* mask = &known[r * words];
+                const int* tri = &nearestTri[r * nk];
+                const int8_t* sgn = &sign[r * nk];
+                for (int kk = k - 1; kk <= k + 1; ++kk) {
+                  if (!(mask[kk >> 6] >> (kk & 63) & 1) || (!di && !dj && kk == k)) continue;
+                  const int t = tri[kk];
+                  if (t < 0) continue;
+                  sg = sgn[kk];
+                  if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
+                  tried[ntried++] = t;
+                  const LocalTriangle& L = local[t];
+                  const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
+                  if (d2 < best) best = d2, bestTri = t;
+                }
+              }
+            const size_t x = (size_t(i) * nj + j) * nk + k;
+            dist[x] = static_cast<float>(std::sqrt(best) * h);
+            nearestTri[x] = bestTri >= 0 ? bestTri : -3;  // none found: stays known, unstored
+            sign[x] = sg;
+          }
       }
     });
-    for (size_t n = 0; n < next.size(); ++n) {
-      dist[next[n]] = nd[n];
-      nearestTri[next[n]] = nt[n] >= 0 ? nt[n] : -3;  // none found: never gathered again
-      sign[next[n]] = ns[n];
-    }
-    front.swap(next);
+    bool grew = false;
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j) {
+        const size_t r = (size_t(i) * dim[1] + j) * words;
+        for (int w = 0; w < words; ++w)
+          if (fresh[r + w]) {
+            known[r + w] |= fresh[r + w];
+            grew = true;
+            kLo[0] = std::min(kLo[0], i), kHi[0] = std::max(kHi[0], i);
+            kLo[1] = std::min(kLo[1], j), kHi[1] = std::max(kHi[1], j);
+          }
+      }
+    if (!grew) break;
   }
 
   // The stored voxels in index order, each i-plane counted and then filled in parallel.
@@ -346,14 +396,27 @@ VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
   }
   // Every part's dense block may be alive at once (parts run in parallel).
   double denseVoxels = 0;
-  for (int b : withGeometry) denseVoxels += partBlock(sk.bones[b], parts[b], h, s).voxels();
+  std::vector<std::pair<double, int>> bySize;  // largest block first
+  for (int b : withGeometry) {
+    const double v = partBlock(sk.bones[b], parts[b], h, s).voxels();
+    denseVoxels += v;
+    bySize.push_back({-v, b});
+  }
   checkVoxelBudget(denseVoxels, s.voxelBudget, s.rigPath, "--resolution");
+  std::sort(bySize.begin(), bySize.end());
   PartGridWriter writer;
-  // Parts in parallel, each also parallel inside (TBB nests without oversubscribing).
-  tbb::parallel_for(size_t(0), withGeometry.size(), [&](size_t i) {
-    int b = withGeometry[i];
-    writer.add(voxelizePartMesh(sk.bones[b], b, parts[b], h, s));
-  });
+  // Parts in parallel, each also parallel inside (TBB nests without oversubscribing). The
+  // largest part (a head, a torso) is most of the time: started first, the others fill
+  // the other threads around it instead of leaving it to run alone at the end.
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, bySize.size(), 1),
+      [&](const auto& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+          const int b = bySize[i].second;
+          writer.add(voxelizePartMesh(sk.bones[b], b, parts[b], h, s));
+        }
+      },
+      tbb::simple_partitioner());
   writer.write(s.outputPath, info);
   res.grids = static_cast<int>(withGeometry.size());
   res.partsWithoutGeometry = static_cast<int>(info.bonesWithoutGeometry.size());
