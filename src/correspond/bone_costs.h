@@ -118,7 +118,8 @@ enum class VoidRule {
 struct CostSettings {
   // Terms of supplement Eq. 1, each weighted 1 when on (Table 1's ablation switches).
   bool length = true, position = true, level = true, octant = true;
-  /// Weights of the terms when on. The paper weights all four by 1.
+  /// Weights of the terms when on. The paper weights all four by 1. Measured against the
+  /// spine-frame defaults: level weight 0.5 13/21 (93.0%), 0.25 13/21 (92.7%).
   double lengthWeight = 1, positionWeight = 1, levelWeight = 1, octantWeight = 1;
   bool branchTerm = true;  ///< supplement Eq. 2
   /// The authors' extra leaf-to-leaf term: cosine distance of the bone directions in
@@ -164,7 +165,15 @@ struct CostSettings {
   /// Measured: α·L 12/21 (90.6%), round(α)·L 12/21 (90.5%) — rounding alone changes
   /// nothing measurable — and the authors' (1 + round α)·L with α = 5 for two large
   /// skeletons 13/21 (90.8%). With the paper's α, two 28-bone rigs get α = 0.1 and
-  /// voiding a bone is nearly free.
+  /// voiding a bone is nearly free. Also measured against the spine-frame defaults, to
+  /// make voiding a spider leg (factor 7, α·L about 17) less decisive, none kept: the
+  /// factor capped at 2, 3 or 4 12/21 (92.1%, 92.6%, 92.6%), at 5 unchanged; at least 2
+  /// or 3 (fox->llama gets 1) unchanged; each bone's void length capped at k times the
+  /// other skeleton's longest bone, k = 0.5, 1, 1.5, 2: 11, 13, 13, 13 of 21 (89.1% to
+  /// 93.0%), or at k times its mean bone, k = 1 to 4: 11, 13, 13, 13 (90.1% to 92.5%);
+  /// bones without part geometry (the spider's leg bases, jaw bases, Body.001) voided at
+  /// 0, 0.25 or 0.5 of their length 13/21 (93.4%, 93.5%, 93.5%). No spider pair becomes
+  /// right.
   VoidRule voidRule = VoidRule::Authors;
   double c1 = -0.05, c2 = 0.15, c3 = 1.5;  ///< supplement §1.3 regression
   /// Lets a leaf pair 1-to-1 with a branch, whose children then go to void; Xu et al.'s
@@ -178,7 +187,12 @@ struct CostSettings {
   /// A branch bone skipped by the recursion (it goes to void while its children are
   /// matched) costs α·L of its own, like a leaf; in Xu et al. skipping is free, which
   /// lets a chain drop its top bone to save a level difference. Measured: on 13/21
-  /// (90.8%), off 9/21 (87.2%).
+  /// (90.8%), off 9/21 (87.2%). Against the spine-frame defaults, skipping a bone with
+  /// one child (a chain bone, which Algorithm 1 later joins to a pair) at half or none of
+  /// that charge: 13/21 (93.5%), 12/21 (90.2%); with LevelRule::Skips 13/21 (93.2%),
+  /// 13/21 (91.8%), and also free of the skip's level charge 12/21 (91.3%), 8/21 (88.0%).
+  /// Voiding a subtree at the sum over its leaves only (Xu et al.; its branch bones
+  /// free): 11/21 (91.7%).
   bool chargeSkippedBranches = true;
   /// Post-processing: void runs between two pairs join the parent's pair (see
   /// groupVoidChains).
@@ -213,7 +227,8 @@ struct CostSettings {
   /// tail pairs with the horse's hind leg, both three bones deep). Measured: 9/21
   /// (81.3%), with LevelRule::Skips 10/21 (84.1%): pairing now costs more than voiding
   /// (α·L ≈ 0.2 a bone against integer level and octant terms), so whole limbs go to
-  /// void. Off.
+  /// void. Against the spine-frame defaults, Eq. 1 at weight 0.1, 0.25 or 0.5 for branch
+  /// pairs: 12/21 (92.6%), 12/21 (93.3%), 9/21 (88.8%). Off.
   bool branchPairsPayEqOne = false;
   NormaliseSettings normalise;
 };

@@ -24,12 +24,24 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // Regression floor at the measured level (13/21, 1103/1179 bones = 93.6%). The issue's
   // target (90% of pairs fully right) is NOT met: the four spider pairs and the four
   // pairs of a Quaternius quadruped with another rig fail under every setting in
-  // decisions_test.cpp. In the quadruped pairs a chain one bone longer on one side is
-  // aligned from the top by the level term (the mannequin's chest and the fox's second
-  // spine bone pair with the horse's Neck; the fox's tail base with the horse's Back);
-  // in the spider pairs voiding a spider leg (about 2.4 heights long, α·L up to 17) costs
-  // more than sending the biped's spine to a leg and the spider's head or abdomen to
-  // void. Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair.
+  // decisions_test.cpp and the variants noted in bone_costs.h. The quadrupeds' front
+  // legs hang from Body, not from the bone before the neck, so the other rig's arm fork
+  // has no counterpart and its head chain is aligned from the top: the labelled answer
+  // costs more (fox->horse 9.58 against 8.60: a level on the head and 0.55 for skipping
+  // b_Spine01_02, against 0.57 for voiding b_Head_05; knight->llama 11.57 against 9.92,
+  // its Head-Head pair alone 4.37 with two levels). The fox's tail base pairs with the
+  // horse's Back (labelled torso) even in the labelled head chain; the llama has no
+  // tail, and at void factor 1 (24 bones each) pairing the fox's tail with a hind leg
+  // (0.60) beats voiding it (0.76), the displaced leg taking the llama's Hips-Torso. In
+  // the spider pairs a biped's neck lies under its spine, so while the spine pairs
+  // one-to-one with the abdomen (cesium->spider: 144.5 against 134.7 for the spine on a
+  // leg) the neck cannot reach the spider's head; only flattening the chest fork can,
+  // and then the neck takes the abdomen chain, because pairing the spider's head voids
+  // both jaw chains (a recursion that let the flattened fork's skipped spine pair with a
+  // chain on the other side was measured at 12/21: the spine took a spider leg, and the
+  // mannequin's spine the toy character's arm). Explain.DISABLED_LabelledPairs prints the
+  // wrong bones and the terms
+  // of each pair.
   EXPECT_GE(score.pairsRight, 13);
   EXPECT_GE(score.boneAccuracy(), 0.935);
 }
