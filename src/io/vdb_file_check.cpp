@@ -1,11 +1,16 @@
 #include "io/vdb_file_check.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
-#include <vector>
+#include <filesystem>
+#include <string>
 
 #include "core/errors.h"
-#include "io/file_bytes.h"
 #include "io/vdb_file_id.h"
 
 namespace charmix {
@@ -20,34 +25,34 @@ constexpr uint32_t kFirstVersion = 218;  // UUID stored as 36 ASCII characters
 constexpr uint32_t kLastVersion = 224;   // OpenVDB 10
 constexpr uint32_t kSelectiveCompression = 220, kNodeMaskCompression = 222;
 
-/// A bounded reader over the file's bytes: a read past the end is an InputError naming
-/// what was being read, never a read of memory outside the file.
+/// A bounded reader over the file: a read past the end is an InputError naming what was
+/// being read. Reads the few bytes of each header and descriptor where they lie (pread):
+/// the grids between them are only hashed, streamed (vdb_file_id.h), as reading the
+/// whole file into memory first cost a blend frame 25-33 ms for its two 7-9 MB parts files.
 class Cursor {
  public:
-  Cursor(const FileView& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
+  Cursor(int fd, uint64_t size, const std::string& path) : fd_(fd), size_(size), path_(path) {}
   size_t pos() const { return pos_; }
-  size_t size() const { return bytes_.size(); }
+  size_t size() const { return size_; }
 
   void need(uint64_t n, const std::string& what) const {
-    if (n > bytes_.size() - pos_)
+    if (n > size_ - pos_)
       throw InputError(path_, what,
-                       "truncated: the file has " + std::to_string(bytes_.size()) +
+                       "truncated: the file has " + std::to_string(size_) +
                            " bytes, reading it needs at least " + std::to_string(pos_ + n));
   }
   template <typename T>
   T read(const std::string& what) {
-    need(sizeof(T), what);
     T v;
-    std::memcpy(&v, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
+    bytes(&v, sizeof(T), what);
     return v;
   }
   /// OpenVDB's string: uint32 length, then the characters.
   std::string readString(const std::string& what) {
     const uint32_t n = read<uint32_t>(what);
+    std::string s(n, '\0');  // n is within the file (need() in bytes())
     need(n, what);
-    std::string s(reinterpret_cast<const char*>(bytes_.data() + pos_), n);
-    pos_ += n;
+    bytes(s.data(), n, what);
     return s;
   }
   void skip(uint64_t n, const std::string& what) {
@@ -55,15 +60,29 @@ class Cursor {
     pos_ += n;
   }
   void seek(int64_t to, const std::string& what) {
-    if (to < 0 || static_cast<uint64_t>(to) > bytes_.size())
+    if (to < 0 || static_cast<uint64_t>(to) > size_)
       throw InputError(path_, what,
                        "truncated: offset " + std::to_string(to) + " is past the end (" +
-                           std::to_string(bytes_.size()) + " bytes)");
+                           std::to_string(size_) + " bytes)");
     pos_ = static_cast<size_t>(to);
   }
 
  private:
-  const FileView& bytes_;
+  void bytes(void* out, size_t n, const std::string& what) {
+    need(n, what);
+    for (size_t got = 0; got < n;) {
+      const ssize_t r = ::pread(fd_, static_cast<char*>(out) + got, n - got, static_cast<off_t>(pos_ + got));
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) throw InputError(path_, what, std::string("read failed: ") + std::strerror(errno));
+      if (r == 0)  // cut short since it was measured
+        throw InputError(path_, what, "truncated: the file ends at byte " + std::to_string(pos_ + got));
+      got += size_t(r);
+    }
+    pos_ += n;
+  }
+
+  int fd_;
+  uint64_t size_;
   const std::string& path_;
   size_t pos_ = 0;
 };
@@ -81,10 +100,20 @@ void skipMetadata(Cursor& c, const std::string& what) {
 }  // namespace
 
 void checkVdbFile(const std::string& path) {
-  const FileView bytes(path);
-  Cursor c(bytes, path);
-  if (bytes.size() < 8)
-    throw InputError(path, "", "truncated: " + std::to_string(bytes.size()) +
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(path, "", std::string("cannot read: ") + std::strerror(errno));
+  const uint64_t size = st.st_size > 0 ? static_cast<uint64_t>(st.st_size) : 0;
+  Cursor c(fd, size, path);
+  if (size < 8)
+    throw InputError(path, "", "truncated: " + std::to_string(size) +
                                    " bytes, too short for an OpenVDB header");
   if (c.read<int64_t>("header") != kMagic)
     throw InputError(path, "", "not an OpenVDB file (no VDB magic number)");
@@ -129,7 +158,7 @@ void checkVdbFile(const std::string& path) {
   }
   // The layout is checked first so that a truncated file is reported with where it was
   // cut; the id then catches what the layout cannot see: bytes changed inside a grid.
-  if (checkVdbFileId(bytes.data(), bytes.size()) == VdbFileId::kMismatch)
+  if (checkVdbFileId(fd, path) == VdbFileId::kMismatch)
     throw InputError(path, "",
                      "corrupt: its bytes do not match the checksum charmix stored in its "
                      "file id (truncated or modified after it was written)");

@@ -8,7 +8,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <vector>
+#include <memory>
+#include <string>
 
 #include "core/errors.h"
 #include "core/content_hash.h"
@@ -39,34 +40,49 @@ std::string asUuid(std::string hex) {
          hex.substr(16, 4) + "-" + hex.substr(20, 12);
 }
 
-/// The version-8 UUID of `bytes`: the content hash of every byte outside the UUID field.
-std::string contentId(const unsigned char* bytes, size_t size) {
-  ContentHash h;
-  h.update(bytes, kUuidOffset);
-  h.update(bytes + kUuidOffset + kUuidSize, size - kUuidOffset - kUuidSize);
-  return asUuid(h.hexDigest());
-}
-
-/// The id files written before the content hash carried: the same from SHA-256.
-std::string legacyContentId(const unsigned char* bytes, size_t size) {
-  Sha256 sha;
-  sha.update(bytes, kUuidOffset);
-  sha.update(bytes + kUuidOffset + kUuidSize, size - kUuidOffset - kUuidSize);
-  return asUuid(sha.hexDigest().substr(0, 32));
-}
-
 bool hasUuidHeader(const unsigned char* bytes, size_t size) {
   return size >= kUuidOffset + kUuidSize && std::memcmp(bytes, kMagic, 4) == 0 &&
          looksLikeUuid(bytes + kUuidOffset);
 }
 
+/// Streams the file open on `fd`, from its start, through `hash`: every byte but the
+/// UUID field's (the id is the hash of all the others), in 1 MiB pieces into one buffer (reading a
+/// whole 7.6 MB parts file into a fresh buffer, its pages faulted in, cost more than
+/// hashing it). The header, up to the UUID's end, is copied to `header`; returns how many
+/// of its bytes the file had. `fail(why)` must throw.
+template <class Hash, class Fail>
+size_t hashOutsideUuid(int fd, Hash& hash, unsigned char* header, const Fail& fail) {
+  constexpr size_t kPiece = size_t(1) << 20;
+  std::unique_ptr<unsigned char[]> piece(new unsigned char[kPiece]);
+  size_t offset = 0, headerHave = 0;
+  for (;;) {
+    const ssize_t n = ::pread(fd, piece.get(), kPiece, static_cast<off_t>(offset));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(std::string("cannot read: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    for (size_t i = 0; i < size_t(n);) {
+      const size_t at = offset + i;
+      if (at < kUuidOffset + kUuidSize) {
+        const size_t upto = std::min(size_t(n) - i, kUuidOffset + kUuidSize - at);
+        std::memcpy(header + at, piece.get() + i, upto);
+        headerHave = at + upto;
+        if (at < kUuidOffset) hash.update(piece.get() + i, std::min(upto, kUuidOffset - at));
+        i += upto;
+      } else {
+        hash.update(piece.get() + i, size_t(n) - i);
+        i = size_t(n);
+      }
+    }
+    offset += size_t(n);
+  }
+  return headerHave;
+}
+
 }  // namespace
 
 void stampVdbFileId(const std::string& path) {
-  // Streamed through the hash in 1 MiB pieces on one descriptor: reading the whole file
-  // into a fresh buffer first (its pages zeroed and faulted in) cost a 7.6 MB parts file
-  // 40 ms, more than hashing it.
-  std::vector<unsigned char> piece(size_t(1) << 20);
   int fd = ::open(path.c_str(), O_RDWR);
   if (fd < 0) throw IoError(path, std::string("cannot reopen: ") + std::strerror(errno));
   struct Closer {  // closes on every way out, an exception included
@@ -77,32 +93,8 @@ void stampVdbFileId(const std::string& path) {
   } closer{fd};
   auto fail = [&](const std::string& why) { throw IoError(path, why); };
   ContentHash h;
-  size_t offset = 0;
   unsigned char header[kUuidOffset + kUuidSize];
-  size_t headerHave = 0;
-  for (;;) {
-    const ssize_t n = ::read(fd, piece.data(), piece.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(std::string("cannot reread: ") + std::strerror(errno));
-    }
-    if (n == 0) break;
-    // Every byte but the UUID field's goes into the hash, as contentId() does.
-    for (size_t i = 0; i < size_t(n);) {
-      const size_t at = offset + i;
-      if (at < kUuidOffset + kUuidSize) {
-        const size_t upto = std::min(size_t(n) - i, kUuidOffset + kUuidSize - at);
-        std::memcpy(header + at, piece.data() + i, upto);
-        headerHave = at + upto;
-        if (at < kUuidOffset) h.update(piece.data() + i, std::min(upto, kUuidOffset - at));
-        i += upto;
-      } else {
-        h.update(piece.data() + i, size_t(n) - i);
-        i = size_t(n);
-      }
-    }
-    offset += size_t(n);
-  }
+  const size_t headerHave = hashOutsideUuid(fd, h, header, fail);
   if (!hasUuidHeader(header, headerHave)) fail("not an OpenVDB file with a UUID header");
   const std::string uuid = asUuid(h.hexDigest());
   const ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
@@ -113,14 +105,21 @@ void stampVdbFileId(const std::string& path) {
     throw IoError(path, std::string("cannot rewrite the file id: ") + std::strerror(err));
 }
 
-VdbFileId checkVdbFileId(const unsigned char* bytes, size_t size) {
-  if (!hasUuidHeader(bytes, size)) return VdbFileId::kNone;
-  const char* stored = reinterpret_cast<const char*>(bytes + kUuidOffset);
+VdbFileId checkVdbFileId(int fd, const std::string& path) {
+  auto fail = [&](const std::string& why) { throw InputError(path, "", why); };
+  unsigned char header[kUuidOffset + kUuidSize];
+  ContentHash h;
+  const size_t headerHave = hashOutsideUuid(fd, h, header, fail);
+  if (!hasUuidHeader(header, headerHave)) return VdbFileId::kNone;
+  const char* stored = reinterpret_cast<const char*>(header + kUuidOffset);
   if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
-  if (contentId(bytes, size).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
+  if (asUuid(h.hexDigest()).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
   // A file from before the content hash is checked the slow way, and only then.
-  return legacyContentId(bytes, size).compare(0, kUuidSize, stored, kUuidSize) == 0 ? VdbFileId::kMatches
-                                                                               : VdbFileId::kMismatch;
+  Sha256 sha;
+  hashOutsideUuid(fd, sha, header, fail);
+  return asUuid(sha.hexDigest().substr(0, 32)).compare(0, kUuidSize, stored, kUuidSize) == 0
+             ? VdbFileId::kMatches
+             : VdbFileId::kMismatch;
 }
 
 }  // namespace charmix

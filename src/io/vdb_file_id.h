@@ -23,7 +23,9 @@ enum class VdbFileId {
   kMismatch,  ///< charmix's id, but the other bytes are not those it was derived from
 };
 
-/// Checks `bytes` (a whole OpenVDB file) against the id stampVdbFileId() gave them.
-VdbFileId checkVdbFileId(const unsigned char* bytes, size_t size);
+/// Checks the OpenVDB file open on `fd` (named `path` in errors) against the id
+/// stampVdbFileId() gave it, streaming its bytes through the hash.
+/// @throws InputError when it cannot be read.
+VdbFileId checkVdbFileId(int fd, const std::string& path);
 
 }  // namespace charmix

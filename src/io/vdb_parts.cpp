@@ -132,7 +132,11 @@ void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
   AtomicFile out(path);
   try {
     openvdb::io::File file(out.tempPath());
-    file.setCompression(openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK);
+    // No Blosc: distance values barely compress (a 128-voxel KayKit character 8.8 MB
+    // raw, 7.1 MB with Blosc), and compressing each 512-value leaf on its own doubled
+    // the write (26 -> 50 ms), the stage's one serial step. Readers are unaffected (the
+    // blend's frame reads either in the same time).
+    file.setCompression(openvdb::io::COMPRESS_ACTIVE_MASK);
     file.write(impl_->grids, meta);
     file.close();
   } catch (const std::exception& e) {
