@@ -51,15 +51,18 @@ void removeStaleTemps(const std::filesystem::path& p) {
 
 }  // namespace
 
-FileView::FileView(const std::string& path) {
+InputFile::InputFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+  fd_ = ::open(path.c_str(), O_RDONLY);
+  if (fd_ < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+}
+
+InputFile::~InputFile() { ::close(fd_); }
+
+FileView::FileView(const std::string& path) {
+  const InputFile file(path);
+  const int fd = file.fd();
   // Block reads (a byte-at-a-time iterator cost more than hashing the bytes): the size
   // fstat reports is only a first guess, so pipes and growing files read whole too, in
   // doubling pieces.

@@ -13,6 +13,20 @@ namespace charmix {
 /// The bytes of `path` (a FileView's, copied). @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
+/// An input file open for reading: its descriptor, closed on destruction.
+class InputFile {
+ public:
+  /// @throws InputError naming the file when it is a folder or cannot be opened.
+  explicit InputFile(const std::string& path);
+  ~InputFile();
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  int fd() const { return fd_; }
+
+ private:
+  int fd_ = -1;
+};
+
 /// A whole file's bytes, read-only, for large inputs that are only looked at: read into a
 /// buffer that is not zeroed first (filling a vector zeroes it, and reading an 8 MB parts
 /// file so cost a blend frame 9 % of its CPU). Not a mapping: a file cut short by another

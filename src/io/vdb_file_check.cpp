@@ -1,16 +1,15 @@
 #include "io/vdb_file_check.h"
 
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
-#include <filesystem>
 #include <string>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 #include "io/vdb_file_id.h"
 
 namespace charmix {
@@ -100,14 +99,8 @@ void skipMetadata(Cursor& c, const std::string& what) {
 }  // namespace
 
 void checkVdbFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+  const InputFile file(path);
+  const int fd = file.fd();
   struct stat st {};
   if (::fstat(fd, &st) != 0) throw InputError(path, "", std::string("cannot read: ") + std::strerror(errno));
   const uint64_t size = st.st_size > 0 ? static_cast<uint64_t>(st.st_size) : 0;
