@@ -49,8 +49,8 @@ class Cursor {
   /// OpenVDB's string: uint32 length, then the characters.
   std::string readString(const std::string& what) {
     const uint32_t n = read<uint32_t>(what);
-    std::string s(n, '\0');  // n is within the file (need() in bytes())
-    need(n, what);
+    need(n, what);  // before allocating: a corrupt length may say 4 GB
+    std::string s(n, '\0');
     bytes(s.data(), n, what);
     return s;
   }

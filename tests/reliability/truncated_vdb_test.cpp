@@ -127,5 +127,27 @@ TEST(TruncatedVdb, CheckRejectsChangedByteInsideGrid) {
   }
 }
 
+/// A string length that a damaged file gives as 4 GB is refused against the file's size,
+/// naming the descriptor: the first grid's name, after the 57-byte header, the file
+/// metadata's entry count (none in a frame) and the grid count.
+TEST(TruncatedVdb, CheckRejectsAHugeStringLengthNamingTheDescriptor) {
+  std::string bytes = testing::readText(testing::baseChain() + "/frame.vdb");
+  ASSERT_GT(bytes.size(), 69u);
+  ASSERT_EQ(bytes.substr(57, 4), std::string(4, '\0')) << "the frame has file metadata";
+  const unsigned char huge[4] = {0xf0, 0xff, 0xff, 0xff};
+  bytes.replace(65, 4, reinterpret_cast<const char*>(huge), 4);
+  TempDir tmp;
+  const std::string path = tmp.file("huge.vdb");
+  testing::writeText(path, bytes);
+  try {
+    checkVdbFile(path);
+    ADD_FAILURE() << "a 4 GB string length passed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("grid descriptor 0"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace charmix
