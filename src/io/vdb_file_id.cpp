@@ -111,15 +111,14 @@ VdbFileId checkVdbFileId(int fd, const std::string& path) {
   ContentHash h;
   const size_t headerHave = hashOutsideUuid(fd, h, header, fail);
   if (!hasUuidHeader(header, headerHave)) return VdbFileId::kNone;
-  const char* stored = reinterpret_cast<const char*>(header + kUuidOffset);
+  // A copy: the second pass below reads the header again.
+  const std::string stored(reinterpret_cast<const char*>(header + kUuidOffset), kUuidSize);
   if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
-  if (asUuid(h.hexDigest()).compare(0, kUuidSize, stored, kUuidSize) == 0) return VdbFileId::kMatches;
+  if (asUuid(h.hexDigest()) == stored) return VdbFileId::kMatches;
   // A file from before the content hash is checked the slow way, and only then.
   Sha256 sha;
   hashOutsideUuid(fd, sha, header, fail);
-  return asUuid(sha.hexDigest().substr(0, 32)).compare(0, kUuidSize, stored, kUuidSize) == 0
-             ? VdbFileId::kMatches
-             : VdbFileId::kMismatch;
+  return asUuid(sha.hexDigest().substr(0, 32)) == stored ? VdbFileId::kMatches : VdbFileId::kMismatch;
 }
 
 }  // namespace charmix
