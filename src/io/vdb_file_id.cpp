@@ -46,9 +46,9 @@ bool hasUuidHeader(const unsigned char* bytes, size_t size) {
 }
 
 /// Streams the file open on `fd`, from its start, through `hash`: every byte but the
-/// UUID field's (the id is the hash of all the others), in 1 MiB pieces into one buffer (reading a
-/// whole 7.6 MB parts file into a fresh buffer, its pages faulted in, cost more than
-/// hashing it). The header, up to the UUID's end, is copied to `header`; returns how many
+/// UUID field's (the id is the hash of all the others), in 1 MiB pieces into one buffer
+/// (reading a whole 7.6 MB parts file into a fresh buffer, its pages faulted in, cost
+/// more than hashing it). The header, up to the UUID's end, is copied to `header`; returns how many
 /// of its bytes the file had. `fail(why)` must throw.
 template <class Hash, class Fail>
 size_t hashOutsideUuid(int fd, Hash& hash, unsigned char* header, const Fail& fail) {
@@ -107,13 +107,16 @@ void stampVdbFileId(const std::string& path) {
 
 VdbFileId checkVdbFileId(int fd, const std::string& path) {
   auto fail = [&](const std::string& why) { throw InputError(path, "", why); };
+  // The header first: a file without charmix's id is not worth hashing.
   unsigned char header[kUuidOffset + kUuidSize];
-  ContentHash h;
-  const size_t headerHave = hashOutsideUuid(fd, h, header, fail);
-  if (!hasUuidHeader(header, headerHave)) return VdbFileId::kNone;
-  // A copy: the second pass below reads the header again.
+  ssize_t got;
+  while ((got = ::pread(fd, header, sizeof header, 0)) < 0 && errno == EINTR) {}
+  if (got < 0) fail(std::string("cannot read: ") + std::strerror(errno));
+  if (!hasUuidHeader(header, size_t(got))) return VdbFileId::kNone;
   const std::string stored(reinterpret_cast<const char*>(header + kUuidOffset), kUuidSize);
   if (stored[14] != '8') return VdbFileId::kForeign;  // the UUID's version digit
+  ContentHash h;
+  hashOutsideUuid(fd, h, header, fail);
   if (asUuid(h.hexDigest()) == stored) return VdbFileId::kMatches;
   // A file from before the content hash is checked the slow way, and only then.
   Sha256 sha;

@@ -78,8 +78,6 @@ double TriangleBvh::triangleDistance2(int t, Vec3 q) const {
   return pointTriangleDistance2(q, pos_[f[0]], pos_[f[1]], pos_[f[2]]);
 }
 
-double TriangleBvh::triangleDistance(int t, Vec3 q) const { return std::sqrt(triangleDistance2(t, q)); }
-
 double TriangleBvh::distance(Vec3 q, int* nearest) const {
   if (nearest) *nearest = -1;
   if (tris_.empty()) return std::numeric_limits<double>::infinity();

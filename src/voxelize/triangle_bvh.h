@@ -14,7 +14,8 @@
 namespace charmix {
 
 /// Squared distance from `q` to the triangle abc (Voronoi regions of its vertices, edges
-/// and face, in that order; Ericson, Real-Time Collision Detection §5.1.5). Inline: the voxelizer calls it millions of times a part.
+/// and face, in that order; Ericson, Real-Time Collision Detection §5.1.5). Inline: the
+/// voxelizer calls it millions of times a part.
 inline double pointTriangleDistance2(Vec3 q, Vec3 a, Vec3 b, Vec3 c) {
   Vec3 ab = b - a, ac = c - a, ap = q - a;
   double d1 = dot(ab, ap), d2 = dot(ac, ap);
@@ -50,8 +51,6 @@ class TriangleBvh {
   /// Same, also giving the index of the nearest triangle (into the input's triangles;
   /// the lowest index among equally near ones).
   double distance(Vec3 q, int* nearest) const;
-  /// Distance from `q` to triangle `t` alone.
-  double triangleDistance(int t, Vec3 q) const;
   /// Generalised winding number at `q`: ~1 inside a closed, outward-oriented surface,
   /// ~0 outside, fractional near holes. `beta` is the far-field accuracy parameter: a node
   /// whose bounding sphere of radius r lies beyond beta*r uses its dipole term.

@@ -1,6 +1,5 @@
 #include "voxelize/voxelize.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -265,9 +264,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
         std::fill(row, row + words, 0);
         for (int di = -1; di <= 1; ++di)
           for (int dj = -1; dj <= 1; ++dj) {
-            const int a = i + di, b = j + dj;
-            if (a < 0 || b < 0 || a >= dim[0] || b >= dim[1]) continue;
-            const uint64_t* src = &known[(size_t(a) * dim[1] + b) * words];
+            const uint64_t* src = &known[(size_t(i + di) * dim[1] + (j + dj)) * words];
             for (int w = 0; w < words; ++w) {
               const uint64_t lower = w > 0 ? src[w - 1] >> 63 : 0;
               const uint64_t upper = w + 1 < words ? src[w + 1] << 63 : 0;
