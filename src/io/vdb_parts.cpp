@@ -5,6 +5,7 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 #include <openvdb/tools/SignedFloodFill.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <climits>
@@ -67,11 +68,35 @@ openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(background);
   grid->setTransform(partTransform(b.head, b.frame, b.voxelSize, origin));
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
-  {
-    auto acc = grid->getAccessor();
-    for (size_t i = 0; i < b.ijk.size(); ++i)
-      acc.setValue(openvdb::Coord(b.ijk[i][0], b.ijk[i][1], b.ijk[i][2]), b.values[i]);
-  }
+  // Leaves built in parallel from the block's 8^3 bricks (a voxel at a time through an
+  // accessor was the stage's longest serial step), then linked into the tree in order.
+  using Leaf = openvdb::FloatTree::LeafNodeType;
+  const int n[3] = {(b.dim[0] + 7) / 8, (b.dim[1] + 7) / 8, (b.dim[2] + 7) / 8};
+  const int words = b.rowWords();
+  std::vector<std::vector<Leaf*>> leaves(n[0]);
+  std::vector<Box> solids(n[0]);  // the inside voxels' box, bone-local world units
+  tbb::parallel_for(0, n[0], [&](int bi) {
+    for (int bj = 0; bj < n[1]; ++bj)
+      for (int bk = 0; bk < n[2]; ++bk) {
+        Leaf* leaf = nullptr;
+        for (int i = bi * 8; i < std::min(b.dim[0], bi * 8 + 8); ++i)
+          for (int j = bj * 8; j < std::min(b.dim[1], bj * 8 + 8); ++j) {
+            const size_t r = size_t(i) * b.dim[1] + j;
+            // The brick's 8 voxels of the row share a word (8 divides 64).
+            uint64_t bits = b.stored[r * words + (bk >> 3)] >> ((bk * 8) & 63) & 0xff;
+            for (; bits; bits &= bits - 1) {
+              const int k = bk * 8 + __builtin_ctzll(bits);
+              const float v = b.values[r * b.dim[2] + k];
+              if (!leaf) leaf = new Leaf(openvdb::Coord(bi * 8, bj * 8, bk * 8), background, false);
+              leaf->setValueOn(Leaf::coordToOffset(openvdb::Coord(i, j, k)), v);
+              if (v < 0) solids[bi].extend((Vec3{double(i), double(j), double(k)} + origin) * b.voxelSize);
+            }
+          }
+        if (leaf) leaves[bi].push_back(leaf);
+      }
+  });
+  for (auto& plane : leaves)
+    for (Leaf* leaf : plane) grid->tree().addLeaf(leaf);
   // Inactive voxels inside the band's closed surface become -background.
   openvdb::tools::signedFloodFill(grid->tree());
   grid->setName(b.bone);
@@ -85,9 +110,8 @@ openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
   grid->insertMeta("index_origin", openvdb::Vec3DMetadata(toVdb(origin)));
   // The solid's box: the band's inside voxels enclose every deeper one.
   Box solid;
-  for (size_t i = 0; i < b.ijk.size(); ++i)
-    if (b.values[i] < 0)
-      solid.extend((Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])} + origin) * b.voxelSize);
+  for (const Box& s : solids)
+    if (!s.empty()) solid.extend(s.min), solid.extend(s.max);
   if (!solid.empty()) {
     grid->insertMeta("solid_min", openvdb::Vec3DMetadata(toVdb(solid.min)));
     grid->insertMeta("solid_max", openvdb::Vec3DMetadata(toVdb(solid.max)));
@@ -97,6 +121,12 @@ openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
 }
 
 }  // namespace
+
+size_t PartBand::storedCount() const {
+  size_t n = 0;
+  for (uint64_t w : stored) n += __builtin_popcountll(w);
+  return n;
+}
 
 void PartGridWriter::add(const PartBand& b) {
   openvdb::FloatGrid::Ptr grid = bandToGrid(b);

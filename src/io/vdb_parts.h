@@ -12,19 +12,23 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/math.h"
 #include "core/skeleton.h"
-#include "core/uninitialized_vector.h"
 
 namespace charmix {
 
 inline constexpr const char* kPartsFormat = "charmix.parts/1";
 
-/// One part's narrow band, in the part grid's index space.
+/// One part's field on the dense block of voxels about it, in the part grid's index
+/// space: block voxel (i, j, k) is grid index (i, j, k), at offset (i * dim[1] + j) * dim[2]
+/// + k of `values`. Dense because the voxelizer computes it so: copying it out as a list
+/// of voxels cost more than building the grid from it (every page first touched costs a
+/// fault on the machines this runs on).
 struct PartBand {
   std::string bone;
   int boneIndex = -1;
@@ -36,9 +40,18 @@ struct PartBand {
   /// non-negative keeps each grid under one root child (a part straddling index 0 would
   /// allocate eight top-level nodes, ~2 MB).
   std::array<int, 3> indexOrigin{0, 0, 0};
-  /// Voxel indices (index space of the grid); resize leaves new elements unset.
-  UninitializedVector<std::array<int, 3>> ijk;
-  UninitializedVector<float> values;  ///< signed distances, world units (negative inside)
+  std::array<int, 3> dim{0, 0, 0};  ///< the block's size in voxels
+  /// Signed distance per block voxel, world units, negative inside; set only where
+  /// `stored` has the voxel's bit.
+  std::unique_ptr<float[]> values;
+  /// One bit per block voxel: row (i, j) is the rowWords() words from (i * dim[1] + j) *
+  /// rowWords(), voxel k bit k % 64 of word k / 64.
+  std::vector<uint64_t> stored;
+  int rowWords() const { return (dim[2] + 63) / 64; }
+  bool isStored(int i, int j, int k) const {
+    return stored[(size_t(i) * dim[1] + j) * rowWords() + (k >> 6)] >> (k & 63) & 1;
+  }
+  size_t storedCount() const;
   int exactBand = 3;    ///< voxels of exact distance about the surface
   int extension = 0;    ///< voxels added by closest-triangle propagation on each side
 };

@@ -117,19 +117,16 @@ double TriangleBvh::distance(Vec3 q, int* nearest) const {
   return std::sqrt(best);
 }
 
-double TriangleBvh::solidAngle(int t, Vec3 q) const {
-  // Van Oosterom & Strackee: tan(Omega/2) = a.(b x c) / (|a||b||c| + (a.b)|c| + ...).
-  const auto& f = tris_[t];
-  Vec3 a = pos_[f[0]] - q, b = pos_[f[1]] - q, c = pos_[f[2]] - q;
-  double la = length(a), lb = length(b), lc = length(c);
-  double num = dot(a, cross(b, c));
-  double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
-  return 2 * std::atan2(num, den);
-}
-
 double TriangleBvh::windingNumber(Vec3 q, double beta) const {
   if (tris_.empty()) return 0;
-  double sum = 0;
+  // Near field, Van Oosterom & Strackee: a triangle abc seen from q subtends the solid
+  // angle 2 arg(z), z = |a||b||c| + (a.b)|c| + (b.c)|a| + (c.a)|b| + i a.(b x c). The
+  // arguments are summed as the product of the z (an atan2 per triangle was half the
+  // winding number's time): `turns` counts the whole turns the product's argument
+  // wraps, the half-plane tests by sign bit as atan2's own (+0 above, -0 below).
+  double pr = 1, pi = 0;
+  int turns = 0;
+  double dipoles = 0;
   int stack[128];
   int sp = 0;
   stack[sp++] = 0;
@@ -139,17 +136,33 @@ double TriangleBvh::windingNumber(Vec3 q, double beta) const {
     double r = length(d);
     if (r > beta * n.radius && n.radius > 0) {
       // Far field: the node acts as a dipole of strength normalArea at its centre.
-      sum += dot(d, n.normalArea) / (r * r * r);
+      dipoles += dot(d, n.normalArea) / (r * r * r);
       continue;
     }
     if (n.left < 0) {
-      for (int i = n.first; i < n.first + n.count; ++i) sum += solidAngle(order_[i], q);
+      for (int i = n.first; i < n.first + n.count; ++i) {
+        const auto& f = tris_[order_[i]];
+        const Vec3 a = pos_[f[0]] - q, b = pos_[f[1]] - q, c = pos_[f[2]] - q;
+        const double la = length(a), lb = length(b), lc = length(c);
+        const double num = dot(a, cross(b, c));
+        const double den = la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb;
+        if (num == 0 && den == 0) continue;  // arg 0, and it would zero the product
+        const double nr = pr * den - pi * num, ni = pr * num + pi * den;
+        const bool up = !std::signbit(pi), zUp = !std::signbit(num), newUp = !std::signbit(ni);
+        if (up && zUp && !newUp) ++turns;        // the sum passed +pi
+        else if (!up && !zUp && newUp) --turns;  // or -pi
+        pr = nr, pi = ni;
+      }
+      // Back to a magnitude of about 1 (the z scale as the cube of the distances).
+      const double m = std::max(std::abs(pr), std::abs(pi));
+      if (m > 0) pr /= m, pi /= m;
       continue;
     }
     stack[sp++] = n.left;
     stack[sp++] = n.right;
   }
-  return sum / (4 * M_PI);
+  const double solid = 2 * (2 * M_PI * turns + std::atan2(pi, pr));
+  return (solid + dipoles) / (4 * M_PI);
 }
 
 }  // namespace charmix

@@ -67,7 +67,6 @@ class TriangleBvh {
   };
   int build(int first, int count, int depth);
   double triangleDistance2(int t, Vec3 q) const;
-  double solidAngle(int t, Vec3 q) const;
 
   std::vector<Vec3> pos_;
   std::vector<std::array<int, 3>> tris_;

@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -111,16 +112,21 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     if (L.a0[0] > L.a1[0] || L.a0[1] > L.a1[1] || L.a0[2] > L.a1[2]) continue;
     for (int sl = L.a0[0] / kSlab; sl <= L.a1[0] / kSlab; ++sl) slabTriangles[sl].push_back(static_cast<int>(t));
   }
-  // Distances and signs are read only where a nearest triangle is known: left
-  // uninitialised, their pages are touched only where stored (zero-filling and faulting in
-  // the whole block was a fifth of the stage's time).
+  // `known` holds a bit per voxel whose nearest triangle is known (rows of k, 64 voxels
+  // a word); distances and triangles are read only there, so they are left uninitialised
+  // and their pages are touched only where a voxel is reached (on this kind of machine
+  // every page first touched costs a fault; filling the block first was a fifth of the
+  // stage's time).
+  const int words = (dim[2] + 63) / 64;  // per row of k
+  const size_t rows = size_t(dim[0]) * dim[1];
+  std::vector<uint64_t> known(rows * words, 0);
+  auto knownWord = [&](int i, int j, int k) -> uint64_t& {
+    return known[(size_t(i) * dim[1] + j) * words + (k >> 6)];
+  };
+  // Unsigned distances until the signs are known, then signed: the part's values.
   std::unique_ptr<float[]> dist(new float[total]);
-  // -1: unknown; -3: reached by the extension, no triangle found (only for degenerate
-  // triangles whose distances are not finite).
-  UninitializedVector<int> nearestTri(total);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, total, size_t(1) << 16),
-                    [&](const auto& r) { std::fill(nearestTri.begin() + r.begin(), nearestTri.begin() + r.end(), -1); });
-  std::unique_ptr<int8_t[]> sign(new int8_t[total]);
+  UninitializedVector<int> nearestTri(total);  // -3: reached by the extension, no triangle
+                                               // found (degenerate triangles only)
   tbb::parallel_for(0, slabs, [&](int sl) {
     const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
     const double band2 = bandVox * bandVox;
@@ -152,7 +158,10 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
             if (d2 > band2) continue;
             const size_t c = at(i, j, k);
             const float u = static_cast<float>(std::sqrt(d2) * h);
-            if (nearestTri[c] < 0 || u < dist[c]) {
+            uint64_t& w = knownWord(i, j, k);  // a row is one slab's alone
+            const uint64_t bit = uint64_t(1) << (k & 63);
+            if (!(w & bit) || u < dist[c]) {
+              w |= bit;
               dist[c] = u;
               nearestTri[c] = t;
             }
@@ -160,9 +169,19 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
         }
     }
   });
-  std::vector<size_t> inBand;  // the band's voxels, in index order
-  for (size_t c = 0; c < total; ++c)
-    if (nearestTri[c] >= 0) inBand.push_back(c);
+  // The band's voxels in index order, numbered through each mask word's count of the
+  // ones before it (a per-voxel number array would be another 4 bytes a block voxel).
+  std::vector<uint32_t> wordStart(rows * words);
+  std::vector<size_t> inBand;
+  for (size_t w = 0; w < rows * words; ++w) {
+    wordStart[w] = static_cast<uint32_t>(inBand.size());
+    for (uint64_t bits = known[w]; bits; bits &= bits - 1)
+      inBand.push_back(w / words * dim[2] + (w % words) * 64 + __builtin_ctzll(bits));
+  }
+  auto slotOf = [&](int i, int j, int k) {
+    const size_t w = (size_t(i) * dim[1] + j) * words + (k >> 6);
+    return static_cast<int>(wordStart[w] + __builtin_popcountll(known[w] & ((uint64_t(1) << (k & 63)) - 1)));
+  };
   TriangleBvh bvh(mesh.positions, mesh.triangles);
 
   // Signs. The segment between two voxels cannot cross the surface if it lies in either
@@ -173,10 +192,6 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // (Joining voxels whose two balls together cover the segment, which is as sound on a
   // closed surface, leaves far fewer sets, but through a hole it let the KayKit
   // mannequin's toe sole pass its checks as outside: 92 voxels wrong.)
-  // Band voxel -> index in `inBand`; read only where nearestTri marks a band voxel, so
-  // left uninitialised elsewhere.
-  std::unique_ptr<int[]> slot(new int[total]);
-  for (size_t q = 0; q < inBand.size(); ++q) slot[inBand[q]] = static_cast<int>(q);
   std::vector<int> parent(inBand.size());
   for (size_t q = 0; q < parent.size(); ++q) parent[q] = static_cast<int>(q);
   auto root = [&](int q) {
@@ -184,24 +199,26 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     return q;
   };
   const double margin = 1e-6 * h;
+  // The segment's length (and margin) by its squared length in voxels, 1 to 3.
+  const double reach[4] = {0, h + margin, h * std::sqrt(2.0) + margin, h * std::sqrt(3.0) + margin};
   for (size_t q = 0; q < inBand.size(); ++q) {
     const size_t c = inBand[q];
     const auto [i, j, k] = coords(c);
+    const double dc = dist[c];
     // The 13 forward neighbours of the 26: each pair is looked at once.
     for (int di = 0; di <= 1; ++di)
       for (int dj = (di ? -1 : 0); dj <= 1; ++dj)
         for (int dk = (di || dj ? -1 : 1); dk <= 1; ++dk) {
           int a = i + di, b = j + dj, cc = k + dk;
           if (b < 0 || cc < 0 || a >= dim[0] || b >= dim[1] || cc >= dim[2]) continue;
-          const size_t y = at(a, b, cc);
-          if (nearestTri[y] < 0) continue;
-          const int other = slot[y];
-          const double len = h * std::sqrt(double(di * di + dj * dj + dk * dk));
-          if (std::max(dist[c], dist[inBand[other]]) <= len + margin) continue;
-          int ra = root(static_cast<int>(q)), rb = root(other);
+          if (!(knownWord(a, b, cc) >> (cc & 63) & 1)) continue;
+          const double len = reach[di * di + dj * dj + dk * dk];
+          if (dc <= len && dist[at(a, b, cc)] <= len) continue;
+          int ra = root(static_cast<int>(q)), rb = root(slotOf(a, b, cc));
           if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
   }
+  std::vector<uint32_t>().swap(wordStart);
   std::vector<std::vector<int>> sets;
   {
     std::vector<int> setOf(inBand.size(), -1);
@@ -215,9 +232,9 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     }
   }
   constexpr size_t kChecks = 8;
-  auto windingAt = [&](int q) {
+  auto insideAt = [&](int q) {
     const auto [i, j, k] = coords(inBand[q]);
-    return static_cast<int8_t>(bvh.windingNumber(world(i, j, k)) >= 0.5 ? -1 : 1);
+    return bvh.windingNumber(world(i, j, k)) >= 0.5;
   };
   tbb::parallel_for(size_t(0), sets.size(), [&](size_t si) {
     const std::vector<int>& set = sets[si];
@@ -226,14 +243,17 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     int far = set[0];
     for (int q : set)
       if (dist[inBand[q]] > dist[inBand[far]]) far = q;
-    int8_t sg = windingAt(far);
+    const bool inside = insideAt(far);
     bool agree = true;
     const size_t checks = std::min(kChecks, set.size());
-    for (size_t m = 1; m < checks && agree; ++m) agree = windingAt(set[m * set.size() / checks]) == sg;
+    for (size_t m = 1; m < checks && agree; ++m) agree = insideAt(set[m * set.size() / checks]) == inside;
     if (agree) {
-      for (int q : set) sign[inBand[q]] = sg;
+      if (inside)
+        for (int q : set) dist[inBand[q]] = -dist[inBand[q]];
     } else {
-      tbb::parallel_for(size_t(0), set.size(), [&](size_t m) { sign[inBand[set[m]]] = windingAt(set[m]); });
+      tbb::parallel_for(size_t(0), set.size(), [&](size_t m) {
+        if (insideAt(set[m])) dist[inBand[set[m]]] = -dist[inBand[set[m]]];
+      });
     }
   });
 
@@ -241,17 +261,15 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   // the unknown voxels among the 26 neighbours of the known ones (the band and layers up
   // to l), found for 64 voxels at a time by dilating a bit mask of the known voxels row by
   // row; each then takes its value from its known neighbours, in raster order.
-  const int words = (dim[2] + 63) / 64;  // per row of k
-  const size_t rows = size_t(dim[0]) * dim[1];
-  std::vector<uint64_t> known(rows * words, 0), fresh(rows * words, 0);
+  std::vector<uint64_t> fresh(rows * words, 0);
   int kLo[2] = {dim[0], dim[1]}, kHi[2] = {-1, -1};  // i and j range of the known voxels
   for (size_t c : inBand) {
     const auto [i, j, k] = coords(c);
-    known[(size_t(i) * dim[1] + j) * words + (k >> 6)] |= uint64_t(1) << (k & 63);
     kLo[0] = std::min(kLo[0], i), kHi[0] = std::max(kHi[0], i);
     kLo[1] = std::min(kLo[1], j), kHi[1] = std::max(kHi[1], j);
   }
   std::vector<size_t>().swap(inBand);  // the band is done with
+  std::atomic<bool> unfound{false};     // a voxel without a triangle (-3)
   for (int layer = 0; layer < out.extension && kHi[0] >= 0; ++layer) {
     // The block's padding (exactBand + extension + 1 about the mesh's box) keeps every
     // voxel the extension reaches, and its neighbours, inside the block; the ranges and
@@ -290,18 +308,23 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
             const Vec3 q{double(i), double(j), double(k)};  // as the band: voxel units, bone-local
             double best = 1e300;
             int bestTri = -1, tried[26], ntried = 0;
-            int8_t sg = 1;
+            bool inside = false;
             for (int di = -1; di <= 1; ++di)
               for (int dj = -1; dj <= 1; ++dj) {
                 const size_t r = size_t(i + di) * nj + (j + dj);
                 const uint64_t* mask = &known[r * words];
                 const int* tri = &nearestTri[r * nk];
-                const int8_t* sgn = &sign[r * nk];
-                for (int kk = k - 1; kk <= k + 1; ++kk) {
-                  if (!(mask[kk >> 6] >> (kk & 63) & 1) || (!di && !dj && kk == k)) continue;
+                const float* val = &dist[r * nk];
+                // The row's known voxels among k - 1, k, k + 1 (k itself is not known: a
+                // new voxel), as three bits; k + 1 is within the row (off its last voxel).
+                const int k0 = k - 1;
+                uint64_t near = mask[k0 >> 6] >> (k0 & 63);
+                if ((k0 & 63) > 61) near |= mask[(k0 >> 6) + 1] << (64 - (k0 & 63));
+                for (near &= 7; near; near &= near - 1) {
+                  const int kk = k0 + __builtin_ctzll(near);
                   const int t = tri[kk];
                   if (t < 0) continue;
-                  sg = sgn[kk];
+                  inside = std::signbit(val[kk]);  // the last such neighbour's side
                   if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
                   tried[ntried++] = t;
                   const LocalTriangle& L = local[t];
@@ -310,9 +333,10 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
                 }
               }
             const size_t x = (size_t(i) * nj + j) * nk + k;
-            dist[x] = static_cast<float>(std::sqrt(best) * h);
+            const float u = static_cast<float>(std::sqrt(best) * h);
+            dist[x] = inside ? -u : u;
             nearestTri[x] = bestTri >= 0 ? bestTri : -3;  // none found: stays known, unstored
-            sign[x] = sg;
+            if (bestTri < 0) unfound = true;
           }
       }
     });
@@ -330,26 +354,18 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
       }
     if (!grew) break;
   }
-
-  // The stored voxels in index order, each i-plane counted and then filled in parallel.
-  const size_t plane = size_t(dim[1]) * dim[2];
-  std::vector<size_t> offset(dim[0] + 1, 0);
-  tbb::parallel_for(0, dim[0], [&](int i) {
-    size_t n = 0;
-    for (size_t c = i * plane; c < (i + 1) * plane; ++c) n += nearestTri[c] >= 0;
-    offset[i + 1] = n;
-  });
-  for (int i = 0; i < dim[0]; ++i) offset[i + 1] += offset[i];
-  out.ijk.resize(offset[dim[0]]);
-  out.values.resize(offset[dim[0]]);
-  tbb::parallel_for(0, dim[0], [&](int i) {
-    size_t o = offset[i];
-    for (size_t c = i * plane; c < (i + 1) * plane; ++c) {
-      if (nearestTri[c] < 0) continue;
-      out.ijk[o] = {i, int(c / dim[2] % dim[1]), int(c % dim[2])};
-      out.values[o++] = sign[c] * dist[c];
-    }
-  });
+  // The known voxels are the stored ones, but for those the extension found no triangle.
+  if (unfound)
+    tbb::parallel_for(size_t(0), rows, [&](size_t r) {
+      for (int w = 0; w < words; ++w)
+        for (uint64_t bits = known[r * words + w]; bits; bits &= bits - 1) {
+          const int k = w * 64 + __builtin_ctzll(bits);
+          if (nearestTri[r * dim[2] + k] < 0) known[r * words + w] &= ~(uint64_t(1) << (k & 63));
+        }
+    });
+  out.dim = {dim[0], dim[1], dim[2]};
+  out.values = std::move(dist);
+  out.stored = std::move(known);
   return out;
 }
 

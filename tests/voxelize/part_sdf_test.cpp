@@ -172,5 +172,37 @@ TEST(TriangleBvh, WindingNumberMatchesExactSumAndDistanceMatchesBruteForce) {
   }
 }
 
+TEST(TriangleBvh, WindingNumberCountsWholeTurnsOfTheNearField) {
+  // The near field's solid angles are summed as the argument of a product, whose whole
+  // turns are counted: a sphere covered three times reads 3 inside, reversed -1, and
+  // every value matches the sum of the triangles' own solid angles.
+  std::vector<Vec3> p;
+  std::vector<std::array<int, 3>> t;
+  icosphere({0, 0, 0}, 1.0, 2, &p, &t);
+  std::vector<std::array<int, 3>> thrice, reversed;
+  for (int copy = 0; copy < 3; ++copy) thrice.insert(thrice.end(), t.begin(), t.end());
+  for (const auto& f : t) reversed.push_back({f[0], f[2], f[1]});
+  TriangleBvh three(p, thrice), back(p, reversed);
+  auto bruteSum = [&](const std::vector<std::array<int, 3>>& tris, Vec3 q) {
+    double sum = 0;
+    for (const auto& f : tris) {
+      Vec3 a = p[f[0]] - q, b = p[f[1]] - q, c = p[f[2]] - q;
+      double la = length(a), lb = length(b), lc = length(c);
+      sum += 2 * std::atan2(dot(a, cross(b, c)),
+                            la * lb * lc + dot(a, b) * lc + dot(b, c) * la + dot(c, a) * lb);
+    }
+    return sum / (4 * M_PI);
+  };
+  for (Vec3 q : {Vec3{0, 0, 0}, Vec3{0.3, -0.5, 0.2}, Vec3{0, 0.99, 0}, Vec3{1.01, 0, 0}, Vec3{3, 1, 0}}) {
+    const bool inside = length(q) < 0.95;  // the icosphere's faces lie within 5 % of r
+    EXPECT_NEAR(three.windingNumber(q, 1e9), bruteSum(thrice, q), 1e-9);
+    EXPECT_NEAR(back.windingNumber(q, 1e9), bruteSum(reversed, q), 1e-9);
+    if (length(q) < 0.95 || length(q) > 1.05) {
+      EXPECT_NEAR(three.windingNumber(q, 1e9), inside ? 3.0 : 0.0, 1e-9);
+      EXPECT_NEAR(back.windingNumber(q, 1e9), inside ? -1.0 : 0.0, 1e-9);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace charmix
