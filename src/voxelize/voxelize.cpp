@@ -1,6 +1,7 @@
 #include "voxelize/voxelize.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <atomic>
@@ -127,48 +128,54 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   std::unique_ptr<float[]> dist(new float[total]);
   UninitializedVector<int> nearestTri(total);  // -3: reached by the extension, no triangle
                                                // found (degenerate triangles only)
-  tbb::parallel_for(0, slabs, [&](int sl) {
-    const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
-    const double band2 = bandVox * bandVox;
-    for (int t : slabTriangles[sl]) {
-      const LocalTriangle& L = local[t];
-      // Only voxels near the triangle's plane (a large slanted triangle's box is mostly
-      // far from it).
-      Vec3 n = cross(L.v[1] - L.v[0], L.v[2] - L.v[0]);
-      const double nl = length(n);
-      n = nl > 0 ? n / nl : Vec3{};
-      const double slab = nl > 0 ? bandVox + 1e-9 : 1e300;
-      const double offset = dot(L.v[0], n);
-      for (int i = std::max(i0, L.a0[0]); i <= std::min(i1, L.a1[0]); ++i)
-        for (int j = L.a0[1]; j <= L.a1[1]; ++j) {
-          // The k interval of the row within the plane's slab, widened by a voxel (the
-          // test below stays exact): n.z k lies within slab of offset - n.x i - n.y j.
-          double ka = L.a0[2], kb = L.a1[2];
-          if (std::abs(n.z) > 1e-3) {
-            const double c = offset - n.x * i - n.y * j;
-            double lo = (c - slab) / n.z, hi = (c + slab) / n.z;
-            if (lo > hi) std::swap(lo, hi);
-            ka = std::max(ka, std::floor(lo) - 1), kb = std::min(kb, std::ceil(hi) + 1);
-            if (!(ka <= kb)) continue;  // both now within the box when not empty
+  // The sign step's BVH is built while the band is rasterised.
+  std::unique_ptr<TriangleBvh> bvh;
+  tbb::parallel_invoke(
+      [&] { bvh = std::make_unique<TriangleBvh>(mesh.positions, mesh.triangles); },
+      [&] {
+        tbb::parallel_for(0, slabs, [&](int sl) {
+          const int i0 = sl * kSlab, i1 = std::min(dim[0] - 1, i0 + kSlab - 1);
+          const double band2 = bandVox * bandVox;
+          for (int t : slabTriangles[sl]) {
+            const LocalTriangle& L = local[t];
+            // Only voxels near the triangle's plane (a large slanted triangle's box is mostly
+            // far from it).
+            Vec3 n = cross(L.v[1] - L.v[0], L.v[2] - L.v[0]);
+            const double nl = length(n);
+            n = nl > 0 ? n / nl : Vec3{};
+            const double slab = nl > 0 ? bandVox + 1e-9 : 1e300;
+            const double offset = dot(L.v[0], n);
+            for (int i = std::max(i0, L.a0[0]); i <= std::min(i1, L.a1[0]); ++i)
+              for (int j = L.a0[1]; j <= L.a1[1]; ++j) {
+                // The k interval of the row within the plane's slab, widened by a voxel (the
+                // test below stays exact): n.z k lies within slab of offset - n.x i - n.y j.
+                double ka = L.a0[2], kb = L.a1[2];
+                if (std::abs(n.z) > 1e-3) {
+                  const double c = offset - n.x * i - n.y * j;
+                  double lo = (c - slab) / n.z, hi = (c + slab) / n.z;
+                  if (lo > hi) std::swap(lo, hi);
+                  ka = std::max(ka, std::floor(lo) - 1), kb = std::min(kb, std::ceil(hi) + 1);
+                  if (!(ka <= kb)) continue;  // both now within the box when not empty
+                }
+                for (int k = static_cast<int>(ka); k <= static_cast<int>(kb); ++k) {
+                  const Vec3 q{double(i), double(j), double(k)};
+                  if (std::abs(dot(q - L.v[0], n)) > slab) continue;
+                  const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
+                  if (d2 > band2) continue;
+                  const size_t c = at(i, j, k);
+                  const float u = static_cast<float>(std::sqrt(d2) * h);
+                  uint64_t& w = knownWord(i, j, k);  // a row is one slab's alone
+                  const uint64_t bit = uint64_t(1) << (k & 63);
+                  if (!(w & bit) || u < dist[c]) {
+                    w |= bit;
+                    dist[c] = u;
+                    nearestTri[c] = t;
+                  }
+                }
+              }
           }
-          for (int k = static_cast<int>(ka); k <= static_cast<int>(kb); ++k) {
-            const Vec3 q{double(i), double(j), double(k)};
-            if (std::abs(dot(q - L.v[0], n)) > slab) continue;
-            const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
-            if (d2 > band2) continue;
-            const size_t c = at(i, j, k);
-            const float u = static_cast<float>(std::sqrt(d2) * h);
-            uint64_t& w = knownWord(i, j, k);  // a row is one slab's alone
-            const uint64_t bit = uint64_t(1) << (k & 63);
-            if (!(w & bit) || u < dist[c]) {
-              w |= bit;
-              dist[c] = u;
-              nearestTri[c] = t;
-            }
-          }
-        }
-    }
-  });
+        });
+      });
   // The band's voxels in index order, numbered through each mask word's count of the
   // ones before it (a per-voxel number array would be another 4 bytes a block voxel).
   std::vector<uint32_t> wordStart(rows * words);
@@ -182,7 +189,6 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     const size_t w = (size_t(i) * dim[1] + j) * words + (k >> 6);
     return static_cast<int>(wordStart[w] + __builtin_popcountll(known[w] & ((uint64_t(1) << (k & 63)) - 1)));
   };
-  TriangleBvh bvh(mesh.positions, mesh.triangles);
 
   // Signs. The segment between two voxels cannot cross the surface if it lies in either
   // one's surface-free ball (its distance exceeds the segment's length), so such voxels
@@ -234,7 +240,7 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   constexpr size_t kChecks = 8;
   auto insideAt = [&](int q) {
     const auto [i, j, k] = coords(inBand[q]);
-    return bvh.windingNumber(world(i, j, k)) >= 0.5;
+    return bvh->windingNumber(world(i, j, k)) >= 0.5;
   };
   tbb::parallel_for(size_t(0), sets.size(), [&](size_t si) {
     const std::vector<int>& set = sets[si];
