@@ -20,29 +20,31 @@
 namespace charmix {
 namespace {
 
-struct Pair {
-  testing::SegmentedPair* p;
-};
-
-testing::SegmentedPair& voxelized(testing::SegmentedPair* p) {
-  for (const std::string& rig : {p->sourceRig, p->targetRig}) {
+/// Voxelizes both characters of the pair beside their rig.json.
+void voxelize(const testing::SegmentedPair& p) {
+  for (const std::string& rig : {p.sourceRig, p.targetRig}) {
     VoxelizeSettings v;
     v.rigPath = rig;
     v.outputPath = rig.substr(0, rig.size() - std::string("rig.json").size()) + "parts.vdb";
     runVoxelize(v);
   }
-  return *p;
+}
+
+std::unique_ptr<testing::SegmentedPair> voxelized(std::unique_ptr<testing::SegmentedPair> p) {
+  voxelize(*p);
+  return p;
 }
 
 testing::SegmentedPair& horseCow() {
-  static auto& p = voxelized(testing::makeSegmentedPair("quaternius_horse/Horse.gltf", "quaternius_cow/Cow.gltf"));
-  return p;
+  static std::unique_ptr<testing::SegmentedPair> p = voxelized(
+      testing::makeSegmentedPair("quaternius_horse/Horse.gltf", "quaternius_cow/Cow.gltf"));
+  return *p;
 }
 
 testing::SegmentedPair& knightMannequin() {
-  static auto& p = voxelized(testing::makeSegmentedPair("kaykit_knight/Knight.glb",
-                                                        "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
-  return p;
+  static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
+      "kaykit_knight/Knight.glb", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
+  return *p;
 }
 
 /// Blends the rest pose at t; returns the mesh (and the settings used).
@@ -120,7 +122,10 @@ TEST(Blend, RestEndpointsMatchSourceAndTarget) {
 }
 
 testing::SegmentedPair& foxMan() {
-  static auto& p = voxelized(&testing::foxToMan());
+  static testing::SegmentedPair& p = []() -> testing::SegmentedPair& {
+    voxelize(testing::foxToMan());
+    return testing::foxToMan();
+  }();
   return p;
 }
 
@@ -137,14 +142,15 @@ TEST(Blend, FoxRestUnionLiesOnTheFoxMesh) {
   std::vector<Vec3> points = sampleSurface(outer, 20000);
   EvalSurface restSurface = surface(rest);
   DistanceStats d = pointDistances(points, restSurface);
-  std::printf("[ fox t=0  ] blend -> rest p95 %.3f voxels, max %.3f\n", d.p95 / r.voxelSize, d.max / r.voxelSize);
+  std::printf("[ fox t=0  ] blend -> rest p95 %.3f voxels, max %.3f\n", d.p95 / r.voxelSize,
+              d.max / r.voxelSize);
   EXPECT_LE(d.p95 / r.voxelSize, 1.0);
 }
 
 testing::SegmentedPair& horseMannequin() {
-  static auto& p = voxelized(testing::makeSegmentedPair(
+  static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
       "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
-  return p;
+  return *p;
 }
 
 // Halfway from a horse to a biped the horse's unmatched parts shrink: its tail, its front

@@ -56,7 +56,7 @@ TEST(BlendModes, PosedEndpointsFollowTheSkinnedCharacters) {
   std::map<std::string, std::vector<double>> worst;  // mode -> p95 per case and end
   for (const PosedCase& c : kCases) {
     // Owned here: each case's folder is removed when the case is done.
-    std::unique_ptr<testing::SegmentedPair> p(testing::makeSegmentedPair(c.source, c.target));
+    std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(c.source, c.target);
     for (const std::string& rig : {p->sourceRig, p->targetRig}) {
       VoxelizeSettings v;
       v.rigPath = rig;

@@ -129,7 +129,7 @@ TEST(Pose, ConstrainedBonesShareTheirRotationAndRestIsIdentity) {
 
 TEST(Pose, SingleBoneOfALoosePairKeepsItsOwnClipExactly) {
   // two (a, b) drives a unified rig whose b is split against a three-bone chain.
-  std::unique_ptr<testing::SegmentedPair> pair(testing::makeChainAgainstSingleBone(true));
+  std::unique_ptr<testing::SegmentedPair> pair = testing::makeChainAgainstSingleBone(true);
   const TempDir& d = pair->dir;
   for (double t : {0.0, 0.5, 1.0}) {
     UnifySettings us;

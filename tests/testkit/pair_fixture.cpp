@@ -10,8 +10,8 @@
 
 namespace charmix::testing {
 
-SegmentedPair* makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile) {
-  auto* p = new SegmentedPair();
+std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile) {
+  auto p = std::make_unique<SegmentedPair>();
   const std::string bin = CHARMIX_BIN_DIR, data = std::string(CHARMIX_TEST_DATA) + "/characters/";
   p->sourceRig = p->dir.file("source/rig.json");
   p->targetRig = p->dir.file("target/rig.json");
@@ -44,12 +44,12 @@ Voxelized segmentAndVoxelize(const std::string& input, const std::string& outDir
 }
 
 SegmentedPair& foxToMan() {
-  static SegmentedPair* p = makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
+  static std::unique_ptr<SegmentedPair> p = makeSegmentedPair("fox/Fox.glb", "cesium_man/CesiumMan.glb");
   return *p;
 }
 
-SegmentedPair* makeChainAgainstSingleBone(bool animate) {
-  auto* p = new SegmentedPair();
+std::unique_ptr<SegmentedPair> makeChainAgainstSingleBone(bool animate) {
+  auto p = std::make_unique<SegmentedPair>();
   ProcCharacter two;
   two.joints = {{"a", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}}, {"b", 0, Trs{{0, 1, 0}, {}, {1, 1, 1}}}};
   two.parts = {{{0, 0, 0}, {0, 1, 0}, 0.1, 0, 0}, {{0, 1, 0}, {0, 2.6, 0}, 0.2, 1, 0}};

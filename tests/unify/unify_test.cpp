@@ -103,7 +103,7 @@ TEST(Unify, VirtualBonesShrinkAwayOnTheMissingSide) {
 // A chain of three against a two-bone character: the correspondence is written by hand so
 // the 1-to-many pair is known exactly.
 TEST(Unify, LooseBonesSplitTheSingleBoneInProportion) {
-  std::unique_ptr<testing::SegmentedPair> pair(testing::makeChainAgainstSingleBone(false));
+  std::unique_ptr<testing::SegmentedPair> pair = testing::makeChainAgainstSingleBone(false);
   testing::SegmentedPair& p = *pair;
   UnifiedFile u1 = unifyAt(p, 1);
   ASSERT_EQ(u1.skeleton.bones.size(), 3u);

@@ -60,10 +60,11 @@ struct SphereCase {
   }
 };
 
-/// Built once for all sphere tests (voxelizing it takes a few seconds).
+/// Built once for all sphere tests (voxelizing it takes a few seconds), and removed at
+/// the test binary's exit.
 const SphereCase& sphere() {
-  static SphereCase* sc = new SphereCase();
-  return *sc;
+  static SphereCase sc;
+  return sc;
 }
 
 TEST(PartSdf, SphereDistancesInsideTheBandAreExact) {
