@@ -1,6 +1,7 @@
 target_sources(charmix PRIVATE
   cli.cpp
   content_hash.cpp
+  large_buffer.cpp
   clip_sampler.cpp
   pose.cpp
   math.cpp

@@ -208,7 +208,7 @@ struct DenseField {
   int lo[3] = {0, 0, 0}, dim[3] = {0, 0, 0};
   // Not a std::vector: zero-filling it first cost 5% of a blend frame, and copyToDense
   // writes every value of the box anyway.
-  std::unique_ptr<float[]> values;
+  LargeBuffer<float> values;
   size_t count = 0;  // values, z fastest
 };
 
@@ -220,7 +220,7 @@ DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
     d.dim[a] = bb.max()[a] - bb.min()[a] + 1;
   }
   d.count = size_t(d.dim[0]) * d.dim[1] * d.dim[2];
-  d.values.reset(new float[d.count]);
+  d.values = LargeBuffer<float>(d.count);
   // Every voxel of the box, active or not (interior tiles read -background).
   openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(bb, d.values.get());
   openvdb::tools::copyToDense(g, dense, /*serial=*/false);

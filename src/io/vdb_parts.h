@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/large_buffer.h"
 #include "core/math.h"
 #include "core/skeleton.h"
 
@@ -43,7 +44,7 @@ struct PartBand {
   std::array<int, 3> dim{0, 0, 0};  ///< the block's size in voxels
   /// Signed distance per block voxel, world units, negative inside; set only where
   /// `stored` has the voxel's bit.
-  std::unique_ptr<float[]> values;
+  LargeBuffer<float> values;
   /// One bit per block voxel: row (i, j) is the rowWords() words from (i * dim[1] + j) *
   /// rowWords(), voxel k bit k % 64 of word k / 64.
   std::vector<uint64_t> stored;

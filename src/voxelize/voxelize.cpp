@@ -10,7 +10,6 @@
 #include <memory>
 
 #include "core/errors.h"
-#include "core/uninitialized_vector.h"
 #include "core/voxel_budget.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
@@ -125,8 +124,8 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
     return known[(size_t(i) * dim[1] + j) * words + (k >> 6)];
   };
   // Unsigned distances until the signs are known, then signed: the part's values.
-  std::unique_ptr<float[]> dist(new float[total]);
-  UninitializedVector<int> nearestTri(total);  // -3: reached by the extension, no triangle
+  LargeBuffer<float> dist(total);
+  LargeBuffer<int> nearestTri(total);  // -3: reached by the extension, no triangle
                                                // found (degenerate triangles only)
   // The sign step's BVH is built while the band is rasterised.
   std::unique_ptr<TriangleBvh> bvh;
@@ -308,6 +307,14 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
       const int nj = dim[1], nk = dim[2];  // locals: the stores below may alias `dim`
       for (int j = j0; j <= j1; ++j) {
         const uint64_t* row = &fresh[(size_t(i) * nj + j) * words];
+        // The nine neighbouring rows (di, dj in -1..1, di-major), shared by the row's voxels.
+        const uint64_t* masks[9];
+        const int* tris[9];
+        const float* vals[9];
+        for (int n = 0; n < 9; ++n) {
+          const size_t r = size_t(i + n / 3 - 1) * nj + (j + n % 3 - 1);
+          masks[n] = &known[r * words], tris[n] = &nearestTri[r * nk], vals[n] = &dist[r * nk];
+        }
         for (int w = 0; w < words; ++w)
           for (uint64_t bits = row[w]; bits; bits &= bits - 1) {
             const int k = w * 64 + __builtin_ctzll(bits);
@@ -315,29 +322,25 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
             double best = 1e300;
             int bestTri = -1, tried[26], ntried = 0;
             bool inside = false;
-            for (int di = -1; di <= 1; ++di)
-              for (int dj = -1; dj <= 1; ++dj) {
-                const size_t r = size_t(i + di) * nj + (j + dj);
-                const uint64_t* mask = &known[r * words];
-                const int* tri = &nearestTri[r * nk];
-                const float* val = &dist[r * nk];
-                // The row's known voxels among k - 1, k, k + 1 (k itself is not known: a
-                // new voxel), as three bits; k + 1 is within the row (off its last voxel).
-                const int k0 = k - 1;
-                uint64_t near = mask[k0 >> 6] >> (k0 & 63);
-                if ((k0 & 63) > 61) near |= mask[(k0 >> 6) + 1] << (64 - (k0 & 63));
-                for (near &= 7; near; near &= near - 1) {
-                  const int kk = k0 + __builtin_ctzll(near);
-                  const int t = tri[kk];
-                  if (t < 0) continue;
-                  inside = std::signbit(val[kk]);  // the last such neighbour's side
-                  if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
-                  tried[ntried++] = t;
-                  const LocalTriangle& L = local[t];
-                  const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
-                  if (d2 < best) best = d2, bestTri = t;
-                }
+            // The row's known voxels among k - 1, k, k + 1 (k itself is not known: a new
+            // voxel), as three bits; k + 1 is within the row (off its last voxel).
+            const int k0 = k - 1, word = k0 >> 6, shift = k0 & 63;
+            for (int n = 0; n < 9; ++n) {
+              const uint64_t* mask = masks[n];
+              uint64_t near = mask[word] >> shift;
+              if (shift > 61) near |= mask[word + 1] << (64 - shift);
+              for (near &= 7; near; near &= near - 1) {
+                const int kk = k0 + __builtin_ctzll(near);
+                const int t = tris[n][kk];
+                if (t < 0) continue;
+                inside = std::signbit(vals[n][kk]);  // the last such neighbour's side
+                if (std::find(tried, tried + ntried, t) != tried + ntried) continue;
+                tried[ntried++] = t;
+                const LocalTriangle& L = local[t];
+                const double d2 = pointTriangleDistance2(q, L.v[0], L.v[1], L.v[2]);
+                if (d2 < best) best = d2, bestTri = t;
               }
+            }
             const size_t x = (size_t(i) * nj + j) * nk + k;
             const float u = static_cast<float>(std::sqrt(best) * h);
             dist[x] = inside ? -u : u;
