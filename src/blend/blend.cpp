@@ -434,45 +434,95 @@ BlendResult runBlend(const BlendSettings& s) {
   });
   // A fine voxel lies within 2 sqrt(3) voxels (half a coarse cell's diagonal) of a corner;
   // it can be in the written band only if that corner is within the band plus that distance
-  // times the field's slope. The slope is 1 for a distance field; bounding-box mapping
-  // stretches it by up to e_s/e_k and advection bends it, so allow 2. (Against a bound
-  // twice as wide, fox -> CesiumMan frames in all three modes kept exactly the same band.)
-  const double reach = ((kHalfWidth + 1) + 2.0 * 0.5 * kCoarse * std::sqrt(3.0)) * h;
-  std::vector<SurfaceBand> slabs(n[0]);
-  std::vector<size_t> evaluated(n[0], 0);  // per slab: one shared atomic counter costs
-  tbb::parallel_for(0, n[0] - 1, [&](int i) {
-    SurfaceBand& out = slabs[i];
+  // times the field's slope. The slope of a union of distance fields is 1, and the cells
+  // are first chosen by that. Bounding-box mapping stretches it and advection bends it, so
+  // the band is then followed from cell to cell: a cell whose band voxels touch a neighbour
+  // not yet evaluated has that neighbour evaluated too, until the band closes. Only a piece
+  // of band lying wholly in cells whose every corner is farther than slope 1 allows is
+  // left out. (The earlier rule, slope 2 for every cell and no following, evaluated 1.4x
+  // the voxels for the same band on horse -> mannequin.)
+  const double bandReach = (kHalfWidth + 1) * h;
+  const double reach = bandReach + 0.5 * kCoarse * std::sqrt(3.0) * h;
+  const int nc[3] = {n[0] - 1, n[1] - 1, n[2] - 1};  // cells
+  const size_t cells = size_t(std::max(nc[0], 0)) * std::max(nc[1], 0) * std::max(nc[2], 0);
+  std::vector<uint8_t> done(cells, 0);
+  struct Work {
+    SurfaceBand out;
+    std::vector<size_t> next;  // neighbour cells the band reaches
+    size_t evaluated = 0;
     std::vector<int> near;
+  };
+  auto evaluateCell = [&](int i, int j, int k, Work& w) {
     const double cell = kCoarse * h;
-    for (int j = 0; j + 1 < n[1]; ++j)
-      for (int k = 0; k + 1 < n[2]; ++k) {
+    const Vec3 centre = Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse),
+                             double(lo[2] + k * kCoarse)} * h + Vec3{cell, cell, cell} * 0.5;
+    ev.bonesNear(centre, cell * 0.5 * std::sqrt(3.0), w.near);
+    uint32_t touches = 0;  // neighbour directions (di, dj, dk) as bit (di+1)*9 + (dj+1)*3 + dk+1
+    for (int a = 0; a < kCoarse; ++a)
+      for (int b = 0; b < kCoarse; ++b)
+        for (int c = 0; c < kCoarse; ++c) {
+          std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
+          double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, w.near.data(), w.near.size());
+          ++w.evaluated;
+          if (!(std::abs(val) <= bandReach)) continue;
+          w.out.ijk.push_back(v);
+          w.out.values.push_back(static_cast<float>(val));
+          const int off[3] = {a, b, c};
+          int from[3], to[3];
+          for (int x = 0; x < 3; ++x) from[x] = off[x] == 0 ? -1 : 0, to[x] = off[x] == kCoarse - 1 ? 1 : 0;
+          for (int di = from[0]; di <= to[0]; ++di)
+            for (int dj = from[1]; dj <= to[1]; ++dj)
+              for (int dk = from[2]; dk <= to[2]; ++dk) touches |= 1u << ((di + 1) * 9 + (dj + 1) * 3 + dk + 1);
+        }
+    touches &= ~(1u << 13);  // the cell itself
+    for (; touches; touches &= touches - 1) {
+      const int d = __builtin_ctz(touches);
+      const int a = i + d / 9 - 1, b = j + d / 3 % 3 - 1, c = k + d % 3 - 1;
+      if (a >= 0 && b >= 0 && c >= 0 && a < nc[0] && b < nc[1] && c < nc[2])
+        w.next.push_back((size_t(a) * nc[1] + b) * nc[2] + c);
+    }
+  };
+  // First the cells slope 1 allows, by plane.
+  std::vector<Work> works(std::max(nc[0], 0));
+  tbb::parallel_for(0, nc[0], [&](int i) {
+    Work& w = works[i];
+    for (int j = 0; j < nc[1]; ++j)
+      for (int k = 0; k < nc[2]; ++k) {
         float m = 1e30f;
         for (int c = 0; c < 8; ++c)
           m = std::min(m, std::abs(coarse[cidx(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1))]));
         if (m > reach) continue;
-        const Vec3 centre = Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse),
-                                 double(lo[2] + k * kCoarse)} * h + Vec3{cell, cell, cell} * 0.5;
-        ev.bonesNear(centre, cell * 0.5 * std::sqrt(3.0), near);
-        for (int a = 0; a < kCoarse; ++a)
-          for (int b = 0; b < kCoarse; ++b)
-            for (int c = 0; c < kCoarse; ++c) {
-              std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
-              double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, near.data(), near.size());
-              ++evaluated[i];
-              if (std::abs(val) <= (kHalfWidth + 1) * h) {
-                out.ijk.push_back(v);
-                out.values.push_back(static_cast<float>(val));
-              }
-            }
+        done[(size_t(i) * nc[1] + j) * nc[2] + k] = 1;  // this plane's own cells
+        evaluateCell(i, j, k, w);
       }
   });
+  // Then where the band leads, a ring of cells at a time (each ring in index order).
+  for (size_t first = 0;;) {
+    std::vector<size_t> ring;
+    for (size_t x = first; x < works.size(); ++x)
+      for (size_t c : works[x].next)
+        if (!done[c]) done[c] = 1, ring.push_back(c);
+    if (ring.empty()) break;
+    std::sort(ring.begin(), ring.end());
+    first = works.size();
+    constexpr size_t kChunk = 8;  // cells per task
+    const size_t chunks = (ring.size() + kChunk - 1) / kChunk;
+    works.resize(first + chunks);
+    tbb::parallel_for(size_t(0), chunks, [&](size_t q) {
+      Work& w = works[first + q];
+      for (size_t x = q * kChunk; x < std::min(ring.size(), (q + 1) * kChunk); ++x) {
+        const size_t c = ring[x];
+        evaluateCell(int(c / (size_t(nc[1]) * nc[2])), int(c / nc[2] % nc[1]), int(c % nc[2]), w);
+      }
+    });
+  }
   SurfaceBand band;
   band.voxelSize = h;
   band.halfWidth = kHalfWidth;
-  for (const SurfaceBand& slab : slabs) band.append(slab);
+  for (const Work& w : works) band.append(w.out);
   if (band.ijk.empty()) throw InputError(s.posePath, "", "the blended surface is empty at this t");
   res.evaluated = coarse.size();
-  for (size_t e : evaluated) res.evaluated += e;
+  for (const Work& w : works) res.evaluated += w.evaluated;
   res.bandVoxels = band.ijk.size();
 
   SurfaceMesh mesh;

@@ -143,5 +143,36 @@ TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
   EXPECT_LT(lowest, bodyTop + 2 * h);
 }
 
+// A virtual part near its void end is squeezed along its length only: a tail 0.6 wide and
+// 1 long, at t = 0.95 a twentieth as long, has its field steepened about twenty times
+// along it. The cells first chosen for slope 1 then miss part of the band, which the blend
+// must follow from cell to cell: every lattice voxel within the band's reach is found.
+TEST(BlendExact, SqueezedVirtualPartKeepsEveryBandVoxel) {
+  TempDir d;
+  testing::writeRigidCharacter(d.file("a"), "a",
+                               {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5}),
+                                box("tail", {-0.3, 1, -0.3}, {0.3, 2, 0.3}, 0)});
+  testing::writeRigidCharacter(d.file("b"), "b", {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5})});
+  double h = 0;
+  for (double t : {0.9, 0.95}) {
+    blendAt(d, {{"one_to_one", {"body"}, {"body"}, -1}, {"one_to_void", {"tail"}, {}, -1}}, {t}, &h);
+    BlendSettings bs;
+    bs.posePath = d.file("p.json");
+    bs.mode = "rigid";
+    bs.outputPath = d.file("g.vdb");
+    bs.force = true;
+    BlendResult r = runBlend(bs);
+    BlendField field(bs);
+    // Brute force over a box holding the whole in-between (1 wide, at most 2 tall).
+    size_t inBand = 0;
+    const int n = static_cast<int>(std::ceil(1.0 / r.voxelSize));
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n / 2; j <= 5 * n / 2; ++j)
+        for (int k = -n; k <= n; ++k)
+          inBand += std::abs(field.value(Vec3{double(i), double(j), double(k)} * r.voxelSize)) <= 4 * r.voxelSize;
+    EXPECT_GT(inBand, 1000u) << t;
+    EXPECT_EQ(r.bandVoxels, inBand) << t;
+  }
+}
 }  // namespace
 }  // namespace charmix
