@@ -86,7 +86,9 @@ struct Evaluator {
   const DeformedCharacter* dstAdvect = nullptr;
   double smooth = 0;  // smooth-union radius, world units
 
-  double bone(size_t k, Vec3 x) const {
+  /// Bone k's field at x; where it is above `bound`, any value above `bound` (the sides
+  /// are then not sampled: a cheap lower bound of each says it is that far).
+  double bone(size_t k, Vec3 x, double bound = 1e300) const {
     const BoneField& b = bones[k];
     Vec3 p = transformPoint(b.worldToBone, x);
     if (p.x < b.padded.min.x || p.y < b.padded.min.y || p.z < b.padded.min.z ||
@@ -96,17 +98,23 @@ struct Evaluator {
     // unified bone's by the box ratio before lerping, or a centimetre fox outweighs a
     // metre man whatever t says (and two spheres lerp to a true distance, not just the
     // right zero set).
-    double vs = 0, vd = 0;
+    Vec3 qs, qd;
+    double ls = 0, ld = 0;
     if (b.weightDst < 1) {
-      Vec3 q = b.toSrc(p);
-      if (srcAdvect) q = srcAdvect->advect(b.srcPart, q);
-      vs = b.srcScale * src.sampleLocal(b.srcPart, q);
+      qs = b.toSrc(p);
+      if (srcAdvect) qs = srcAdvect->advect(b.srcPart, qs);
+      ls = b.srcScale * src.lowerBoundLocal(b.srcPart, qs);
     }
     if (b.weightDst > 0) {
-      Vec3 q = b.toDst(p);
-      if (dstAdvect) q = dstAdvect->advect(b.dstPart, q);
-      vd = b.dstScale * dst.sampleLocal(b.dstPart, q);
+      qd = b.toDst(p);
+      if (dstAdvect) qd = dstAdvect->advect(b.dstPart, qd);
+      ld = b.dstScale * dst.lowerBoundLocal(b.dstPart, qd);
     }
+    const double low = ls + (ld - ls) * b.weightDst;  // weights >= 0: a lower bound
+    if (low > bound) return low;
+    double vs = 0, vd = 0;
+    if (b.weightDst < 1) vs = b.srcScale * src.sampleLocal(b.srcPart, qs);
+    if (b.weightDst > 0) vd = b.dstScale * dst.sampleLocal(b.dstPart, qd);
     return vs + (vd - vs) * b.weightDst;
   }
   /// The bones whose culling box reaches the ball of radius `r` about world point `c`:
@@ -124,14 +132,18 @@ struct Evaluator {
     }
   }
   double value(Vec3 x, int* arg = nullptr) const { return value(x, nullptr, bones.size(), arg); }
-  /// The union over the listed bones (`list` null: bones 0..n-1).
-  double value(Vec3 x, const int* list, size_t n, int* arg = nullptr) const {
+  /// The union over the listed bones (`list` null: bones 0..n-1). Exact where it is below
+  /// `limit` (above, some value above it, and `arg` need not be the minimum's): bones
+  /// that cannot undercut what the union has so far, or the limit, are not sampled.
+  double value(Vec3 x, const int* list, size_t n, int* arg = nullptr, double limit = 1e300) const {
     // The smooth union blends the two nearest parts only: iterating a two-argument smooth
-    // min over every bone would deepen by k/4 per overlapping part.
+    // min over every bone would deepen by k/4 per overlapping part. A bone at least k above
+    // the limit cannot be one of two that blend below it.
     double v = far, second = far;
+    const double cut = limit + smooth;
     for (size_t q = 0; q < n; ++q) {
       const size_t k = list ? size_t(list[q]) : q;
-      double u = bone(k, x);
+      double u = bone(k, x, std::min(smooth > 0 ? second : v, cut));
       if (u < v) {
         second = v;
         v = u;
@@ -408,6 +420,10 @@ BlendResult runBlend(const BlendSettings& s) {
   }
   // Coarse pass, then the fine voxels of every coarse cell the surface may cross. Each
   // region evaluates only the bones whose culling box reaches it (a handful of the rig's).
+  // The band kept, and how far from it a coarse corner may be for its cell to be searched
+  // (see below): the field is exact up to each, and found cheaper beyond.
+  const double bandReach = (kHalfWidth + 1) * h;
+  const double reach = bandReach + 0.5 * kCoarse * std::sqrt(3.0) * h;
   std::vector<float> coarse(size_t(n[0]) * n[1] * n[2]);
   auto cidx = [&](int i, int j, int k) { return (size_t(i) * n[1] + j) * n[2] + k; };
   constexpr int kBlock = 4;  // coarse points per side of a culling block
@@ -430,7 +446,7 @@ BlendResult runBlend(const BlendSettings& s) {
         for (int k = bk * kBlock; k < std::min(n[2], (bk + 1) * kBlock); ++k)
           coarse[cidx(i, j, k)] = static_cast<float>(ev.value(
               Vec3{double(lo[0] + i * kCoarse), double(lo[1] + j * kCoarse), double(lo[2] + k * kCoarse)} * h,
-              near.data(), near.size()));
+              near.data(), near.size(), nullptr, reach));
   });
   // A fine voxel lies within 2 sqrt(3) voxels (half a coarse cell's diagonal) of a corner;
   // it can be in the written band only if that corner is within the band plus that distance
@@ -441,8 +457,6 @@ BlendResult runBlend(const BlendSettings& s) {
   // of band lying wholly in cells whose every corner is farther than slope 1 allows is
   // left out. (The earlier rule, slope 2 for every cell and no following, evaluated 1.4x
   // the voxels for the same band on horse -> mannequin.)
-  const double bandReach = (kHalfWidth + 1) * h;
-  const double reach = bandReach + 0.5 * kCoarse * std::sqrt(3.0) * h;
   const int nc[3] = {n[0] - 1, n[1] - 1, n[2] - 1};  // cells
   const size_t cells = size_t(std::max(nc[0], 0)) * std::max(nc[1], 0) * std::max(nc[2], 0);
   std::vector<uint8_t> done(cells, 0);
@@ -462,7 +476,9 @@ BlendResult runBlend(const BlendSettings& s) {
       for (int b = 0; b < kCoarse; ++b)
         for (int c = 0; c < kCoarse; ++c) {
           std::array<int, 3> v{lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b, lo[2] + k * kCoarse + c};
-          double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, w.near.data(), w.near.size());
+          // Exact within the band (all that is kept), cheaper outside it.
+          double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, w.near.data(),
+                                w.near.size(), nullptr, bandReach);
           ++w.evaluated;
           if (!(std::abs(val) <= bandReach)) continue;
           w.out.ijk.push_back(v);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -210,7 +211,30 @@ struct DenseField {
   // writes every value of the box anyway.
   LargeBuffer<float> values;
   size_t count = 0;  // values, z fastest
+  /// Per block of kBlock^3 lower corners, the least value a trilinear sample whose lower
+  /// corner lies in it can read (its voxels and the next plane up on each axis).
+  static constexpr int kBlock = 4;
+  int blocks[3] = {0, 0, 0};
+  std::vector<float> blockMin;
 };
+
+void computeBlockMin(DenseField& d) {
+  constexpr int B = DenseField::kBlock;
+  for (int a = 0; a < 3; ++a) d.blocks[a] = (d.dim[a] + B - 1) / B;
+  d.blockMin.assign(size_t(d.blocks[0]) * d.blocks[1] * d.blocks[2], 0.f);
+  tbb::parallel_for(0, d.blocks[0], [&](int bi) {
+    for (int bj = 0; bj < d.blocks[1]; ++bj)
+      for (int bk = 0; bk < d.blocks[2]; ++bk) {
+        float m = std::numeric_limits<float>::infinity();
+        for (int i = bi * B; i <= std::min(bi * B + B, d.dim[0] - 1); ++i)
+          for (int j = bj * B; j <= std::min(bj * B + B, d.dim[1] - 1); ++j) {
+            const float* row = &d.values[(size_t(i) * d.dim[1] + j) * d.dim[2]];
+            for (int k = bk * B; k <= std::min(bk * B + B, d.dim[2] - 1); ++k) m = std::min(m, row[k]);
+          }
+        d.blockMin[(size_t(bi) * d.blocks[1] + bj) * d.blocks[2] + bk] = m;
+      }
+  });
+}
 
 DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
   DenseField d;
@@ -224,6 +248,7 @@ DenseField densify(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bb) {
   // Every voxel of the box, active or not (interior tiles read -background).
   openvdb::tools::Dense<float, openvdb::tools::LayoutZYX> dense(bb, d.values.get());
   openvdb::tools::copyToDense(g, dense, /*serial=*/false);
+  computeBlockMin(d);
   return d;
 }
 
@@ -364,6 +389,27 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   const double c11 = lerp(v1[step[1]], v1[step[1] + step[2]], f[2]);
   const double v = lerp(lerp(c00, c01, f[1]), lerp(c10, c11, f[1]), f[0]);
   return outside > 0 ? std::max(v, p.background) + outside : v;
+}
+
+double PartFieldSet::lowerBoundLocal(int i, Vec3 local) const {
+  const Part& p = parts_[i];
+  Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
+  const Vec3 off = local - c;
+  const double out2 = dot(off, off);
+  // A hair under the bound, so that rounding never puts it above the sample.
+  const double margin = 1e-6 * p.voxelSize;
+  if (out2 > 0) return p.background + std::sqrt(out2) - margin;  // sampleLocal: max(v, bg) + out
+  const DenseField& d = impl_->dense[i];
+  if (d.count == 0) return p.background - margin;
+  // The same lower corner as sampleLocal's, and its block's least value.
+  const Vec3 idx = c / p.voxelSize - p.indexOrigin;
+  size_t block = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double u = std::clamp(idx[a], double(d.lo[a]), double(d.lo[a] + d.dim[a] - 1));
+    const int i0 = static_cast<int>(std::floor(u)) - d.lo[a];
+    block = block * d.blocks[a] + std::min(i0 / DenseField::kBlock, d.blocks[a] - 1);
+  }
+  return d.blockMin[block] - margin;
 }
 
 double PartFieldSet::sampleWorld(int i, Vec3 world) const {

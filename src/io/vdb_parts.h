@@ -113,6 +113,9 @@ class PartFieldSet {
   /// Signed distance of part `i` at a bone-local point (world units), trilinear.
   /// Thread-safe.
   double sampleLocal(int i, Vec3 local) const;
+  /// A value sampleLocal(i, local) is never below, for far less than a sample costs (the
+  /// least voxel of a small block about the sample's stencil). Thread-safe.
+  double lowerBoundLocal(int i, Vec3 local) const;
   /// Same at a world point, through the rest frame.
   double sampleWorld(int i, Vec3 world) const;
 

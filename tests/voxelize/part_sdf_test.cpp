@@ -126,6 +126,28 @@ TEST(PartSdf, BonesWithoutGeometryGetNoGrid) {
   }
 }
 
+// The blend skips bones whose lower bound is already above what it needs: the bound must
+// never exceed the sample, and should be close to it away from the surface.
+TEST(PartSdf, LowerBoundNeverExceedsTheSample) {
+  const SphereCase& sc = sphere();
+  const double h = sc.h;
+  // Bone-local: the bone's head is at the sphere's bottom, its centre 1 up along y.
+  const Vec3 centre{0, sc.radius, 0};
+  int below = 0, tight = 0, samples = 0;
+  for (int i = -40; i <= 40; i += 3)
+    for (int j = -40; j <= 40; j += 3)
+      for (int k = -40; k <= 40; k += 3) {
+        const Vec3 q = centre + Vec3{double(i), double(j), double(k)} * (0.07 * sc.radius) +
+                       Vec3{0.013, 0.027, 0.005};
+        const double v = sc.set.sampleLocal(0, q), low = sc.set.lowerBoundLocal(0, q);
+        ++samples;
+        below += low <= v;
+        tight += v - low < 6 * h;  // a 4-voxel block about a 1-Lipschitz field
+      }
+  EXPECT_EQ(below, samples);
+  EXPECT_GT(tight, samples * 9 / 10);
+}
+
 TEST(PartMesh, OpenTubeIsCappedIntoAClosedSolid) {
   // An open cylinder (no end caps): two boundary loops.
   std::vector<Vec3> p;
