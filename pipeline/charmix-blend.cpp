@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
          {"voxel-size", "H", "", "world voxel size (default: lerp of the parts' sizes); fix it "
                                  "for a shot"},
          {"voxel-budget", "N", "", voxelBudgetHelp()},
+         {"keep-specks", "", "", "keep solid pieces thinner than a voxel (removed by default)"},
          {"force", "", "", "replace existing files that charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -43,11 +44,13 @@ int main(int argc, char** argv) {
     if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-9, 1e9);
     s.voxelBudget = cli.given("voxel-budget") ? cli.number("voxel-budget", 1, 1e18)
                                               : defaultVoxelBudget();
+    s.keepSpecks = cli.flag("keep-specks");
     s.force = cli.flag("force");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {
-      std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu triangles, %.2f s\nwrote %s\n",
-                  r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.meshTriangles, r.seconds,
+      std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu specks removed, %zu triangles, "
+                  "%.2f s\nwrote %s\n",
+                  r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.specks, r.meshTriangles, r.seconds,
                   s.outputPath.c_str());
       if (!s.meshPath.empty()) std::printf("wrote %s\n", s.meshPath.c_str());
     }

@@ -1,3 +1,4 @@
 target_sources(charmix PRIVATE
   blend.cpp
-  deformed_parts.cpp)
+  deformed_parts.cpp
+  specks.cpp)

@@ -1,6 +1,7 @@
 #include "blend/blend.h"
 
 #include "blend/deformed_parts.h"
+#include "blend/specks.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
@@ -540,6 +541,7 @@ BlendResult runBlend(const BlendSettings& s) {
   res.evaluated = coarse.size();
   for (const Work& w : works) res.evaluated += w.evaluated;
   res.bandVoxels = band.ijk.size();
+  if (!s.keepSpecks) res.specks = removeSpecks(band);
 
   SurfaceMesh mesh;
   char tbuf[32];

@@ -34,12 +34,15 @@ struct BlendSettings {
   double voxelSize = 0;        ///< world units; 0: lerp of the two parts' voxel sizes
   double smoothUnion = 0;      ///< smooth-min radius at joints, output voxels; 0: hard min
   double voxelBudget = 1073741824.0;  ///< max dense-equivalent lattice voxels (core/voxel_budget.h)
+  /// Keep solid pieces smaller than the lattice can hold (removeSpecks in blend.cpp).
+  bool keepSpecks = false;
   bool force = false;
 };
 
 struct BlendResult {
   double t = 0, voxelSize = 0, seconds = 0;
   size_t evaluated = 0, bandVoxels = 0, meshTriangles = 0;
+  size_t specks = 0;  ///< solid pieces removed as smaller than the lattice holds
 };
 
 /// The blended field V(x) of one frame, loaded from the settings' files.

@@ -212,10 +212,12 @@ struct DenseField {
   LargeBuffer<float> values;
   size_t count = 0;  // values, z fastest
   /// Per block of kBlock^3 lower corners, the least value a trilinear sample whose lower
-  /// corner lies in it can read (its voxels and the next plane up on each axis).
+  /// corner lies in it can read (its voxels and the next plane up on each axis), and a
+  /// plane more on each side, so that a corner found by a rounding apart still counts.
   static constexpr int kBlock = 4;
   int blocks[3] = {0, 0, 0};
   std::vector<float> blockMin;
+  double invVoxel = 0;  // 1 / the part's voxel size
 };
 
 void computeBlockMin(DenseField& d) {
@@ -226,10 +228,11 @@ void computeBlockMin(DenseField& d) {
     for (int bj = 0; bj < d.blocks[1]; ++bj)
       for (int bk = 0; bk < d.blocks[2]; ++bk) {
         float m = std::numeric_limits<float>::infinity();
-        for (int i = bi * B; i <= std::min(bi * B + B, d.dim[0] - 1); ++i)
-          for (int j = bj * B; j <= std::min(bj * B + B, d.dim[1] - 1); ++j) {
+        for (int i = std::max(bi * B - 1, 0); i <= std::min(bi * B + B + 1, d.dim[0] - 1); ++i)
+          for (int j = std::max(bj * B - 1, 0); j <= std::min(bj * B + B + 1, d.dim[1] - 1); ++j) {
             const float* row = &d.values[(size_t(i) * d.dim[1] + j) * d.dim[2]];
-            for (int k = bk * B; k <= std::min(bk * B + B, d.dim[2] - 1); ++k) m = std::min(m, row[k]);
+            for (int k = std::max(bk * B - 1, 0); k <= std::min(bk * B + B + 1, d.dim[2] - 1); ++k)
+              m = std::min(m, row[k]);
           }
         d.blockMin[(size_t(bi) * d.blocks[1] + bj) * d.blocks[2] + bk] = m;
       }
@@ -269,6 +272,7 @@ void addPart(std::vector<PartFieldSet::Part>& parts, std::vector<DenseField>& de
   parts.push_back(describeGrid(&g, bb));
   dense.push_back(densify(g, bb));
   PartFieldSet::Part& p = parts.back();
+  dense.back().invVoxel = 1 / p.voxelSize;
   const openvdb::MetaMap& meta = g;
   if (meta["solid_min"] && meta["solid_max"]) {  // written since the culling boxes use it
     p.solidLocal.min = fromVdb(g.metaValue<openvdb::Vec3d>("solid_min"));
@@ -401,13 +405,12 @@ double PartFieldSet::lowerBoundLocal(int i, Vec3 local) const {
   if (out2 > 0) return p.background + std::sqrt(out2) - margin;  // sampleLocal: max(v, bg) + out
   const DenseField& d = impl_->dense[i];
   if (d.count == 0) return p.background - margin;
-  // The same lower corner as sampleLocal's, and its block's least value.
-  const Vec3 idx = c / p.voxelSize - p.indexOrigin;
+  // sampleLocal's lower corner (to a rounding: the blocks overlap by a plane), and its
+  // block's least value.
   size_t block = 0;
   for (int a = 0; a < 3; ++a) {
-    const double u = std::clamp(idx[a], double(d.lo[a]), double(d.lo[a] + d.dim[a] - 1));
-    const int i0 = static_cast<int>(std::floor(u)) - d.lo[a];
-    block = block * d.blocks[a] + std::min(i0 / DenseField::kBlock, d.blocks[a] - 1);
+    const double u = std::clamp(c[a] * d.invVoxel - p.indexOrigin[a] - d.lo[a], 0.0, double(d.dim[a] - 1));
+    block = block * d.blocks[a] + std::min(static_cast<int>(u) / DenseField::kBlock, d.blocks[a] - 1);
   }
   return d.blockMin[block] - margin;
 }

@@ -115,7 +115,10 @@ TEST(Blend, RestEndpointsMatchSourceAndTarget) {
                   p->correspondence.c_str(), t, p95(onField), p95(onMesh), m.triangles.size(), r.seconds);
       EXPECT_LE(p95(onField), 1.0);
       // Resampling onto the world lattice loses sub-voxel tips (ears, horns): reported.
-      EXPECT_LE(p95(onMesh), 3.0);
+      // The cow's horn tips came out as three specks of a hundredth of a voxel (invisible,
+      // but on the tip vertices: mesh p95 2.5 voxels); the blend removes such specks, and
+      // the tips' vertices now measure to the horns' lattice-held part (4.8).
+      EXPECT_LE(p95(onMesh), 5.0);
       EXPECT_GT(signedVolume(m), 0) << "outward-facing triangles";
     }
   }
@@ -156,9 +159,9 @@ testing::SegmentedPair& horseMannequin() {
 // Halfway from a horse to a biped the horse's unmatched parts shrink: its tail, its front
 // legs and the IK foot roots beside its legs. They must shrink into the body, not float:
 // carried by their anchor's box mapping, scaled toward its centre, and a foot root (under
-// the part-less floor bone) by its leg. Solid pieces of at least one voxel's volume (the
-// meshed zero crossing also leaves single-voxel specks); feet carried by the floor bone: 3
-// at t=0.5; world-lerped virtual heads: 21.
+// the part-less floor bone) by its leg. Every solid piece counts, specks included (the
+// blend removes those thinner than a voxel); feet carried by the floor bone: 3 pieces of
+// at least a voxel at t=0.5; world-lerped virtual heads: 21.
 TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
   for (double t : {0.3, 0.5}) {
     BlendResult r;
@@ -169,6 +172,7 @@ TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
     std::printf("[ pieces   ] horse->mannequin t=%.1f: %d solid pieces, %d of at least a voxel\n", t,
                 pieces.solids, big);
     EXPECT_EQ(big, 1) << t;
+    EXPECT_EQ(pieces.solids, 1) << t;
   }
 }
 
@@ -210,10 +214,11 @@ TEST(Blend, TwentyOneStepsOfTChangeSmoothly) {
               maxV / median(dv), maxC / median(dc), median(dc), worstSolids, worstPockets);
   EXPECT_LE(maxV, 3 * median(dv));
   EXPECT_LE(maxC, 3 * median(dc));
-  // Both inputs are single shells. Solid pieces: that + the floaters the issue allows (1)
-  // + the cow's horn tips thinner than a voxel (2, as in the voxelize test). Sealed inner
-  // pockets between capped parts are reported, not bounded: they are invisible but real.
-  EXPECT_LE(worstSolids, 4);
+  // Both inputs are single shells: at most that + the one floater the issue allows, specks
+  // included (the cow's horn tips thinner than a voxel came off as 2 before the blend
+  // removed such specks). Sealed inner pockets between capped parts are reported, not
+  // bounded: they are invisible but real.
+  EXPECT_LE(worstSolids, 2);
 }
 
 TEST(Blend, InBetweenLiesBetweenTheEndpoints) {

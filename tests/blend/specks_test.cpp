@@ -1,0 +1,66 @@
+// Specks: solid pieces thinner than a voxel go, pieces the lattice can hold stay.
+#include "blend/specks.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace charmix {
+namespace {
+
+/// The band (|v| <= 4 voxels) of a union of spheres sampled on a unit lattice.
+SurfaceBand spheres(const std::vector<std::pair<Vec3, double>>& balls) {
+  SurfaceBand band;
+  band.voxelSize = 1;
+  for (int i = -20; i <= 40; ++i)
+    for (int j = -20; j <= 20; ++j)
+      for (int k = -20; k <= 20; ++k) {
+        double v = 1e30;
+        for (const auto& [c, r] : balls) v = std::min(v, length(Vec3{double(i), double(j), double(k)} - c) - r);
+        if (std::abs(v) > 4) continue;
+        band.ijk.push_back({i, j, k});
+        band.values.push_back(static_cast<float>(v));
+      }
+  return band;
+}
+
+int insideVoxels(const SurfaceBand& b, Vec3 c, double r) {
+  int n = 0;
+  for (size_t i = 0; i < b.ijk.size(); ++i)
+    if (b.values[i] < 0 && length(Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])} - c) <= r + 1)
+      ++n;
+  return n;
+}
+
+TEST(Specks, PiecesThinnerThanAVoxelGoOthersStay) {
+  // A body (radius 8, its deep inside not in the band), a piece of one voxel with a third
+  // of a voxel of material about it, and a ball of radius 1.5 (inside voxels a voxel deep).
+  const Vec3 body{0, 0, 0}, speck{20, 0.1, 0.2}, ball{30, 0, 0};
+  SurfaceBand b = spheres({{body, 8}, {speck, 0.3}, {ball, 1.5}});
+  const int bodyInside = insideVoxels(b, body, 8), ballInside = insideVoxels(b, ball, 1.5);
+  ASSERT_EQ(insideVoxels(b, speck, 0.3), 1);
+  ASSERT_GT(ballInside, 8);  // not a speck by size either: 19 voxels
+  EXPECT_EQ(removeSpecks(b), 1u);
+  EXPECT_EQ(insideVoxels(b, speck, 0.3), 0);
+  EXPECT_EQ(insideVoxels(b, body, 8), bodyInside);
+  EXPECT_EQ(insideVoxels(b, ball, 1.5), ballInside);
+  EXPECT_EQ(removeSpecks(b), 0u);  // nothing left to remove
+}
+
+TEST(Specks, AThinPieceBesideTheUnevaluatedStays) {
+  // A one-voxel piece at the band's edge: a neighbour is missing, so it may be the tip of
+  // something the band does not show whole.
+  SurfaceBand b;
+  b.voxelSize = 1;
+  for (int i = -1; i <= 1; ++i)
+    for (int j = -1; j <= 1; ++j)
+      for (int k = -1; k <= 1; ++k)
+        if (!(i == 1 && j == 0 && k == 0)) {  // (1, 0, 0) not in the band
+          b.ijk.push_back({i, j, k});
+          b.values.push_back(i == 0 && j == 0 && k == 0 ? -0.2f : 0.8f);
+        }
+  EXPECT_EQ(removeSpecks(b), 0u);
+}
+
+}  // namespace
+}  // namespace charmix
