@@ -11,7 +11,9 @@ namespace {
 
 constexpr size_t kHuge = size_t(2) << 20;  // a transparent huge page (x86-64, arm64 4K)
 
-size_t mappedSize(size_t bytes) { return (bytes + kHuge - 1) / kHuge * kHuge; }
+size_t mappedSize(size_t bytes) {
+  return (bytes + kHuge - 1) / kHuge * kHuge;
+}
 
 }  // namespace
 
@@ -25,12 +27,14 @@ void* allocateLarge(size_t bytes) {
   // Mapped one huge page over and trimmed to a huge-page boundary at both ends, so that
   // every 2 MiB of it can be one page.
   const size_t size = mappedSize(bytes);
-  void* raw = ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  void* raw =
+      ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) throw std::bad_alloc();
   const uintptr_t start = reinterpret_cast<uintptr_t>(raw);
   const uintptr_t aligned = (start + kHuge - 1) / kHuge * kHuge;
   if (aligned > start) ::munmap(raw, aligned - start);
-  if (const size_t tail = start + size + kHuge - (aligned + size)) ::munmap(reinterpret_cast<void*>(aligned + size), tail);
+  if (const size_t tail = start + size + kHuge - (aligned + size))
+    ::munmap(reinterpret_cast<void*>(aligned + size), tail);
   // Advice only: where transparent huge pages are off it fails and 4 KiB pages serve.
   ::madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);
   return reinterpret_cast<void*>(aligned);

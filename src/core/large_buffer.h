@@ -24,9 +24,11 @@ class LargeBuffer {
 
  public:
   LargeBuffer() = default;
-  explicit LargeBuffer(size_t n) : data_(static_cast<T*>(detail::allocateLarge(n * sizeof(T)))), size_(n) {}
+  explicit LargeBuffer(size_t n)
+      : data_(static_cast<T*>(detail::allocateLarge(n * sizeof(T)))), size_(n) {}
   ~LargeBuffer() { detail::freeLarge(data_, size_ * sizeof(T)); }
-  LargeBuffer(LargeBuffer&& o) noexcept : data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)) {}
+  LargeBuffer(LargeBuffer&& o) noexcept
+      : data_(std::exchange(o.data_, nullptr)), size_(std::exchange(o.size_, 0)) {}
   LargeBuffer& operator=(LargeBuffer&& o) noexcept {
     if (this != &o) {
       detail::freeLarge(data_, size_ * sizeof(T));

@@ -16,7 +16,8 @@ SurfaceBand spheres(const std::vector<std::pair<Vec3, double>>& balls) {
     for (int j = -20; j <= 20; ++j)
       for (int k = -20; k <= 20; ++k) {
         double v = 1e30;
-        for (const auto& [c, r] : balls) v = std::min(v, length(Vec3{double(i), double(j), double(k)} - c) - r);
+        for (const auto& [c, r] : balls)
+          v = std::min(v, length(Vec3{double(i), double(j), double(k)} - c) - r);
         if (std::abs(v) > 4) continue;
         band.ijk.push_back({i, j, k});
         band.values.push_back(static_cast<float>(v));
@@ -27,7 +28,8 @@ SurfaceBand spheres(const std::vector<std::pair<Vec3, double>>& balls) {
 int insideVoxels(const SurfaceBand& b, Vec3 c, double r) {
   int n = 0;
   for (size_t i = 0; i < b.ijk.size(); ++i)
-    if (b.values[i] < 0 && length(Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])} - c) <= r + 1)
+    if (b.values[i] < 0 &&
+        length(Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])} - c) <= r + 1)
       ++n;
   return n;
 }
