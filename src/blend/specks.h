@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <array>
 
 #include "io/vdb_surface.h"
 

@@ -64,5 +64,23 @@ TEST(Specks, AThinPieceBesideTheUnevaluatedStays) {
   EXPECT_EQ(removeSpecks(b), 0u);
 }
 
+TEST(Specks, AThinPlateOfManyVoxelsStays) {
+  // A sheet one voxel thick and 20 wide, a fifth of a voxel deep everywhere: thin, but far
+  // more than a speck's voxels. Searches from its voxels give up one after another; none
+  // may then take a few of its voxels for a speck.
+  SurfaceBand b;
+  b.voxelSize = 1;
+  for (int i = -12; i <= 12; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -12; k <= 12; ++k) {
+        const bool sheet = j == 0 && std::abs(i) < 10 && std::abs(k) < 10;
+        b.ijk.push_back({i, j, k});
+        b.values.push_back(sheet ? -0.2f : 0.5f + std::abs(j));
+      }
+  SurfaceBand before = b;
+  EXPECT_EQ(removeSpecks(b), 0u);
+  EXPECT_EQ(b.values, before.values);
+}
+
 }  // namespace
 }  // namespace charmix

@@ -12,8 +12,9 @@ TEST(LargeBuffer, BigBuffersStartOnAHugePageAndHoldWhatIsWritten) {
     LargeBuffer<float> b(n);
     ASSERT_TRUE(b);
     EXPECT_EQ(b.size(), n);
-    if (n * sizeof(float) >= (size_t(2) << 20))
+    if (n * sizeof(float) >= (size_t(2) << 20)) {
       EXPECT_EQ(reinterpret_cast<uintptr_t>(b.get()) % (size_t(2) << 20), 0u) << n;
+    }
     for (size_t i = 0; i < n; ++i) b[i] = float(i % 1000);
     double sum = 0;
     for (size_t i = 0; i < n; ++i) sum += b[i];
