@@ -34,7 +34,7 @@ struct BlendSettings {
   double voxelSize = 0;        ///< world units; 0: lerp of the two parts' voxel sizes
   double smoothUnion = 0;      ///< smooth-min radius at joints, output voxels; 0: hard min
   double voxelBudget = 1073741824.0;  ///< max dense-equivalent lattice voxels (core/voxel_budget.h)
-  /// Keep solid pieces smaller than the lattice can hold (removeSpecks in blend.cpp).
+  /// Keep solid pieces smaller than the lattice can hold (blend/specks.h).
   bool keepSpecks = false;
   bool force = false;
 };

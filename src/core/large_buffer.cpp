@@ -33,7 +33,7 @@ void* allocateLarge(size_t bytes) {
   const uintptr_t start = reinterpret_cast<uintptr_t>(raw);
   const uintptr_t aligned = (start + kHuge - 1) / kHuge * kHuge;
   if (aligned > start) ::munmap(raw, aligned - start);
-  if (const size_t tail = start + size + kHuge - (aligned + size))
+  if (const size_t tail = start + kHuge - aligned)  // what the head trim left at the end
     ::munmap(reinterpret_cast<void*>(aligned + size), tail);
   // Advice only: where transparent huge pages are off it fails and 4 KiB pages serve.
   ::madvise(reinterpret_cast<void*>(aligned), size, MADV_HUGEPAGE);

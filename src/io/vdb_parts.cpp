@@ -123,12 +123,6 @@ openvdb::FloatGrid::Ptr bandToGrid(const PartBand& b) {
 
 }  // namespace
 
-size_t PartBand::storedCount() const {
-  size_t n = 0;
-  for (uint64_t w : stored) n += __builtin_popcountll(w);
-  return n;
-}
-
 void PartGridWriter::add(const PartBand& b) {
   openvdb::FloatGrid::Ptr grid = bandToGrid(b);
   std::lock_guard<std::mutex> lock(impl_->mutex);
@@ -359,13 +353,25 @@ int PartFieldSet::find(const std::string& bone) const {
   return -1;
 }
 
+namespace {
+
+/// `local` clamped into the part's stored box, and how far outside that box it lay (0
+/// within): beyond the stored region a part reads its background plus that distance.
+Vec3 clampToStored(const PartFieldSet::Part& p, Vec3 local, double* outside) {
+  const Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
+  const Vec3 off = local - c;
+  const double out2 = dot(off, off);
+  *outside = out2 > 0 ? std::sqrt(out2) : 0;
+  return c;
+}
+
+}  // namespace
+
 double PartFieldSet::sampleLocal(int i, Vec3 local) const {
   const Part& p = parts_[i];
   // Outside the stored region: background plus the distance to it (see the header).
-  Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
-  const Vec3 off = local - c;
-  const double out2 = dot(off, off);
-  const double outside = out2 > 0 ? std::sqrt(out2) : 0;
+  double outside;
+  const Vec3 c = clampToStored(p, local, &outside);
   Vec3 idx = c / p.voxelSize - p.indexOrigin;
   // Trilinear between voxel centres (as OpenVDB's BoxSampler), on the dense copy. The
   // clamped point lies in the active box, so every corner is inside the array but the
@@ -397,12 +403,11 @@ double PartFieldSet::sampleLocal(int i, Vec3 local) const {
 
 double PartFieldSet::lowerBoundLocal(int i, Vec3 local) const {
   const Part& p = parts_[i];
-  Vec3 c = cwiseMax(p.activeLocal.min, cwiseMin(local, p.activeLocal.max));
-  const Vec3 off = local - c;
-  const double out2 = dot(off, off);
+  double outside;
+  const Vec3 c = clampToStored(p, local, &outside);
   // A hair under the bound, so that rounding never puts it above the sample.
   const double margin = 1e-6 * p.voxelSize;
-  if (out2 > 0) return p.background + std::sqrt(out2) - margin;  // sampleLocal: max(v, bg) + out
+  if (outside > 0) return p.background + outside - margin;  // sampleLocal: max(v, bg) + out
   const DenseField& d = impl_->dense[i];
   if (d.count == 0) return p.background - margin;
   // sampleLocal's lower corner (to a rounding: the blocks overlap by a plane), and its

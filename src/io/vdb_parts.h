@@ -49,10 +49,6 @@ struct PartBand {
   /// rowWords(), voxel k bit k % 64 of word k / 64.
   std::vector<uint64_t> stored;
   int rowWords() const { return (dim[2] + 63) / 64; }
-  bool isStored(int i, int j, int k) const {
-    return stored[(size_t(i) * dim[1] + j) * rowWords() + (k >> 6)] >> (k & 63) & 1;
-  }
-  size_t storedCount() const;
   int exactBand = 3;    ///< voxels of exact distance about the surface
   int extension = 0;    ///< voxels added by closest-triangle propagation on each side
 };

@@ -125,8 +125,8 @@ PartBand voxelizePartMesh(const Bone& bone, int boneIndex, const PartMesh& mesh,
   };
   // Unsigned distances until the signs are known, then signed: the part's values.
   LargeBuffer<float> dist(total);
-  LargeBuffer<int> nearestTri(total);  // -3: reached by the extension, no triangle
-                                               // found (degenerate triangles only)
+  // -3: reached by the extension, no triangle found (degenerate triangles only).
+  LargeBuffer<int> nearestTri(total);
   // The sign step's BVH is built while the band is rasterised.
   std::unique_ptr<TriangleBvh> bvh;
   tbb::parallel_invoke(

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "blend/blend.h"
 #include "io/correspondence_json.h"
@@ -19,9 +20,12 @@ using testing::PartSpec;
 using testing::TempDir;
 
 /// Voxelizes both characters under `dir`, writes the given pairs, and blends the rest
-/// pose at each t; returns the meshes.
-std::vector<PlyMesh> blendAt(const TempDir& dir, const std::vector<CorrespondencePair>& pairs,
-                             const std::vector<double>& ts, double* voxel) {
+/// pose at each t; returns the meshes. `each`, when given, sees every t's settings and
+/// result while that t's pose is on disk.
+std::vector<PlyMesh> blendAt(
+    const TempDir& dir, const std::vector<CorrespondencePair>& pairs, const std::vector<double>& ts,
+    double* voxel,
+    const std::function<void(double t, const BlendSettings&, const BlendResult&)>& each = {}) {
   for (const char* c : {"a", "b"}) {
     VoxelizeSettings v;
     v.rigPath = dir.file(std::string(c) + "/rig.json");
@@ -55,6 +59,7 @@ std::vector<PlyMesh> blendAt(const TempDir& dir, const std::vector<Correspondenc
     bs.force = true;
     BlendResult r = runBlend(bs);
     *voxel = r.voxelSize;
+    if (each) each(t, bs, r);
     out.push_back(readPly(bs.meshPath));
   }
   return out;
@@ -111,17 +116,22 @@ TEST(BlendExact, BoxMapsOntoTheLerpedBox) {
   }
 }
 
-TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
-  TempDir d;
-  // a: a body with a tail along +y above it; b: the body alone.
+/// a: a unit-cube body with a tail (1 long, `tailHalfWidth` either side) along +y above
+/// it; b: the body alone. Returns the pairs: body to body, the tail to void.
+std::vector<CorrespondencePair> bodyWithTail(const TempDir& d, double tailHalfWidth) {
+  const double w = tailHalfWidth;
   testing::writeRigidCharacter(d.file("a"), "a",
                                {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5}),
-                                box("tail", {-0.1, 1, -0.1}, {0.1, 2, 0.1}, 0)});
+                                box("tail", {-w, 1, -w}, {w, 2, w}, 0)});
   testing::writeRigidCharacter(d.file("b"), "b", {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5})});
+  return {{"one_to_one", {"body"}, {"body"}, -1}, {"one_to_void", {"tail"}, {}, -1}};
+}
+
+TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
+  TempDir d;
   double h = 0;
   std::vector<double> ts{0.0, 0.5, 1.0};
-  std::vector<PlyMesh> m = blendAt(
-      d, {{"one_to_one", {"body"}, {"body"}, -1}, {"one_to_void", {"tail"}, {}, -1}}, ts, &h);
+  std::vector<PlyMesh> m = blendAt(d, bodyWithTail(d, 0.1), ts, &h);
   auto tailTop = [](const PlyMesh& mesh) {
     double top = -1e9;
     for (const Vec3& v : mesh.positions) top = std::max(top, v.y);
@@ -145,34 +155,31 @@ TEST(BlendExact, VirtualPartShrinksToNothingAtItsVoidEnd) {
 
 // A virtual part near its void end is squeezed along its length only: a tail 0.6 wide and
 // 1 long, at t = 0.95 a twentieth as long, has its field steepened about twenty times
-// along it. The cells first chosen for slope 1 then miss part of the band, which the blend
-// must follow from cell to cell: every lattice voxel within the band's reach is found.
+// along it, far past the slope 1 the blend first chooses its cells for. Every lattice
+// voxel within the band's reach is still found. (Here the cells slope 1 chooses already
+// hold the whole band; no case tried needed the following from cell to cell.)
 TEST(BlendExact, SqueezedVirtualPartKeepsEveryBandVoxel) {
   TempDir d;
-  testing::writeRigidCharacter(d.file("a"), "a",
-                               {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5}),
-                                box("tail", {-0.3, 1, -0.3}, {0.3, 2, 0.3}, 0)});
-  testing::writeRigidCharacter(d.file("b"), "b", {box("body", {-0.5, 0, -0.5}, {0.5, 1, 0.5})});
   double h = 0;
-  for (double t : {0.9, 0.95}) {
-    blendAt(d, {{"one_to_one", {"body"}, {"body"}, -1}, {"one_to_void", {"tail"}, {}, -1}}, {t}, &h);
-    BlendSettings bs;
-    bs.posePath = d.file("p.json");
-    bs.mode = "rigid";
-    bs.outputPath = d.file("g.vdb");
-    bs.force = true;
-    BlendResult r = runBlend(bs);
-    BlendField field(bs);
-    // Brute force over a box holding the whole in-between (1 wide, at most 2 tall).
-    size_t inBand = 0;
-    const int n = static_cast<int>(std::ceil(1.0 / r.voxelSize));
-    for (int i = -n; i <= n; ++i)
-      for (int j = -n / 2; j <= 5 * n / 2; ++j)
-        for (int k = -n; k <= n; ++k)
-          inBand += std::abs(field.value(Vec3{double(i), double(j), double(k)} * r.voxelSize)) <= 4 * r.voxelSize;
-    EXPECT_GT(inBand, 1000u) << t;
-    EXPECT_EQ(r.bandVoxels, inBand) << t;
-  }
+  int checked = 0;
+  blendAt(d, bodyWithTail(d, 0.3), {0.9, 0.95}, &h,
+          [&](double t, const BlendSettings& bs, const BlendResult& r) {
+            BlendField field(bs);
+            // Brute force over a box holding the whole in-between (1 wide, at most 2 tall).
+            size_t inBand = 0;
+            const int n = static_cast<int>(std::ceil(1.0 / r.voxelSize));
+            for (int i = -n; i <= n; ++i)
+              for (int j = -n / 2; j <= 5 * n / 2; ++j)
+                for (int k = -n; k <= n; ++k)
+                  inBand +=
+                      std::abs(field.value(Vec3{double(i), double(j), double(k)} * r.voxelSize)) <=
+                      4 * r.voxelSize;
+            EXPECT_GT(inBand, 1000u) << t;
+            EXPECT_EQ(r.bandVoxels, inBand) << t;
+            ++checked;
+          });
+  EXPECT_EQ(checked, 2);
 }
+
 }  // namespace
 }  // namespace charmix
