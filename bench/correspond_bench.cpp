@@ -52,6 +52,35 @@ void BM_Correspond60x60Flattened(benchmark::State& state) {
 }
 BENCHMARK(BM_Correspond60x60Flattened)->Unit(benchmark::kMillisecond);
 
+/// `sk` with `k` detached roots (IK controls without geometry) beside random bones' tails.
+Skeleton withSatellites(Skeleton sk, int k, unsigned seed) {
+  std::mt19937 rng(seed);
+  for (int i = 0; i < k; ++i) {
+    Bone b;
+    b.name = "ik" + std::to_string(i);
+    b.head = sk.bones[rng() % sk.bones.size()].tail;
+    b.tail = b.head + Vec3{0, 0, 0.1};
+    b.length = 0.1;
+    b.frame = minimalRotation({0, 1, 0}, {0, 0, 1}, {1, 0, 0});
+    sk.bones.push_back(b);
+  }
+  return sk;
+}
+
+/// 60 x 60 bones with 8 satellites each: the satellite rule (argument 1) solves twice;
+/// argument 0 is the same pair without it, the baseline in the same run.
+void BM_Correspond60x60Satellites(benchmark::State& state) {
+  Skeleton a = withSatellites(randomSkeleton(60, 5), 8, 7);
+  Skeleton b = withSatellites(randomSkeleton(60, 6), 8, 8);
+  CostSettings settings;
+  settings.detachedRootsFollowLimbs = state.range(0) != 0;
+  for (auto _ : state) {
+    SkeletonCorrespondence m = correspondSkeletons(a, 0, b, 0, settings);
+    benchmark::DoNotOptimize(m.totalCost);
+  }
+}
+BENCHMARK(BM_Correspond60x60Satellites)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -42,6 +42,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     if (p < 0) continue;
     level[i] = level[p] + (ns.levelCountsForks ? (sk.bones[p].children.size() >= 2 ? 1 : 0) : 1);
   }
+  c.bodyRoot = ref;
   const int levelOrigin = ns.levelsFromBodyRoot && ref >= 0 ? level[ref] : 0;
   if (height <= 0 || ns.scaleByLargestExtent) {
     Box b;
@@ -118,6 +119,42 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     }
     if (!box.empty()) c.extent = box.extents();
   }
+  if (ref >= 0) {
+    // Arc position: bones are stored parents first, so one pass down gives the length
+    // above each head and one pass up the longest length below it.
+    std::vector<double> above(c.bones, 0), below(c.bones, 0);
+    std::vector<char> under(c.bones, 0);
+    under[ref] = 1;
+    for (int i = 0; i < c.bones; ++i) {
+      int p = sk.bones[i].parent;
+      if (i != ref && p >= 0 && under[p]) {
+        under[i] = 1;
+        above[i] = above[p] + c.nodes[p].length;
+      }
+    }
+    for (int i = c.bones - 1; i >= 0; --i) {
+      below[i] += c.nodes[i].length;
+      int p = sk.bones[i].parent;
+      if (p >= 0) below[p] = std::max(below[p], below[i]);
+    }
+    for (int i = 0; i < c.bones; ++i) {
+      if (!under[i]) continue;
+      double total = above[i] + below[i];
+      c.nodes[i].arc = total > 0 ? (above[i] + 0.5 * c.nodes[i].length) / total : 0;
+    }
+  }
+  {
+    double total = 0;
+    std::vector<double> volume(c.bones, 0);
+    for (int i = 0; i < c.bones; ++i) {
+      const Box& b = sk.bones[i].part;
+      if (b.empty()) continue;
+      Vec3 e = b.extents();
+      volume[i] = e.x * e.y * e.z;
+      total += volume[i];
+    }
+    for (int i = 0; i < c.bones; ++i) c.nodes[i].volumeShare = total > 0 ? volume[i] / total : 0;
+  }
   CorrSkeleton::Node& v = c.nodes[c.bones];
   v.parent = -1;
   v.children = roots;
@@ -147,6 +184,18 @@ BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
       if (ns >= 30 && nd >= 30) alpha = 5;
       voidFactor_ = 1 + std::round(alpha);
       break;
+  }
+  if (s.voidByShare) {
+    auto total = [](const CorrSkeleton& c) {
+      double t = 0;
+      for (int i = 0; i < c.bones; ++i) t += c.nodes[i].length;
+      return t;
+    };
+    const double ts = total(source), td = total(target), tmin = std::min(ts, td);
+    if (ts > 0 && td > 0) {
+      voidScaleSource_ = tmin / ts;
+      voidScaleTarget_ = tmin / td;
+    }
   }
 }
 
@@ -198,6 +247,7 @@ double BoneCosts::leafToLeaf(int s, int d) const {
                                              : octantTerm(a.head, b.head);
     c += s_.octantWeight * o;
   }
+  if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
   if (s_.parentDirection) {
     double la = length(a.direction), lb = length(b.direction);
     if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);
@@ -207,7 +257,8 @@ double BoneCosts::leafToLeaf(int s, int d) const {
 
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  return voidFactor_ * sk.nodes[node].length;
+  return voidFactor_ * sk.nodes[node].length * (fromSource ? voidScaleSource_ : voidScaleTarget_) +
+         s_.voidGeometryWeight * sk.nodes[node].volumeShare;
 }
 
 double BoneCosts::branchTerm(int s, int d) const {

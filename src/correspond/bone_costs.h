@@ -30,6 +30,12 @@ struct CorrSkeleton {
     Vec3 headInSpineFrame;
     double length = 0;          ///< normalised length (length / height)
     Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
+    /// Where the bone's middle lies along the bones from the body root's head to the far
+    /// end of its longest path down (0 at the body root's head, 1 at that leaf's tail);
+    /// 0 for bones not under the body root.
+    double arc = 0;
+    /// The part's box volume as a share of the sum over all parts (0 without geometry).
+    double volumeShare = 0;
   };
   std::vector<Node> nodes;  ///< bones + 1
   /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
@@ -37,6 +43,8 @@ struct CorrSkeleton {
   /// Extent of all heads along the spine frame's axes (Node::headInSpineFrame), normalised.
   Vec3 spineExtent{1, 1, 1};
   int bones = 0;
+  /// The body root (see NormaliseSettings::skipHelperRoots), -1 for an empty skeleton.
+  int bodyRoot = -1;
   int virtualRoot() const { return bones; }
   bool isLeaf(int i) const { return nodes[i].children.empty(); }
   /// Euler-tour interval: j is in the subtree of i iff enter[i] <= enter[j] < leave[i].
@@ -204,6 +212,7 @@ struct CostSettings {
   /// not posed right downstream (tests/pose Pose.CesiumWalkRoundTripsAtOne is then off by
   /// 0.063 heights, and BlendModes.PosedEndpointsFollowTheSkinnedCharacters fails).
   bool absorbRootRuns = false;
+
   /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
   /// paper groups chains under a pair of corresponding bones; the virtual roots are no
   /// such pair, and their void "chains" are detached IK targets, which it pairs with
@@ -230,6 +239,41 @@ struct CostSettings {
   /// void. Against the spine-frame defaults, Eq. 1 at weight 0.1, 0.25 or 0.5 for branch
   /// pairs: 12/21 (92.6%), 12/21 (93.3%), 9/21 (88.8%). Off.
   bool branchPairsPayEqOne = false;
+  /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
+  /// targets beside the body under a floor bone, the spider's detached leg IK roots)
+  /// pair only with satellites of the other skeleton whose limb corresponds: each is
+  /// attached to the nearest bone under its body root, and a second pass forbids pairs
+  /// whose attachments do not lie on one path with each other's first-pass partners
+  /// (see correspondSkeletons). Without it the Quaternius knight's left pole target and
+  /// right foot pair with the llama's front feet (nearest in world space). Measured: on
+  /// 13/21 (93.9%), off 13/21 (93.6%).
+  bool detachedRootsFollowLimbs = true;
+  /// Alternatives measured against the defaults above and not kept; each is off (1 or 0)
+  /// by default.
+  /// Skipping a bone with one child (a chain bone, which Algorithm 1 later joins to a
+  /// pair) charged at this share of α·L: 0.5 13/21 (93.8%), 0 11/21 (90.6%: cesium_man
+  /// <-> fox then skip chain bones for free to line up leaves).
+  double chainSkipFactor = 1;
+  /// The bones a flattened fork skips (flattenForks) charged at this share of α·L, so a
+  /// spine joining its parent's pair costs nothing: with flattenForks, 0: 13/21
+  /// (92.6%), and with LevelRule::Skips too 13/21 (92.2%). It lets the Quaternius
+  /// knight's neck and arms reach the llama's neck and forelegs (all under Body), but
+  /// the spider pairs then give the biped's neck the abdomen.
+  double flattenSkipFactor = 1;
+  /// Void lengths as shares of each skeleton's total bone length, times the smaller
+  /// total (the spider's legs, 2.4 heights each, would no longer dwarf every other
+  /// cost): 11/21 (90.4%): voiding becomes cheap for the spider and whole biped limbs go.
+  bool voidByShare = false;
+  /// A continuous, bone-count-free stand-in for the level term: Node::arc, the bone's
+  /// place along its longest root-to-leaf path. Leaf pairs pay arcWeight·|Δarc|: 0.5
+  /// 12/21 (93.5%; quaternius_llama -> cow fails: the llama's tail-less Back is a leaf at
+  /// arc 0.5, the cow's a tail's first bone). Branch pairs pay arcBranchWeight·|Δarc|:
+  /// 0.5 13/21 (93.9%), 1 13/21 (93.8%).
+  double arcWeight = 0, arcBranchWeight = 0;
+  /// Voiding a bone also costs this times its part's share of the parts' box volume (a
+  /// head is dear to void, a helper bone free): 2 13/21 (93.9%), 8 13/21 (94.4%: fox ->
+  /// llama 29 -> 35 of 48 bones, but mannequin -> horse 49 -> 45 of 51), 16 13/21 (93.0%).
+  double voidGeometryWeight = 0;
   NormaliseSettings normalise;
 };
 
@@ -258,6 +302,7 @@ class BoneCosts {
   const CorrSkeleton& dst_;
   CostSettings s_;
   double voidFactor_ = 1;
+  double voidScaleSource_ = 1, voidScaleTarget_ = 1;
 };
 
 }  // namespace charmix

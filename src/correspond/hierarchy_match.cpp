@@ -1,5 +1,7 @@
 #include "correspond/hierarchy_match.h"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 
 #include "correspond/assignment.h"
@@ -18,6 +20,8 @@ HierarchyMatcher::HierarchyMatcher(const CorrSkeleton& source, const CorrSkeleto
     forcedS_[s] = d;
     forcedD_[d] = s;
   }
+  forbidden_ = c_.forbidden;
+  std::sort(forbidden_.begin(), forbidden_.end());
   for (int s : c_.sourceVoid) forcedS_[s] = kForceVoid;
   for (int d : c_.targetVoid) forcedD_[d] = kForceVoid;
   // Xu et al.: a leaf goes to void at the leaf-to-void cost, a branch at the sum over
@@ -58,6 +62,7 @@ HierarchyMatcher::HierarchyMatcher(const CorrSkeleton& source, const CorrSkeleto
 
 bool HierarchyMatcher::canPair(int a, int b) const {
   if (forcedS_[a] == kForceVoid || forcedD_[b] == kForceVoid) return false;
+  if (std::binary_search(forbidden_.begin(), forbidden_.end(), std::make_pair(a, b))) return false;
   return (forcedS_[a] == kNoForce || forcedS_[a] == b) &&
          (forcedD_[b] == kNoForce || forcedD_[b] == a);
 }
@@ -99,10 +104,12 @@ double HierarchyMatcher::assign(const std::vector<int>& X0, const std::vector<in
 
 int HierarchyMatcher::forkBelow(const CorrSkeleton& sk, const std::vector<int>& forced, int c,
                                 double* price) const {
+  const bool fromSource = &sk == &src_;
   *price = 0;
   for (int cur = c;; cur = sk.nodes[cur].children[0]) {
     if (forced[cur] >= 0) return -1;  // a forced pair cannot be skipped
-    *price += costs_.voidFactor() * sk.nodes[cur].length + costs_.skipPenalty();
+    *price += costs_.settings().flattenSkipFactor * costs_.leafToVoid(cur, fromSource) +
+              costs_.skipPenalty();
     if (sk.nodes[cur].children.size() >= 2) return cur;
     if (sk.nodes[cur].children.empty()) return -1;
   }
@@ -213,13 +220,11 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
     for (int ch : dst_.nodes[b].children) c += voidD_[ch];
     consider(c >= kForbidden ? kForbidden : c, Choice::Pair);
   };
-  const bool charge = costs_.settings().chargeSkippedBranches;
   auto plus = [](double c, double extra) { return c >= kForbidden ? kForbidden : c + extra; };
   if (leafA) {  // leaf to branch: H({a}, children(b)), b to void
     if (voidB)
       consider(plus(assign({a}, dst_.nodes[b].children, &tmp),
-                    (charge && b < dst_.bones ? costs_.leafToVoid(b, false) : 0) +
-                        costs_.skipPenalty()),
+                    skipCharge(b, false)),
                Choice::SkipTarget);
     forcedLeafBranch();
     return e;
@@ -227,8 +232,7 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (leafB) {  // branch to leaf: H(children(a), {b}), a to void
     if (voidA)
       consider(plus(assign(src_.nodes[a].children, {b}, &tmp),
-                    (charge && a < src_.bones ? costs_.leafToVoid(a, true) : 0) +
-                        costs_.skipPenalty()),
+                    skipCharge(a, true)),
                Choice::SkipSource);
     forcedLeafBranch();
     return e;
@@ -239,13 +243,25 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
     double c = assignChildren(a, b, &tmp);
     if (c < kForbidden) c += costs_.branchTerm(a, b);
     if (c < kForbidden && costs_.settings().branchPairsPayEqOne) c += costs_.leafToLeaf(a, b);
+    if (c < kForbidden) c += costs_.settings().arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
     consider(c, Choice::Pair);
   }
-  const double skipA = (charge ? costs_.leafToVoid(a, true) : 0) + costs_.skipPenalty();
-  const double skipB = (charge ? costs_.leafToVoid(b, false) : 0) + costs_.skipPenalty();
+  const double skipA = skipCharge(a, true);
+  const double skipB = skipCharge(b, false);
   if (voidA) consider(plus(assign(src_.nodes[a].children, {b}, &tmp), skipA), Choice::SkipSource);
   if (voidB) consider(plus(assign({a}, dst_.nodes[b].children, &tmp), skipB), Choice::SkipTarget);
   return e;
+}
+
+double HierarchyMatcher::skipCharge(int node, bool fromSource) const {
+  const CorrSkeleton& sk = fromSource ? src_ : dst_;
+  if (node >= sk.bones) return costs_.skipPenalty();
+  double c = 0;
+  if (costs_.settings().chargeSkippedBranches) {
+    c = costs_.leafToVoid(node, fromSource);
+    if (sk.nodes[node].children.size() == 1) c *= costs_.settings().chainSkipFactor;
+  }
+  return c + costs_.skipPenalty();
 }
 
 double HierarchyMatcher::subtreeCost(int a, int b) { return compute(a, b).cost; }

@@ -16,6 +16,9 @@ namespace charmix {
 struct MatchConstraints {
   std::vector<std::pair<int, int>> pairs;  ///< (source bone, target bone) forced 1-to-1
   std::vector<int> sourceVoid, targetVoid;  ///< bones forced to void
+  /// (source bone, target bone) that may not pair 1-to-1 (the detached-root pass of
+  /// correspondSkeletons); unlike a user's edit these are never reported.
+  std::vector<std::pair<int, int>> forbidden;
 };
 
 struct HierarchyMatch {
@@ -62,6 +65,8 @@ class HierarchyMatcher {
                 double* price) const;
   double voidCostSource(int a) const { return voidS_[a]; }
   double voidCostTarget(int b) const { return voidD_[b]; }
+  /// What skipping `node` (void while its children are matched) adds.
+  double skipCharge(int node, bool fromSource) const;
   bool canPair(int a, int b) const;
   bool consistent(int a, int b) const;
   void readOut(int a, int b, HierarchyMatch& out);
@@ -73,6 +78,7 @@ class HierarchyMatcher {
   std::vector<int> forcedS_, forcedD_;      ///< forced partner node, -1 none, -2 void
   std::vector<double> voidS_, voidD_;       ///< subtree-to-void costs
   std::vector<char> allVoidS_, allVoidD_;   ///< every bone of the subtree forced to void
+  std::vector<std::pair<int, int>> forbidden_;  ///< sorted
   std::vector<Entry> memo_;
 };
 

@@ -4,6 +4,7 @@ charmix_test(correspond_tests
   cli_test.cpp
   decisions_test.cpp
   edits_test.cpp
+  experiment_test.cpp
   explain_test.cpp
   labelled_set.cpp
   labelled_set_test.cpp

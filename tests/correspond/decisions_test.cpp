@@ -76,6 +76,22 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        }},
       {"branch pairs pay Eq. 1 too", [](CostSettings& c) { c.branchPairsPayEqOne = true; }},
       {"scale: largest extent", [](CostSettings& c) { c.normalise.scaleByLargestExtent = true; }},
+      {"satellites follow their limbs off", [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
+      {"chain bones skipped at half charge", [](CostSettings& c) { c.chainSkipFactor = 0.5; }},
+      {"chain bones skipped free", [](CostSettings& c) { c.chainSkipFactor = 0; }},
+      {"flatten forks, skipped bones free", [](CostSettings& c) {
+         c.flattenForks = true;
+         c.flattenSkipFactor = 0;
+       }},
+      {"flatten forks free, levels per skip", [](CostSettings& c) {
+         c.flattenForks = true;
+         c.flattenSkipFactor = 0;
+         c.levelRule = CostSettings::LevelRule::Skips;
+       }},
+      {"void lengths as shares", [](CostSettings& c) { c.voidByShare = true; }},
+      {"arc term on leaves 0.5", [](CostSettings& c) { c.arcWeight = 0.5; }},
+      {"arc term on branch pairs 0.5", [](CostSettings& c) { c.arcBranchWeight = 0.5; }},
+      {"void by part volume, weight 8", [](CostSettings& c) { c.voidGeometryWeight = 8; }},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

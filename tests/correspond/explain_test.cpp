@@ -51,7 +51,7 @@ std::string terms(const CorrSkeleton& S, const CorrSkeleton& D, int s, int d) {
 }  // namespace
 
 TEST(Explain, DISABLED_LabelledPairs) {
-  const CostSettings settings;
+  const CostSettings settings = settingsFromSpec(std::getenv("CHARMIX_EXP") ? std::getenv("CHARMIX_EXP") : "");
   const char* only = std::getenv("CHARMIX_EXPLAIN_PAIR");
   for (const LabelledPair& p : loadLabelledSet()) {
     if (only && p.file.find(only) == std::string::npos) continue;

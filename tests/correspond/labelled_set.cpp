@@ -1,6 +1,7 @@
 #include "correspond/labelled_set.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -69,6 +70,54 @@ SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& sett
     total.bonesRight += ps.bonesRight;
   }
   return total;
+}
+
+bool applySetting(CostSettings& c, const std::string& key, const std::string& value) {
+  using L = CostSettings::LevelRule;
+  using Set = void (*)(CostSettings&, double);
+  static const std::map<std::string, Set> setters = {
+      {"flatten", [](CostSettings& c, double x) { c.flattenForks = x != 0; }},
+      {"levelSkips", [](CostSettings& c, double x) { c.levelRule = x != 0 ? L::Skips : L::Absolute; }},
+      {"charge", [](CostSettings& c, double x) { c.chargeSkippedBranches = x != 0; }},
+      {"countForks", [](CostSettings& c, double x) { c.normalise.levelCountsForks = x != 0; }},
+      {"lw", [](CostSettings& c, double x) { c.levelWeight = x; }},
+      {"ow", [](CostSettings& c, double x) { c.octantWeight = x; }},
+      {"pw", [](CostSettings& c, double x) { c.positionWeight = x; }},
+      {"lenw", [](CostSettings& c, double x) { c.lengthWeight = x; }},
+      {"dir", [](CostSettings& c, double x) { c.parentDirection = x != 0; }},
+      {"leafBranch", [](CostSettings& c, double x) { c.leafBranchPair = x != 0; }},
+      {"absorbRoot", [](CostSettings& c, double x) { c.absorbRootRuns = x != 0; }},
+      {"allVoid", [](CostSettings& c, double x) { c.pairWithAllChildrenVoid = x != 0; }},
+      {"spinePos", [](CostSettings& c, double x) { c.positionInSpineFrame = x != 0; }},
+      {"extent", [](CostSettings& c, double x) { c.normalise.scaleByLargestExtent = x != 0; }},
+      {"branchEq1", [](CostSettings& c, double x) { c.branchPairsPayEqOne = x != 0; }},
+      {"chainSkip", [](CostSettings& c, double x) { c.chainSkipFactor = x; }},
+      {"flattenSkip", [](CostSettings& c, double x) { c.flattenSkipFactor = x; }},
+      {"voidGeom", [](CostSettings& c, double x) { c.voidGeometryWeight = x; }},
+      {"share", [](CostSettings& c, double x) { c.voidByShare = x != 0; }},
+      {"arc", [](CostSettings& c, double x) { c.arcWeight = x; }},
+      {"arcB", [](CostSettings& c, double x) { c.arcBranchWeight = x; }},
+      {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
+  };
+  auto it = setters.find(key);
+  if (it == setters.end()) return false;
+  it->second(c, std::atof(value.c_str()));
+  return true;
+}
+
+CostSettings settingsFromSpec(const std::string& spec) {
+  CostSettings c;
+  size_t at = 0;
+  while (at < spec.size()) {
+    size_t semi = spec.find(';', at);
+    std::string item = spec.substr(at, semi == std::string::npos ? std::string::npos : semi - at);
+    at = semi == std::string::npos ? spec.size() : semi + 1;
+    if (item.empty()) continue;
+    size_t eq = item.find('=');
+    if (!applySetting(c, item.substr(0, eq), eq == std::string::npos ? "1" : item.substr(eq + 1)))
+      throw std::runtime_error("unknown setting " + item);
+  }
+  return c;
 }
 
 }  // namespace charmix::testing

@@ -36,6 +36,12 @@ struct SetScore {
   double boneAccuracy() const { return bones ? double(bonesRight) / bones : 0; }
 };
 
+/// Sets the CostSettings field named `key` (short names, see labelled_set.cpp) to `value`;
+/// false for an unknown name.
+bool applySetting(CostSettings& c, const std::string& key, const std::string& value);
+/// Settings from "name=value;name;..." (a bare name means 1).
+CostSettings settingsFromSpec(const std::string& spec);
+
 SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& settings);
 
 }  // namespace charmix::testing

@@ -98,6 +98,43 @@ TEST(Procedural, BipedLegsMatchQuadrupedHindLegs) {
     EXPECT_TRUE(m.count(p)) << p;
 }
 
+TEST(Procedural, SatellitesPairOnlyAlongTheirLimbs) {
+  // The biped's IK controls sit far in front of its feet, nearer (in normalised space)
+  // to the quadruped's front-foot controls than to its back-foot ones. The biped's legs
+  // pair with the hind legs, so its foot controls may pair with back-foot controls or
+  // go to void, never with front-foot ones.
+  SkeletonBuilder bb;
+  Skeleton bip = biped(1);
+  for (const Bone& bone : bip.bones)
+    bb.bone(bone.name, bone.parent >= 0 ? bip.bones[bone.parent].name : "", bone.head, bone.tail,
+            bone.partVertices);
+  for (int side : {1, -1})
+    bb.bone(std::string("footIK") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0, 1.0},
+            {0.1 * side, 0, 1.1}, 0);
+  Skeleton a = bb.build();
+  SkeletonBuilder qb;
+  Skeleton quad = quadruped(false);
+  for (const Bone& bone : quad.bones)
+    qb.bone(bone.name, bone.parent >= 0 ? quad.bones[bone.parent].name : "", bone.head,
+            bone.tail, bone.partVertices);
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    qb.bone("frontIK" + k, "", {0.15 * side, 0, 0.6}, {0.15 * side, 0, 0.7}, 0)
+        .bone("backIK" + k, "", {0.15 * side, 0, -0.4}, {0.15 * side, 0, -0.3}, 0);
+  }
+  Skeleton b = qb.build();
+  auto m = describe(match(a, b), a, b);
+  for (const char* p : {"foot.L -> backfoot.L", "foot.R -> backfoot.R"}) EXPECT_TRUE(m.count(p)) << p;
+  for (const char* p : {"footIK.L -> frontIK.L", "footIK.R -> frontIK.R", "footIK.L -> frontIK.R",
+                        "footIK.R -> frontIK.L"})
+    EXPECT_FALSE(m.count(p)) << p;
+  // Without the rule the nearest controls pair: the test above can fail.
+  CostSettings off;
+  off.detachedRootsFollowLimbs = false;
+  auto loose = describe(match(a, b, off), a, b);
+  EXPECT_TRUE(loose.count("footIK.L -> frontIK.L") || loose.count("footIK.R -> frontIK.R"));
+}
+
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
   // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
   // give (3, 2) and ([4, 5, 6], 8).

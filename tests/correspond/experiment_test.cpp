@@ -1,0 +1,63 @@
+// Not a check: scores the labelled set under settings named in CHARMIX_EXP
+// ("name=value;name=value;..." sets, separated by '|'), one line per set, to compare
+// combined choices quickly. Run with --gtest_also_run_disabled_tests
+// --gtest_filter=Experiment.*.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "correspond/labelled_set.h"
+
+namespace charmix::testing {
+
+TEST(Experiment, DISABLED_Settings) {
+  const char* spec = std::getenv("CHARMIX_EXP");
+  const bool verbose = std::getenv("CHARMIX_EXP_VERBOSE") != nullptr;
+  auto set = loadLabelledSet();
+  std::stringstream all(spec ? spec : "");
+  std::string one;
+  while (std::getline(all, one, '|')) {
+    CostSettings c;
+    try {
+      c = settingsFromSpec(one);
+    } catch (const std::exception& e) {
+      std::printf("%s\n", e.what());
+      continue;
+    }
+    SetScore s = scoreSet(set, c);
+    std::string fails;
+    if (std::getenv("CHARMIX_EXP_BONES"))
+      for (size_t i = 0; i < set.size(); ++i)
+        std::printf("BONES %-58s %d/%d\n", set[i].file.c_str(), s.perPair[i].bonesRight,
+                    s.perPair[i].bones);
+    for (size_t i = 0; i < set.size(); ++i)
+      if (!s.perPair[i].fullyRight()) {
+        fails += " " + set[i].file.substr(0, set[i].file.size() - 5);
+        if (verbose)
+          for (const std::string& w : s.perPair[i].wrong) fails += "\n      " + w;
+      }
+    if (const char* only = std::getenv("CHARMIX_EXP_PAIR"))
+      for (const LabelledPair& p : set) {
+        if (p.file.find(only) == std::string::npos) continue;
+        const RigFile& a = characterRig(p.source);
+        const RigFile& b = characterRig(p.target);
+        SkeletonCorrespondence m =
+            correspondSkeletons(a.skeleton, a.height, b.skeleton, b.height, c);
+        std::printf("PAIRS %s total %.3f\n", p.file.c_str(), m.totalCost);
+        for (const BonePair& bp : m.pairs) {
+          std::string x, y;
+          for (int i : bp.source) x += (x.empty() ? "" : ",") + a.skeleton.bones[i].name;
+          for (int j : bp.target) y += (y.empty() ? "" : ",") + b.skeleton.bones[j].name;
+          std::printf("      %-40s -> %-40s %7.3f\n", x.c_str(), y.c_str(), bp.cost);
+        }
+      }
+    std::printf("EXP %2d/%d %5.1f%%  [%s] fails:%s\n", s.pairsRight, s.pairs,
+                100 * s.boneAccuracy(), one.c_str(), fails.c_str());
+  }
+}
+
+}  // namespace charmix::testing
