@@ -255,9 +255,16 @@ double BoneCosts::leafToLeaf(int s, int d) const {
   return c;
 }
 
+double BoneCosts::skipToVoid(int node, bool fromSource) const {
+  const CorrSkeleton& sk = fromSource ? src_ : dst_;
+  if (s_.skipPaysGeometry) return leafToVoid(node, fromSource);
+  return s_.voidScale * voidFactor_ * sk.nodes[node].length *
+         (fromSource ? voidScaleSource_ : voidScaleTarget_);
+}
+
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  return voidFactor_ * sk.nodes[node].length * (fromSource ? voidScaleSource_ : voidScaleTarget_) +
+  return s_.voidScale * voidFactor_ * sk.nodes[node].length * (fromSource ? voidScaleSource_ : voidScaleTarget_) +
          s_.voidGeometryWeight * sk.nodes[node].volumeShare;
 }
 

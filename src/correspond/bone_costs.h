@@ -120,9 +120,14 @@ enum class VoidRule {
 
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
-/// at a time from the defaults, which reach 13/21 pairs fully right, 93.6% of bones).
-/// Measurements of the older settings below were taken with the defaults of their
-/// time (world octant axes, one 0.1 dead zone: 13/21, 90.8%) unless restated.
+/// at a time from the defaults, which reach 14/21 pairs fully right, 96.9% of bones).
+/// Three defaults were decided together, as one cost model: every paired bone pays Eq. 1
+/// (branchPairsPayEqOne), the hierarchy term is charged per skipped bone (LevelRule::
+/// Skips), and not pairing a bone costs its part's share of the volume
+/// (voidGeometryWeight); none alone gains a pair (Eq. 1 on every pair alone loses four).
+/// Numbers marked "now" are against these defaults; the others were taken with the
+/// defaults of their time (before the three: 13/21, 93.9%; before the spine frame: world
+/// octant axes, one 0.1 dead zone, 13/21, 90.8%).
 struct CostSettings {
   // Terms of supplement Eq. 1, each weighted 1 when on (Table 1's ablation switches).
   bool length = true, position = true, level = true, octant = true;
@@ -212,6 +217,9 @@ struct CostSettings {
   /// not posed right downstream (tests/pose Pose.CesiumWalkRoundTripsAtOne is then off by
   /// 0.063 heights, and BlendModes.PosedEndpointsFollowTheSkinnedCharacters fails).
   bool absorbRootRuns = false;
+  /// Post-processing: a void run from a leaf-to-branch pair down to a leaf joins the pair
+  /// (ChainGroupingOptions::absorbLeafRuns).
+  bool absorbLeafRuns = false;
 
   /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
   /// paper groups chains under a pair of corresponding bones; the virtual roots are no
@@ -228,17 +236,36 @@ struct CostSettings {
   /// pair (the paper). Skips: levelWeight once for every bone the recursion skips (sends
   /// to void while its children are matched), and no per-leaf term, so one extra bone
   /// near the root (the knight's Body above its Hips) costs once, not once per leaf below
-  /// it. Measured: 13/21 (90.8%) either way, the same pairs failing; with flattenForks
-  /// 13/21 (87.9%). Kept Absolute (the paper).
-  enum class LevelRule { Absolute, Skips } levelRule = LevelRule::Absolute;
+  /// it. Measured with the paper's leaf-only Eq. 1: 13/21 (90.8%) either way, the same
+  /// pairs failing. Now: Absolute 9/21 (93.7%): with every pair paying Eq. 1 an absolute
+  /// level difference is charged at every bone of a chain below the extra bone.
+  enum class LevelRule { Absolute, Skips } levelRule = LevelRule::Skips;
   /// A branch paired with a branch also pays Eq. 1 for the two bones themselves; in Xu
   /// et al. only leaves pay Eq. 1, so a chain's inner bones may lie anywhere (the fox's
-  /// tail pairs with the horse's hind leg, both three bones deep). Measured: 9/21
-  /// (81.3%), with LevelRule::Skips 10/21 (84.1%): pairing now costs more than voiding
-  /// (α·L ≈ 0.2 a bone against integer level and octant terms), so whole limbs go to
-  /// void. Against the spine-frame defaults, Eq. 1 at weight 0.1, 0.25 or 0.5 for branch
-  /// pairs: 12/21 (92.6%), 12/21 (93.3%), 9/21 (88.8%). Off.
-  bool branchPairsPayEqOne = false;
+  /// tail pairs with the horse's hind leg, both three bones deep). Measured alone, before
+  /// the part-volume void term: 9/21 (81.3%), with LevelRule::Skips 10/21 (84.1%):
+  /// pairing then cost more than voiding (α·L ≈ 0.2 a bone against integer level and
+  /// octant terms), so whole limbs went to void; at weight 0.1, 0.25, 0.5: 12/21
+  /// (92.6%), 12/21 (93.3%), 9/21 (88.8%). Now: off 13/21 (93.2%); weight 0.5 11/21
+  /// (93.8%), 2 10/21 (92.0%) (branchEqOneWeight).
+  bool branchPairsPayEqOne = true;
+  /// Weight of Eq. 1 on branch pairs (branchPairsPayEqOne).
+  double branchEqOneWeight = 1;
+  /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
+  /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
+  /// head or a torso is dear to lose, a helper bone without geometry free. Without it,
+  /// Eq. 1 on every pair makes voiding whole limbs cheaper than pairing them. Now: 0 9/21
+  /// (89.6%), 6 11/21 (94.2%), 8 13/21 (96.4%), 10 14/21 (96.5%), 12 14/21 (96.9%), 14
+  /// 13/21 (96.4%), 16 13/21 (95.8%), 20 13/21 (95.3%), 24 11/21 (94.1%). Found by a random
+  /// search over 2500 combinations of these settings (Experiment.DISABLED_Settings): its
+  /// leave-one-pair-out estimate (the best combination on 20 pairs, scored on the 21st)
+  /// is also 14/21 and 96.9% of bones, the same as on the whole set.
+  double voidGeometryWeight = 12;
+  /// Skipped bones pay the part-volume term too: a skipped bone ends up in a neighbour's
+  /// one-to-many pair, its part stretched over the other side's single bone. Now: off
+  /// 10/21 (93.4%: CesiumMan's chest is skipped so that its neck meets the fox's, and
+  /// the fox's arm chain takes CesiumMan's chest while both arms go to void).
+  bool skipPaysGeometry = true;
   /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
   /// targets beside the body under a floor bone, the spider's detached leg IK roots)
   /// pair only with satellites of the other skeleton whose limb corresponds: each is
@@ -246,34 +273,35 @@ struct CostSettings {
   /// whose attachments do not lie on one path with each other's first-pass partners
   /// (see correspondSkeletons). Without it the Quaternius knight's left pole target and
   /// right foot pair with the llama's front feet (nearest in world space). Measured: on
-  /// 13/21 (93.9%), off 13/21 (93.6%).
+  /// 13/21 (93.9%), off 13/21 (93.6%); now off 13/21 (96.6%).
   bool detachedRootsFollowLimbs = true;
-  /// Alternatives measured against the defaults above and not kept; each is off (1 or 0)
-  /// by default.
+  /// Alternatives measured and not kept; each is off (1 or 0) by default. The first
+  /// numbers are against the defaults before the three above (13/21, 93.9%).
   /// Skipping a bone with one child (a chain bone, which Algorithm 1 later joins to a
   /// pair) charged at this share of α·L: 0.5 13/21 (93.8%), 0 11/21 (90.6%: cesium_man
-  /// <-> fox then skip chain bones for free to line up leaves).
+  /// <-> fox then skip chain bones for free to line up leaves). Now: 0.5 10/21 (93.1%),
+  /// 0 10/21 (92.5%).
   double chainSkipFactor = 1;
   /// The bones a flattened fork skips (flattenForks) charged at this share of α·L, so a
   /// spine joining its parent's pair costs nothing: with flattenForks, 0: 13/21
   /// (92.6%), and with LevelRule::Skips too 13/21 (92.2%). It lets the Quaternius
   /// knight's neck and arms reach the llama's neck and forelegs (all under Body), but
-  /// the spider pairs then give the biped's neck the abdomen.
+  /// the spider pairs then give the biped's neck the abdomen. Now: 11/21 (93.5%) either
+  /// way.
   double flattenSkipFactor = 1;
   /// Void lengths as shares of each skeleton's total bone length, times the smaller
   /// total (the spider's legs, 2.4 heights each, would no longer dwarf every other
   /// cost): 11/21 (90.4%): voiding becomes cheap for the spider and whole biped limbs go.
+  /// Now: 12/21 (93.0%).
   bool voidByShare = false;
   /// A continuous, bone-count-free stand-in for the level term: Node::arc, the bone's
   /// place along its longest root-to-leaf path. Leaf pairs pay arcWeight·|Δarc|: 0.5
   /// 12/21 (93.5%; quaternius_llama -> cow fails: the llama's tail-less Back is a leaf at
   /// arc 0.5, the cow's a tail's first bone). Branch pairs pay arcBranchWeight·|Δarc|:
-  /// 0.5 13/21 (93.9%), 1 13/21 (93.8%).
+  /// 0.5 13/21 (93.9%), 1 13/21 (93.8%). Now: either at 0.5 14/21 (96.9%), no change.
   double arcWeight = 0, arcBranchWeight = 0;
-  /// Voiding a bone also costs this times its part's share of the parts' box volume (a
-  /// head is dear to void, a helper bone free): 2 13/21 (93.9%), 8 13/21 (94.4%: fox ->
-  /// llama 29 -> 35 of 48 bones, but mannequin -> horse 49 -> 45 of 51), 16 13/21 (93.0%).
-  double voidGeometryWeight = 0;
+  /// Every void and skip cost times this. Now: 2 11/21 (94.8%).
+  double voidScale = 1;
   NormaliseSettings normalise;
 };
 
@@ -286,6 +314,9 @@ class BoneCosts {
   double leafToLeaf(int s, int d) const;
   /// α(S,D) · L for a source (fromSource) or target leaf, per `voidRule`.
   double leafToVoid(int node, bool fromSource) const;
+  /// What skipping `node` costs besides the skip penalty: α·L, plus the part-volume term
+  /// when CostSettings::skipPaysGeometry.
+  double skipToVoid(int node, bool fromSource) const;
   /// Supplement Eq. 2 with the chosen sign; 0 when either bone sits at its root head.
   double branchTerm(int s, int d) const;
   /// The factor multiplying a leaf's normalised length when it goes to void.

@@ -28,6 +28,10 @@ struct ChainGroupingOptions {
   /// gives 11/21 (92.8%) against 13/21 (93.9%): the horse's tail then joins the llama's
   /// tail-less Back.
   bool absorbInteriorRuns = true;
+  /// A void run from a paired bone down to a leaf, where that bone's partner is a leaf
+  /// (a leaf-to-branch pair: a one-bone neck's head against the second bone of a
+  /// three-bone neck, the rest left void), joins the pair as the rest of its chain.
+  bool absorbLeafRuns = false;
   /// A void run from a root of the skeleton down to a paired bone joins that pair at
   /// its top (helper joints above the body: the fox's _rootJoint).
   bool absorbRootRuns = false;

@@ -108,7 +108,7 @@ int HierarchyMatcher::forkBelow(const CorrSkeleton& sk, const std::vector<int>& 
   *price = 0;
   for (int cur = c;; cur = sk.nodes[cur].children[0]) {
     if (forced[cur] >= 0) return -1;  // a forced pair cannot be skipped
-    *price += costs_.settings().flattenSkipFactor * costs_.leafToVoid(cur, fromSource) +
+    *price += costs_.settings().flattenSkipFactor * costs_.skipToVoid(cur, fromSource) +
               costs_.skipPenalty();
     if (sk.nodes[cur].children.size() >= 2) return cur;
     if (sk.nodes[cur].children.empty()) return -1;
@@ -242,7 +242,7 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (canPair(a, b)) {
     double c = assignChildren(a, b, &tmp);
     if (c < kForbidden) c += costs_.branchTerm(a, b);
-    if (c < kForbidden && costs_.settings().branchPairsPayEqOne) c += costs_.leafToLeaf(a, b);
+    if (c < kForbidden && costs_.settings().branchPairsPayEqOne) c += costs_.settings().branchEqOneWeight * costs_.leafToLeaf(a, b);
     if (c < kForbidden) c += costs_.settings().arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
     consider(c, Choice::Pair);
   }
@@ -258,7 +258,7 @@ double HierarchyMatcher::skipCharge(int node, bool fromSource) const {
   if (node >= sk.bones) return costs_.skipPenalty();
   double c = 0;
   if (costs_.settings().chargeSkippedBranches) {
-    c = costs_.leafToVoid(node, fromSource);
+    c = costs_.skipToVoid(node, fromSource);
     if (sk.nodes[node].children.size() == 1) c *= costs_.settings().chainSkipFactor;
   }
   return c + costs_.skipPenalty();

@@ -138,6 +138,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   };
   ChainGroupingOptions grouping;
   grouping.absorbInteriorRuns = settings.absorbInteriorRuns;
+  grouping.absorbLeafRuns = settings.absorbLeafRuns;
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;

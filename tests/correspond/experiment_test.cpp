@@ -1,11 +1,14 @@
 // Not a check: scores the labelled set under settings named in CHARMIX_EXP
-// ("name=value;name=value;..." sets, separated by '|'), one line per set, to compare
+// ("name=value;name=value;..." sets, separated by '|'; or the file CHARMIX_EXP_FILE names),
+// one line per set, to compare
 // combined choices quickly. Run with --gtest_also_run_disabled_tests
 // --gtest_filter=Experiment.*.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -19,6 +22,10 @@ TEST(Experiment, DISABLED_Settings) {
   const bool verbose = std::getenv("CHARMIX_EXP_VERBOSE") != nullptr;
   auto set = loadLabelledSet();
   std::stringstream all(spec ? spec : "");
+  if (const char* file = std::getenv("CHARMIX_EXP_FILE")) {  // for long lists
+    std::ifstream in(file);
+    all.str(std::string(std::istreambuf_iterator<char>(in), {}));
+  }
   std::string one;
   while (std::getline(all, one, '|')) {
     CostSettings c;

@@ -97,6 +97,10 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"share", [](CostSettings& c, double x) { c.voidByShare = x != 0; }},
       {"arc", [](CostSettings& c, double x) { c.arcWeight = x; }},
       {"arcB", [](CostSettings& c, double x) { c.arcBranchWeight = x; }},
+      {"voidScale", [](CostSettings& c, double x) { c.voidScale = x; }},
+      {"beq1w", [](CostSettings& c, double x) { c.branchEqOneWeight = x; }},
+      {"absorbLeaf", [](CostSettings& c, double x) { c.absorbLeafRuns = x != 0; }},
+      {"skipGeom", [](CostSettings& c, double x) { c.skipPaysGeometry = x != 0; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);

@@ -21,35 +21,26 @@ TEST(LabelledSet, PrintsPerPairTable) {
               score.pairs, 100 * score.pairAccuracy(), score.bonesRight, score.bones,
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
-  // Regression floor at the measured level (13/21, 1107/1179 bones = 93.9%). The issue's
-  // target (90% of pairs fully right) is NOT met: the four spider pairs and the four
-  // pairs of a Quaternius quadruped with another rig fail under every setting in
-  // decisions_test.cpp and the variants noted in bone_costs.h. One of them cannot be met
-  // by any hierarchical correspondence: in cesium_man -> luanti_spider every CesiumMan
-  // torso bone must pair with the spider's Body or abdomen (Body.001, Body.002; the groups
-  // are 3 against 3, so none may go to void), yet the bone holding the neck (torso_joint_3)
+  // Regression floor at the measured level (14/21, 1143/1179 bones = 96.9%). The issue's
+  // target (90% of pairs fully right) is NOT met. One pair cannot be met by any
+  // hierarchical correspondence: in cesium_man -> luanti_spider every CesiumMan torso
+  // bone must pair with the spider's Body or abdomen (Body.001, Body.002; the groups are
+  // 3 against 3, so none may go to void), yet the bone holding the neck (torso_joint_3)
   // can only pair with Body (the neck's partner must lie below its partner, and the
   // spider's head is not below the abdomen), and every other torso bone is its ancestor,
   // so its partner would have to be above Body. So 20/21 is the most the set allows.
-  // The quadrupeds' front legs hang from Body, not from the bone before the neck, so the
-  // other rig's arm fork has no counterpart and its head chain is aligned from the top:
-  // the labelled answer costs more (fox->horse 9.58 against 8.60: a level on the head and
-  // 0.55 for skipping b_Spine01_02, against 0.57 for voiding b_Head_05; knight->llama 11.57
-  // against 9.92, its Head-Head pair alone 4.37 with two levels). The fox's tail base
-  // pairs with the horse's Back (labelled torso) even in the labelled head chain; the
-  // llama has no tail, and at void factor 1 (24 bones each) pairing the fox's tail with a
-  // hind leg (0.60) beats voiding it (0.76), the displaced leg taking the llama's
-  // Hips-Torso. In the spider pairs a biped's neck lies under its spine, so while the
-  // spine pairs one-to-one with the abdomen (cesium->spider: 144.5 against 134.7 for the
-  // spine on a leg) the neck cannot reach the spider's head; only flattening the chest
-  // fork can, and then the neck takes the abdomen chain, because pairing the spider's head
-  // voids both jaw chains (a recursion that let the flattened fork's skipped spine pair
-  // with a chain on the other side was measured at 12/21: the spine took a spider leg,
-  // and the mannequin's spine the toy character's arm). Explain.DISABLED_LabelledPairs
+  // Of the other six: fox -> horse and fox -> llama fail only on the fox's tail base
+  // taking the Quaternius Back (labelled torso; its head lies behind the hind legs, where
+  // the fox's tail starts) and on the fox's zero-length _rootJoint left void (joining it
+  // to the pair below, absorbRootRuns, breaks the pose of that one-to-many pair);
+  // mannequin -> horse only on the mannequin's chest taking the horse's Neck (both
+  // second in a three-bone chain; the labelled answer skips the horse's Shoulders); the
+  // spider -> mannequin abdomen takes the mannequin's head; in spider -> horse and fox ->
+  // spider a leg and the spine or tail trade places. Explain.DISABLED_LabelledPairs
   // prints the wrong bones and the terms of each pair; Experiment.DISABLED_Settings
   // scores combined settings.
-  EXPECT_GE(score.pairsRight, 13);
-  EXPECT_GE(score.boneAccuracy(), 0.938);
+  EXPECT_GE(score.pairsRight, 14);
+  EXPECT_GE(score.boneAccuracy(), 0.968);
 }
 
 }  // namespace charmix::testing

@@ -5,7 +5,8 @@
 namespace charmix::testing {
 
 SkeletonBuilder& SkeletonBuilder::bone(const std::string& name, const std::string& parent,
-                                       Vec3 head, Vec3 tail, int partVertices) {
+                                       Vec3 head, Vec3 tail, int partVertices,
+                                       double partRadius) {
   Bone b;
   b.name = name;
   b.parent = parent.empty() ? -1 : sk_.find(parent);
@@ -19,8 +20,8 @@ SkeletonBuilder& SkeletonBuilder::bone(const std::string& name, const std::strin
                          : (b.parent >= 0 ? sk_.bones[b.parent].frame : Mat3{});
   b.partVertices = partVertices;
   if (partVertices > 0) {
-    b.part.extend({-0.02, 0, -0.02});
-    b.part.extend({0.02, b.length, 0.02});
+    b.part.extend({-partRadius, 0, -partRadius});
+    b.part.extend({partRadius, b.length, partRadius});
   }
   int index = sk_.size();
   sk_.bones.push_back(b);
@@ -30,17 +31,17 @@ SkeletonBuilder& SkeletonBuilder::bone(const std::string& name, const std::strin
 
 Skeleton biped(int neckBones, bool ikFeet) {
   SkeletonBuilder s;
-  s.bone("hips", "", {0, 1.0, 0}, {0, 1.1, 0})
-      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0})
-      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0});
+  s.bone("hips", "", {0, 1.0, 0}, {0, 1.1, 0}, 10, 0.15)
+      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0}, 10, 0.15)
+      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0}, 10, 0.15);
   std::string parent = "chest";
   for (int i = 0; i < neckBones; ++i) {
     double y0 = 1.5 + 0.1 * i / neckBones, y1 = 1.5 + 0.1 * (i + 1) / neckBones;
     std::string name = "neck" + std::to_string(i + 1);
-    s.bone(name, parent, {0, y0, 0}, {0, y1, 0});
+    s.bone(name, parent, {0, y0, 0}, {0, y1, 0}, 10, 0.05);
     parent = name;
   }
-  s.bone("head", parent, {0, 1.6, 0}, {0, 1.85, 0});
+  s.bone("head", parent, {0, 1.6, 0}, {0, 1.85, 0}, 10, 0.1);
   for (int side : {1, -1}) {
     std::string k = side > 0 ? ".L" : ".R";
     double x = side;
@@ -60,10 +61,10 @@ Skeleton biped(int neckBones, bool ikFeet) {
 
 Skeleton quadruped(bool tail) {
   SkeletonBuilder s;
-  s.bone("pelvis", "", {0, 1.0, -0.5}, {0, 1.0, 0})
-      .bone("spine", "pelvis", {0, 1.0, 0}, {0, 1.05, 0.5})
-      .bone("neck", "spine", {0, 1.05, 0.5}, {0, 1.35, 0.8})
-      .bone("head", "neck", {0, 1.35, 0.8}, {0, 1.5, 1.1});
+  s.bone("pelvis", "", {0, 1.0, -0.5}, {0, 1.0, 0}, 10, 0.2)
+      .bone("spine", "pelvis", {0, 1.0, 0}, {0, 1.05, 0.5}, 10, 0.2)
+      .bone("neck", "spine", {0, 1.05, 0.5}, {0, 1.35, 0.8}, 10, 0.07)
+      .bone("head", "neck", {0, 1.35, 0.8}, {0, 1.5, 1.1}, 10, 0.1);
   for (int side : {1, -1}) {
     std::string k = side > 0 ? ".L" : ".R";
     double x = 0.15 * side;

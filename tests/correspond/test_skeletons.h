@@ -14,8 +14,9 @@ namespace charmix::testing {
 class SkeletonBuilder {
  public:
   /// `parent` "" for a root. Positions in world units, Y up, facing +Z.
+  /// The part's box runs along the bone, `partRadius` to each side (world units).
   SkeletonBuilder& bone(const std::string& name, const std::string& parent, Vec3 head, Vec3 tail,
-                        int partVertices = 10);
+                        int partVertices = 10, double partRadius = 0.02);
   Skeleton build() const { return sk_; }
 
  private:
@@ -23,7 +24,8 @@ class SkeletonBuilder {
 };
 
 /// A biped 1.85 tall: hips, spine, chest, `neckBones` neck bones, head, two 3-bone arms,
-/// two 3-bone legs; `ikFeet` adds two IK roots at the feet (no geometry).
+/// two 3-bone legs; `ikFeet` adds two IK roots at the feet (no geometry). Parts are thin
+/// boxes along the bones, the torso's and head's as thick as a body's.
 Skeleton biped(int neckBones = 1, bool ikFeet = false);
 /// A quadruped about 1.5 tall facing +Z: pelvis, spine, neck, head, four 3-bone legs
 /// and, with `tail`, a 3-bone tail.
