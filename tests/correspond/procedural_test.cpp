@@ -61,16 +61,18 @@ TEST(Procedural, TailWithoutCounterpartGoesToVoid) {
   EXPECT_EQ(describe(match(a, b), a, b), expect);
 }
 
-TEST(Procedural, LongerNeckBecomesOneToManyWhenLevelsCountForks) {
-  // With levels counted bone by bone (the default) the head of a one-bone neck is at the
-  // level of the second bone of a three-bone neck and pairs with it; counting forks only
-  // puts both heads at one level.
+TEST(Procedural, LongerNeckBecomesOneToMany) {
+  // A one-bone neck against a three-bone neck: head pairs with head and the neck with the
+  // whole longer neck, both with the defaults (the two extra neck bones skipped, charged
+  // once each) and with the per-leaf level term counting forks only.
   Skeleton a = biped(1), b = biped(3);
   std::set<std::string> expect;
   for (const Bone& bone : a.bones)
     if (bone.name != "neck1") expect.insert(bone.name + " -> " + bone.name);
   expect.insert("neck1 -> neck1 neck2 neck3");
+  EXPECT_EQ(describe(match(a, b), a, b), expect);
   CostSettings forks;
+  forks.levelRule = CostSettings::LevelRule::Absolute;
   forks.normalise.levelCountsForks = true;
   EXPECT_EQ(describe(match(a, b, forks), a, b), expect);
 }
