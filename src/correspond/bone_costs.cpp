@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 namespace charmix {
 
@@ -173,8 +174,8 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
 }
 
 BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
-                     const CostSettings& s)
-    : src_(source), dst_(target), s_(s) {
+                     const CostSettings& s, CostOverride override)
+    : src_(source), dst_(target), s_(s), override_(std::move(override)) {
   const double ns = source.bones, nd = target.bones;
   double alpha = s.c1 * std::min(ns, nd) + s.c2 * std::abs(ns - nd) + s.c3;  // supp. §1.3
   switch (s.voidRule) {
@@ -231,6 +232,7 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
 }
 
 double BoneCosts::leafToLeaf(int s, int d) const {
+  if (override_.pair) return override_.pair(s, d);
   const CorrSkeleton::Node& a = src_.nodes[s];
   const CorrSkeleton::Node& b = dst_.nodes[d];
   double c = 0;  // supplement Eq. 1
@@ -256,6 +258,7 @@ double BoneCosts::leafToLeaf(int s, int d) const {
 }
 
 double BoneCosts::skipToVoid(int node, bool fromSource) const {
+  if (override_.lose) return override_.lose(node, fromSource);
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
   if (s_.skipPaysGeometry) return leafToVoid(node, fromSource);
   return s_.voidScale * voidFactor_ * sk.nodes[node].length *
@@ -263,13 +266,14 @@ double BoneCosts::skipToVoid(int node, bool fromSource) const {
 }
 
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
+  if (override_.lose) return override_.lose(node, fromSource);
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
   return s_.voidScale * voidFactor_ * sk.nodes[node].length * (fromSource ? voidScaleSource_ : voidScaleTarget_) +
          s_.voidGeometryWeight * sk.nodes[node].volumeShare;
 }
 
 double BoneCosts::branchTerm(int s, int d) const {
-  if (!s_.branchTerm) return 0;
+  if (!s_.branchTerm || override_.pair) return 0;
   // w: from the bone's head to the root's head (supplement Eq. 2); heads are already
   // relative to the root head, so w = −head.
   Vec3 ws = -src_.nodes[s].head, wd = -dst_.nodes[d].head;

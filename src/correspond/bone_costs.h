@@ -5,6 +5,7 @@
 /// and the authors' code").
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "core/skeleton.h"
@@ -217,6 +218,11 @@ struct CostSettings {
   /// not posed right downstream (tests/pose Pose.CesiumWalkRoundTripsAtOne is then off by
   /// 0.063 heights, and BlendModes.PosedEndpointsFollowTheSkinnedCharacters fails).
   bool absorbRootRuns = false;
+  /// Post-processing: Algorithm 1 may leave a void chain void, pairing chains only where
+  /// that costs less than voiding both (ChainGroupingOptions::chainVoidCost). Now: 11/21
+  /// (94.2%): the chains the recursion voided were voided against these same costs, so
+  /// almost nothing is grouped; Algorithm 1's plain assignment is what pairs them.
+  bool chainsMayStayVoid = false;
   /// Post-processing: a void run from a leaf-to-branch pair down to a leaf joins the pair
   /// (ChainGroupingOptions::absorbLeafRuns).
   bool absorbLeafRuns = false;
@@ -305,10 +311,18 @@ struct CostSettings {
   NormaliseSettings normalise;
 };
 
+/// Costs given from outside in place of Eq. 1, the void and skip costs and Eq. 2 (tests:
+/// an oracle built from the labels, to tell a cost model's failures from the search's).
+struct CostOverride {
+  std::function<double(int s, int d)> pair;               ///< any 1-to-1 pair of bones
+  std::function<double(int node, bool fromSource)> lose;  ///< a bone voided or skipped
+};
+
 /// Cost terms between two normalised skeletons.
 class BoneCosts {
  public:
-  BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target, const CostSettings& s);
+  BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target, const CostSettings& s,
+            CostOverride override = {});
 
   /// Supplement Eq. 1 (+ the optional parent-direction term) for nodes s, d.
   double leafToLeaf(int s, int d) const;
@@ -334,6 +348,7 @@ class BoneCosts {
   CostSettings s_;
   double voidFactor_ = 1;
   double voidScaleSource_ = 1, voidScaleTarget_ = 1;
+  CostOverride override_;
 };
 
 }  // namespace charmix

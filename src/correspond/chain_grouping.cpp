@@ -65,7 +65,15 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
     CostMatrix m(int(sc.size()), int(dc.size()));
     for (size_t i = 0; i < sc.size(); ++i)
       for (size_t j = 0; j < dc.size(); ++j) m.at(int(i), int(j)) = chainCost(sc[i][0], dc[j][0]);
-    std::vector<int> match = solveAssignment(m);  // line 8: linear_sum_assignment
+    std::vector<int> match;
+    if (options.chainVoidCost) {
+      std::vector<double> rv(sc.size()), cv(dc.size());
+      for (size_t i = 0; i < sc.size(); ++i) rv[i] = options.chainVoidCost(sc[i][0], true);
+      for (size_t j = 0; j < dc.size(); ++j) cv[j] = options.chainVoidCost(dc[j][0], false);
+      match = solveWithVoid(m, rv, cv, false).rowToCol;
+    } else {
+      match = solveAssignment(m);  // line 8: linear_sum_assignment
+    }
     for (size_t i = 0; i < sc.size(); ++i) {
       if (match[i] < 0 || m.at(int(i), match[i]) >= kForbidden) continue;
       std::vector<int> a = sc[i], b = dc[match[i]];

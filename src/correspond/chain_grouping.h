@@ -37,6 +37,10 @@ struct ChainGroupingOptions {
   bool absorbRootRuns = false;
   /// Also group the void roots of the two forests as chains under the virtual roots.
   bool groupForestRoots = false;
+  /// When set, a void chain may stay void: the chains under a pair are assigned with
+  /// void (a chain pair only where its cost is below both chains' void costs, given by
+  /// `chainVoidCost(top, fromSource)`) instead of Algorithm 1's plain assignment.
+  std::function<double(int, bool)> chainVoidCost;
   /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
   std::vector<std::pair<int, int>> fixedPairs;
 };

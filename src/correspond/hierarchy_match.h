@@ -39,6 +39,11 @@ class HierarchyMatcher {
   HierarchyMatch solve();
   /// C(a, b) of Xu et al. for nodes a (source), b (target); kForbidden when impossible.
   double subtreeCost(int a, int b);
+  /// The cost of sending the subtree of `node` to void (kForbidden if it holds a forced
+  /// pair).
+  double subtreeVoidCost(int node, bool fromSource) const {
+    return fromSource ? voidS_[node] : voidD_[node];
+  }
 
  private:
   enum class Choice { None, LeafLeaf, Pair, SkipSource, SkipTarget };

@@ -101,10 +101,11 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
 SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double sourceHeight,
                                            const Skeleton& target, double targetHeight,
                                            const CostSettings& settings,
-                                           const MatchConstraints& constraints) {
+                                           const MatchConstraints& constraints,
+                                           const CostOverride& override) {
   CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
   CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
-  BoneCosts costs(s, d, settings);
+  BoneCosts costs(s, d, settings, override);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
   std::optional<HierarchyMatcher> first, second;
@@ -142,6 +143,10 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;
+  if (settings.chainsMayStayVoid)
+    grouping.chainVoidCost = [&](int node, bool fromSource) {
+      return matcher.subtreeVoidCost(node, fromSource);
+    };
   out.pairs = groupVoidChains(
       s, d, initial.pairs, initial.pairCost, chainCost, constraints.sourceVoid,
       constraints.targetVoid,

@@ -21,10 +21,12 @@ struct SkeletonCorrespondence {
 };
 
 /// `sourceHeight`, `targetHeight`: rest heights in each skeleton's world units (<= 0:
-/// use the skeleton's extent). Constraints index each skeleton's bones.
+/// use the skeleton's extent). Constraints index each skeleton's bones; `override`
+/// replaces the cost terms (see CostOverride).
 SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double sourceHeight,
                                            const Skeleton& target, double targetHeight,
                                            const CostSettings& settings,
-                                           const MatchConstraints& constraints = {});
+                                           const MatchConstraints& constraints = {},
+                                           const CostOverride& override = {});
 
 }  // namespace charmix

@@ -92,6 +92,9 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"arc term on leaves 0.5", [](CostSettings& c) { c.arcWeight = 0.5; }},
       {"arc term on branch pairs 0.5", [](CostSettings& c) { c.arcBranchWeight = 0.5; }},
       {"void by part volume, weight 8", [](CostSettings& c) { c.voidGeometryWeight = 8; }},
+      {"void by part volume off", [](CostSettings& c) { c.voidGeometryWeight = 0; }},
+      {"skipped bones free of the volume term", [](CostSettings& c) { c.skipPaysGeometry = false; }},
+      {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

@@ -101,6 +101,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"beq1w", [](CostSettings& c, double x) { c.branchEqOneWeight = x; }},
       {"absorbLeaf", [](CostSettings& c, double x) { c.absorbLeafRuns = x != 0; }},
       {"skipGeom", [](CostSettings& c, double x) { c.skipPaysGeometry = x != 0; }},
+      {"chainsVoid", [](CostSettings& c, double x) { c.chainsMayStayVoid = x != 0; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);

@@ -1,7 +1,9 @@
 // The labelled set: per-pair accuracy with the default (decided) settings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 
 #include "correspond/labelled_set.h"
 
@@ -22,23 +24,26 @@ TEST(LabelledSet, PrintsPerPairTable) {
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
   // Regression floor at the measured level (14/21, 1143/1179 bones = 96.9%). The issue's
-  // target (90% of pairs fully right) is NOT met. One pair cannot be met by any
-  // hierarchical correspondence: in cesium_man -> luanti_spider every CesiumMan torso
+  // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
+  // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso
   // bone must pair with the spider's Body or abdomen (Body.001, Body.002; the groups are
   // 3 against 3, so none may go to void), yet the bone holding the neck (torso_joint_3)
   // can only pair with Body (the neck's partner must lie below its partner, and the
   // spider's head is not below the abdomen), and every other torso bone is its ancestor,
-  // so its partner would have to be above Body. So 20/21 is the most the set allows.
-  // Of the other six: fox -> horse and fox -> llama fail only on the fox's tail base
+  // so its partner would have to be above Body. In luanti_spider ->
+  // kaykit_mannequin_medium the abdomen must pair with a mannequin torso bone, all of
+  // which are ancestors of the head, so the head's partner would have to lie below the
+  // abdomen, not in the spider's head. So 19/21 is the most the set allows.
+  // Of the other five: fox -> horse and fox -> llama fail only on the fox's tail base
   // taking the Quaternius Back (labelled torso; its head lies behind the hind legs, where
   // the fox's tail starts) and on the fox's zero-length _rootJoint left void (joining it
   // to the pair below, absorbRootRuns, breaks the pose of that one-to-many pair);
   // mannequin -> horse only on the mannequin's chest taking the horse's Neck (both
-  // second in a three-bone chain; the labelled answer skips the horse's Shoulders); the
-  // spider -> mannequin abdomen takes the mannequin's head; in spider -> horse and fox ->
-  // spider a leg and the spine or tail trade places. Explain.DISABLED_LabelledPairs
-  // prints the wrong bones and the terms of each pair; Experiment.DISABLED_Settings
-  // scores combined settings.
+  // second in a three-bone chain; the labelled answer skips the horse's Shoulders); in
+  // spider -> horse and fox -> spider a leg and the spine or tail trade places.
+  // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
+  // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
+  // what the search reaches with the labels as costs.
   EXPECT_GE(score.pairsRight, 14);
   EXPECT_GE(score.boneAccuracy(), 0.968);
 }
@@ -94,6 +99,88 @@ TEST(Satellites, KnightFootControlsNeverTakeTheLlamasFrontFeet) {
   CostSettings off;
   off.detachedRootsFollowLimbs = false;
   EXPECT_EQ(frontFeetTaken(off), 2);  // the failure the rule removes
+}
+
+}  // namespace charmix::testing
+
+namespace charmix::testing {
+namespace {
+
+/// Costs read from the labels themselves: a pair costs 1 unless each bone's group
+/// accepts the other's, losing a bone (void or skipped) costs 1 unless its group may go
+/// to void; the default costs, times 1e-4, break ties among right answers. The recursion
+/// and Algorithm 1 then search as usual.
+CostOverride oracleCosts(const LabelledPair& labels, const RigFile& A, const RigFile& B,
+                         const CostSettings& settings) {
+  const Skeleton& S = A.skeleton;
+  const Skeleton& D = B.skeleton;
+  struct Normal {
+    CorrSkeleton s, d;
+    std::unique_ptr<BoneCosts> costs;
+  };
+  auto normal = std::make_shared<Normal>();
+  normal->s = normaliseSkeleton(S, A.height, settings.normalise);
+  normal->d = normaliseSkeleton(D, B.height, settings.normalise);
+  normal->costs = std::make_unique<BoneCosts>(normal->s, normal->d, CostSettings{});
+  constexpr double tie = 1e-4;
+  auto groupsOf = [](const Skeleton& sk, const std::map<std::string, LabelGroup>& groups) {
+    std::vector<const LabelGroup*> of(sk.size(), nullptr);
+    std::vector<std::string> names(sk.size());
+    for (const auto& [name, g] : groups)
+      for (const std::string& b : g.bones) {
+        int i = sk.find(b);
+        if (i >= 0) of[i] = &g, names[i] = name;
+      }
+    return std::make_pair(of, names);
+  };
+  auto s = std::make_shared<std::pair<std::vector<const LabelGroup*>, std::vector<std::string>>>(
+      groupsOf(S, labels.sourceGroups));
+  auto d = std::make_shared<std::pair<std::vector<const LabelGroup*>, std::vector<std::string>>>(
+      groupsOf(D, labels.targetGroups));
+  auto accepts = [](const LabelGroup* g, const std::string& other) {
+    return !g || std::find(g->accept.begin(), g->accept.end(), other) != g->accept.end();
+  };
+  CostOverride o;
+  o.pair = [=](int a, int b) {
+    const bool ok = accepts(s->first[a], d->second[b]) && accepts(d->first[b], s->second[a]);
+    return (ok ? 0.0 : 1.0) + tie * normal->costs->leafToLeaf(a, b);
+  };
+  o.lose = [=](int node, bool fromSource) {
+    const LabelGroup* g = (fromSource ? s : d)->first[node];
+    return (!g || g->voidOk || g->accept.empty() ? 0.0 : 1.0) +
+           tie * normal->costs->leafToVoid(node, fromSource);
+  };
+  return o;
+}
+
+}  // namespace
+
+// Not a check: what the search reaches when the costs are the labels themselves. Run with
+// --gtest_also_run_disabled_tests. Measured: 13/21 fully right. Besides the two pairs
+// without a hierarchical answer (cesium_man -> luanti_spider, luanti_spider ->
+// kaykit_mannequin_medium: the spider's abdomen must pair with a torso bone, every torso
+// bone is an ancestor of the mannequin's head, so the head could not reach the spider's),
+// most of the rest fail in post-processing, which no cost sees: the fox's zero-length
+// _rootJoint stays void (absorbRootRuns is off), an interior void run joins the pair
+// above it (the horse's Neck with the mannequin's chest and the horse's Shoulders), a
+// void chain is grouped one-to-many onto the horse's Back and tail. So 19/21 is the
+// set's ceiling, and reaching it takes grouping rules as well as costs.
+TEST(LabelledSet, DISABLED_OracleCosts) {
+  CostSettings settings;
+  settings.levelWeight = 0;           // skips cost only what the oracle says
+  settings.chainsMayStayVoid = true;  // a chain the labels leave void is not grouped
+  int right = 0;
+  for (const LabelledPair& p : loadLabelledSet()) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height,
+                                                   settings, {}, oracleCosts(p, s, d, settings));
+    PairScore score = scorePair(p, m);
+    right += score.fullyRight();
+    std::printf("oracle: %-58s %d/%d\n", p.file.c_str(), score.bonesRight, score.bones);
+    for (const std::string& w : score.wrong) std::printf("      %s\n", w.c_str());
+  }
+  std::printf("oracle: %d/21 fully right\n", right);
 }
 
 }  // namespace charmix::testing
