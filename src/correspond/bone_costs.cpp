@@ -268,7 +268,8 @@ double BoneCosts::skipToVoid(int node, bool fromSource) const {
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   if (override_.lose) return override_.lose(node, fromSource);
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  return s_.voidScale * voidFactor_ * sk.nodes[node].length * (fromSource ? voidScaleSource_ : voidScaleTarget_) +
+  return s_.voidScale * voidFactor_ * sk.nodes[node].length *
+             (fromSource ? voidScaleSource_ : voidScaleTarget_) +
          s_.voidGeometryWeight * sk.nodes[node].volumeShare;
 }
 

@@ -242,8 +242,10 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
   if (canPair(a, b)) {
     double c = assignChildren(a, b, &tmp);
     if (c < kForbidden) c += costs_.branchTerm(a, b);
-    if (c < kForbidden && costs_.settings().branchPairsPayEqOne) c += costs_.settings().branchEqOneWeight * costs_.leafToLeaf(a, b);
-    if (c < kForbidden) c += costs_.settings().arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
+    const CostSettings& cs = costs_.settings();
+    if (c < kForbidden && cs.branchPairsPayEqOne)
+      c += cs.branchEqOneWeight * costs_.leafToLeaf(a, b);
+    if (c < kForbidden) c += cs.arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
     consider(c, Choice::Pair);
   }
   const double skipA = skipCharge(a, true);
