@@ -155,6 +155,10 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       total += volume[i];
     }
     for (int i = 0; i < c.bones; ++i) c.nodes[i].volumeShare = total > 0 ? volume[i] / total : 0;
+    double vertices = 0;
+    for (int i = 0; i < c.bones; ++i) vertices += sk.bones[i].partVertices;
+    for (int i = 0; i < c.bones; ++i)
+      c.nodes[i].vertexShare = vertices > 0 ? sk.bones[i].partVertices / vertices : 0;
   }
   CorrSkeleton::Node& v = c.nodes[c.bones];
   v.parent = -1;
@@ -270,7 +274,8 @@ double BoneCosts::leafToVoid(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
   return s_.voidScale * voidFactor_ * sk.nodes[node].length *
              (fromSource ? voidScaleSource_ : voidScaleTarget_) +
-         s_.voidGeometryWeight * sk.nodes[node].volumeShare;
+         s_.voidGeometryWeight * ((1 - s_.geometryFromVertices) * sk.nodes[node].volumeShare +
+                                  s_.geometryFromVertices * sk.nodes[node].vertexShare);
 }
 
 double BoneCosts::branchTerm(int s, int d) const {

@@ -37,6 +37,8 @@ struct CorrSkeleton {
     double arc = 0;
     /// The part's box volume as a share of the sum over all parts (0 without geometry).
     double volumeShare = 0;
+    /// The part's vertices as a share of all part vertices.
+    double vertexShare = 0;
   };
   std::vector<Node> nodes;  ///< bones + 1
   /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
@@ -272,6 +274,12 @@ struct CostSettings {
   /// 10/21 (93.4%: CesiumMan's chest is skipped so that its neck meets the fox's, and
   /// the fox's arm chain takes CesiumMan's chest while both arms go to void).
   bool skipPaysGeometry = true;
+  /// The part-volume term uses this mix of vertex share (1) and box-volume share (0).
+  /// Vertex counts follow mesh density, not size (the Quaternius horse's Hips has 32
+  /// vertices over a box about as big as its Shoulders' with 92). Now: 0.25
+  /// 14/21 (96.9%), 0.5 14/21 (96.6%), 0.75 12/21 (96.3%), 1 11/21 (96.1%; CesiumMan <->
+  /// fox lose the fox's hands, few vertices each).
+  double geometryFromVertices = 0;
   /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
   /// targets beside the body under a floor bone, the spider's detached leg IK roots)
   /// pair only with satellites of the other skeleton whose limb corresponds: each is

@@ -95,6 +95,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"void by part volume off", [](CostSettings& c) { c.voidGeometryWeight = 0; }},
       {"skipped bones free of the volume term", [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
+      {"part size by vertex share", [](CostSettings& c) { c.geometryFromVertices = 1; }},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

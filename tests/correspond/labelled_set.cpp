@@ -102,6 +102,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"absorbLeaf", [](CostSettings& c, double x) { c.absorbLeafRuns = x != 0; }},
       {"skipGeom", [](CostSettings& c, double x) { c.skipPaysGeometry = x != 0; }},
       {"chainsVoid", [](CostSettings& c, double x) { c.chainsMayStayVoid = x != 0; }},
+      {"geomVerts", [](CostSettings& c, double x) { c.geometryFromVertices = x; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);
