@@ -1,8 +1,10 @@
 // Not a check: scores the labelled set under settings named in CHARMIX_EXP
 // ("name=value;name=value;..." sets, separated by '|'; or the file CHARMIX_EXP_FILE names),
-// one line per set, to compare
-// combined choices quickly. Run with --gtest_also_run_disabled_tests
-// --gtest_filter=Experiment.*.
+// one line per set, to compare combined choices quickly. CHARMIX_EXP_BONES=1 adds each
+// pair's bones, CHARMIX_EXP_VERBOSE=1 the wrong bones, CHARMIX_EXP_PAIR=text the whole
+// correspondence of the labelled pairs whose file name holds it, and
+// CHARMIX_EXP_CHARACTERS=source,target that of any two bundled characters. Run with
+// --gtest_also_run_disabled_tests --gtest_filter=Experiment.*.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -47,21 +49,29 @@ TEST(Experiment, DISABLED_Settings) {
         if (verbose)
           for (const std::string& w : s.perPair[i].wrong) fails += "\n      " + w;
       }
+    std::vector<std::pair<std::string, std::string>> show;
     if (const char* only = std::getenv("CHARMIX_EXP_PAIR"))
-      for (const LabelledPair& p : set) {
-        if (p.file.find(only) == std::string::npos) continue;
-        const RigFile& a = characterRig(p.source);
-        const RigFile& b = characterRig(p.target);
-        SkeletonCorrespondence m =
-            correspondSkeletons(a.skeleton, a.height, b.skeleton, b.height, c);
-        std::printf("PAIRS %s total %.3f\n", p.file.c_str(), m.totalCost);
-        for (const BonePair& bp : m.pairs) {
-          std::string x, y;
-          for (int i : bp.source) x += (x.empty() ? "" : ",") + a.skeleton.bones[i].name;
-          for (int j : bp.target) y += (y.empty() ? "" : ",") + b.skeleton.bones[j].name;
-          std::printf("      %-40s -> %-40s %7.3f\n", x.c_str(), y.c_str(), bp.cost);
-        }
+      for (const LabelledPair& p : set)
+        if (p.file.find(only) != std::string::npos) show.push_back({p.source, p.target});
+    if (const char* chars = std::getenv("CHARMIX_EXP_CHARACTERS")) {  // "source,target"
+      std::string both = chars;
+      size_t comma = both.find(',');
+      if (comma != std::string::npos)
+        show.push_back({both.substr(0, comma), both.substr(comma + 1)});
+    }
+    for (const auto& [sourceName, targetName] : show) {
+      const RigFile& a = characterRig(sourceName);
+      const RigFile& b = characterRig(targetName);
+      SkeletonCorrespondence m = correspondSkeletons(a.skeleton, a.height, b.skeleton, b.height, c);
+      std::printf("PAIRS %s -> %s total %.3f\n", sourceName.c_str(), targetName.c_str(),
+                  m.totalCost);
+      for (const BonePair& bp : m.pairs) {
+        std::string x, y;
+        for (int i : bp.source) x += (x.empty() ? "" : ",") + a.skeleton.bones[i].name;
+        for (int j : bp.target) y += (y.empty() ? "" : ",") + b.skeleton.bones[j].name;
+        std::printf("      %-40s -> %-40s %7.3f\n", x.c_str(), y.c_str(), bp.cost);
       }
+    }
     std::printf("EXP %2d/%d %5.1f%%  [%s] fails:%s\n", s.pairsRight, s.pairs,
                 100 * s.boneAccuracy(), one.c_str(), fails.c_str());
   }
