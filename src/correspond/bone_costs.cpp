@@ -235,18 +235,24 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
   return mismatches;
 }
 
-double BoneCosts::leafToLeaf(int s, int d) const {
+double BoneCosts::leafToLeaf(int s, int d) const { return eqOne(s, d, ~0u); }
+
+double BoneCosts::branchToBranch(int s, int d) const {
+  return eqOne(s, d, s_.branchEqOneTerms);
+}
+
+double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   if (override_.pair) return override_.pair(s, d);
   const CorrSkeleton::Node& a = src_.nodes[s];
   const CorrSkeleton::Node& b = dst_.nodes[d];
   double c = 0;  // supplement Eq. 1
-  if (s_.length) c += s_.lengthWeight * std::abs(a.length - b.length);
-  if (s_.position)
+  if (s_.length && (terms & kLengthTerm)) c += s_.lengthWeight * std::abs(a.length - b.length);
+  if (s_.position && (terms & kPositionTerm))
     c += s_.positionWeight * (s_.positionInSpineFrame ? length(a.headInSpineFrame - b.headInSpineFrame)
                                                       : length(a.head - b.head));
-  if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute)
+  if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute && (terms & kLevelTerm))
     c += s_.levelWeight * std::abs(a.level - b.level);
-  if (s_.octant) {
+  if (s_.octant && (terms & kOctantTerm)) {
     using F = CostSettings::OctantFrame;
     double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame)
                : s_.octantFrame == F::Spine  ? octantTerm(a.headInSpineFrame, b.headInSpineFrame)
@@ -254,7 +260,7 @@ double BoneCosts::leafToLeaf(int s, int d) const {
     c += s_.octantWeight * o;
   }
   if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
-  if (s_.parentDirection) {
+  if (s_.parentDirection && (terms & kDirectionTerm)) {
     double la = length(a.direction), lb = length(b.direction);
     if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);
   }

@@ -123,7 +123,9 @@ enum class VoidRule {
 
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
-/// at a time from the defaults, which reach 14/21 pairs fully right, 96.9% of bones).
+/// at a time from the defaults, which reach 14/21 pairs fully right, 96.9% of bones, and
+/// 37/110, 90.4%, on the broad set of every ordered pair, tests/data/labels_all; the
+/// defaults before the three below: 32/110, 89.4%).
 /// Three defaults were decided together, as one cost model: every paired bone pays Eq. 1
 /// (branchPairsPayEqOne), the hierarchy term is charged per skipped bone (LevelRule::
 /// Skips), and not pairing a bone costs its part's share of the volume
@@ -139,7 +141,17 @@ struct CostSettings {
   double lengthWeight = 1, positionWeight = 1, levelWeight = 1, octantWeight = 1;
   bool branchTerm = true;  ///< supplement Eq. 2
   /// The authors' extra leaf-to-leaf term: cosine distance of the bone directions in
-  /// their parents' frames. Measured: on 13/21 pairs (90.8% bones), off 12/21 (88.0%).
+  /// their parents' frames. Measured with leaf-only Eq. 1: on 13/21 pairs (90.8% bones),
+  /// off 12/21 (88.0%). With every pair paying Eq. 1 it charges each bone of a chain for
+  /// rest-pose differences, both ways: now on 14/21 (96.9%), off 14/21 (94.7%); on the
+  /// broad set (every ordered pair, tests/data/labels_all) on 37/110 (90.4%), off 41/110
+  /// (91.3%). Off, T-posed arms against arms hanging down pair instead of going to void
+  /// (KayKit knight or mannequin -> Quaternius knight 42 -> 52 of 54 bones, -> robot 54 ->
+  /// 66 of 66), but the fox's digitigrade legs lose the directions that align them (fox ->
+  /// KayKit knight 39 -> 23 of 47, fox -> horse 49 -> 41 of 52) and fox <-> CesiumMan, the
+  /// demo's pair, regroups its legs. Kept on: the set decides, and there it keeps
+  /// 26 more bones; only branch pairs without it (branchEqOneTerms 15) is 14/21 (94.7%),
+  /// 41/110 (90.4%) with the same trade.
   bool parentDirection = true;
   /// Measured: the paper's +cos 0/21 pairs (62.0% bones), it rewards bones whose
   /// directions to the root disagree; the authors' −cos 13/21 (90.8%); 1 − cos 10/21.
@@ -259,6 +271,9 @@ struct CostSettings {
   bool branchPairsPayEqOne = true;
   /// Weight of Eq. 1 on branch pairs (branchPairsPayEqOne).
   double branchEqOneWeight = 1;
+  /// Which terms of Eq. 1 branch pairs pay (bits: 1 length, 2 position, 4 level, 8 octant,
+  /// 16 parent direction).
+  unsigned branchEqOneTerms = ~0u;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
   /// head or a torso is dear to lose, a helper bone without geometry free. Without it,
@@ -334,6 +349,10 @@ class BoneCosts {
 
   /// Supplement Eq. 1 (+ the optional parent-direction term) for nodes s, d.
   double leafToLeaf(int s, int d) const;
+  /// Eq. 1 as a branch pair pays it (CostSettings::branchEqOneTerms).
+  double branchToBranch(int s, int d) const;
+  static constexpr unsigned kLengthTerm = 1, kPositionTerm = 2, kLevelTerm = 4, kOctantTerm = 8,
+                            kDirectionTerm = 16;
   /// α(S,D) · L for a source (fromSource) or target leaf, per `voidRule`.
   double leafToVoid(int node, bool fromSource) const;
   /// What skipping `node` costs besides the skip penalty: α·L, plus the part-volume term
@@ -351,6 +370,7 @@ class BoneCosts {
 
  private:
   double octantTerm(Vec3 a, Vec3 b) const;
+  double eqOne(int s, int d, unsigned terms) const;
   const CorrSkeleton& src_;
   const CorrSkeleton& dst_;
   CostSettings s_;

@@ -244,7 +244,7 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
     if (c < kForbidden) c += costs_.branchTerm(a, b);
     const CostSettings& cs = costs_.settings();
     if (c < kForbidden && cs.branchPairsPayEqOne)
-      c += cs.branchEqOneWeight * costs_.leafToLeaf(a, b);
+      c += cs.branchEqOneWeight * costs_.branchToBranch(a, b);
     if (c < kForbidden) c += cs.arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
     consider(c, Choice::Pair);
   }

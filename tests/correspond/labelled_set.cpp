@@ -12,9 +12,14 @@ namespace fs = std::filesystem;
 
 namespace charmix::testing {
 
-std::vector<LabelledPair> loadLabelledSet() {
+std::vector<LabelledPair> loadLabelledSet(const std::string& folder) {
   std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(std::string(CHARMIX_TEST_DATA) + "/labels"))
+  // CHARMIX_LABELS: another folder of label files for the default set (diagnostics).
+  const char* other = std::getenv("CHARMIX_LABELS");
+  const std::string dir = folder == "labels" && other ? std::string(other)
+                          : folder.rfind('/', 0) == 0 ? folder
+                                                      : std::string(CHARMIX_TEST_DATA) + "/" + folder;
+  for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".json") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   std::vector<LabelledPair> set;
@@ -103,6 +108,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"skipGeom", [](CostSettings& c, double x) { c.skipPaysGeometry = x != 0; }},
       {"chainsVoid", [](CostSettings& c, double x) { c.chainsMayStayVoid = x != 0; }},
       {"geomVerts", [](CostSettings& c, double x) { c.geometryFromVertices = x; }},
+      {"beq1terms", [](CostSettings& c, double x) { c.branchEqOneTerms = unsigned(x); }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);

@@ -18,8 +18,10 @@ namespace charmix::testing {
 /// A label file of the set; `file` is its name within the labels folder.
 using LabelledPair = CorrespondenceLabels;
 
-/// Every labelled pair in CHARMIX_TEST_DATA/labels, sorted by file name.
-std::vector<LabelledPair> loadLabelledSet();
+/// Every labelled pair in CHARMIX_TEST_DATA/`folder`, sorted by file name: "labels" (the
+/// 21 pairs of the set) or "labels_all" (the broad set: every ordered pair of the
+/// 11 characters, 110, labelled from the same per-character groups by make_labels.py).
+std::vector<LabelledPair> loadLabelledSet(const std::string& folder = "labels");
 
 /// The shared character `name` (a folder of CHARMIX_TEST_DATA/characters) as its
 /// segment stage would describe it; loaded once per process.

@@ -184,3 +184,30 @@ TEST(LabelledSet, DISABLED_OracleCosts) {
 }
 
 }  // namespace charmix::testing
+
+namespace charmix::testing {
+
+// The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
+// by make_labels.py --all from the same per-character groups as the set), a check
+// that choices made on 21 pairs hold on the other 89 (the cost model of bone_costs.h:
+// 37/110 pairs, 90.4% of bones; the one before it 32/110, 89.4%). Prints each
+// character's share and holds the measured floor.
+TEST(LabelledSet, BroadSetHoldsItsFloor) {
+  auto set = loadLabelledSet("labels_all");
+  ASSERT_EQ(set.size(), 110u);
+  SetScore score = scoreSet(set, CostSettings{});
+  std::map<std::string, std::pair<int, int>> byCharacter;  // pairs right, pairs
+  for (size_t i = 0; i < set.size(); ++i)
+    for (const std::string& c : {set[i].source, set[i].target}) {
+      byCharacter[c].first += score.perPair[i].fullyRight();
+      ++byCharacter[c].second;
+    }
+  for (const auto& [c, n] : byCharacter)
+    std::printf("%-28s %2d/%d pairs fully right\n", c.c_str(), n.first, n.second);
+  std::printf("broad set: pairs fully right %d/%d, bones %d/%d (%.1f%%)\n", score.pairsRight,
+              score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
+  EXPECT_GE(score.pairsRight, 37);
+  EXPECT_GE(score.boneAccuracy(), 0.903);
+}
+
+}  // namespace charmix::testing

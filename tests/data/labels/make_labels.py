@@ -1,9 +1,12 @@
 # Regenerates the labelled set from per-character semantic groups (below) and the pair
-# list. Usage: python3 make_labels.py RIGS_DIR, where RIGS_DIR/<character>/rig.json are
-# charmix-segment outputs of tests/data/characters/<character>.
+# list. Usage: python3 make_labels.py RIGS_DIR [--all], where RIGS_DIR/<character>/rig.json
+# are charmix-segment outputs of tests/data/characters/<character>. --all writes every
+# ordered pair of the characters (the broad set) to ../labels_all instead of PAIRS here.
 import json, os, sys
 R=sys.argv[1] if len(sys.argv)>1 else '/tmp/rigs'
+ALL='--all' in sys.argv[2:]
 OUT=os.path.dirname(os.path.abspath(__file__))
+if ALL: OUT=os.path.join(os.path.dirname(OUT),'labels_all'); os.makedirs(OUT,exist_ok=True)
 def bones(n): return [b['name'] for b in json.load(open(f'{R}/{n}/rig.json'))['bones']]
 def roots(n):
   """Bones outside the body tree: not under the body root (the first bone with geometry
@@ -107,6 +110,7 @@ PAIRS=[('quaternius_horse','quaternius_cow'),('quaternius_cow','quaternius_horse
  ('quaternius_horse','quaternius_llama'),('fox','quaternius_llama'),('quaternius_llama','quaternius_cow'),
  ('luanti_spider','quaternius_horse'),('cesium_man','luanti_spider'),('luanti_spider','kaykit_mannequin_medium'),
  ('fox','luanti_spider')]
+if ALL: PAIRS=[(a,b) for a in sorted(G) for b in sorted(G) if a!=b]
 IDENT={('quaternius_horse','quaternius_cow'),('quaternius_cow','quaternius_horse'),
  ('kaykit_knight','kaykit_mannequin_medium'),('kaykit_mannequin_medium','kaykit_knight')}
 for s,d in PAIRS:
