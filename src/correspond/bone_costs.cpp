@@ -238,7 +238,11 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
 double BoneCosts::leafToLeaf(int s, int d) const { return eqOne(s, d, ~0u); }
 
 double BoneCosts::branchToBranch(int s, int d) const {
-  return eqOne(s, d, s_.branchEqOneTerms);
+  const unsigned terms = s_.branchEqOneTerms;
+  if (s_.branchDirectionWeight == 1 || !(terms & kDirectionTerm) || override_.pair)
+    return eqOne(s, d, terms);
+  return eqOne(s, d, terms & ~kDirectionTerm) +
+         s_.branchDirectionWeight * eqOne(s, d, kDirectionTerm);
 }
 
 double BoneCosts::eqOne(int s, int d, unsigned terms) const {

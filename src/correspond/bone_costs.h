@@ -274,6 +274,10 @@ struct CostSettings {
   /// Which terms of Eq. 1 branch pairs pay (bits: 1 length, 2 position, 4 level, 8 octant,
   /// 16 parent direction).
   unsigned branchEqOneTerms = ~0u;
+  /// Weight of the parent-direction term within Eq. 1 on branch pairs. Now: 0.25 14/21
+  /// (94.7%), 41/110 (90.7%); 0.5 14/21 (95.2%), 37/110 (90.8%); 0.75 14/21 (96.6%),
+  /// 37/110 (90.5%).
+  double branchDirectionWeight = 1;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
   /// head or a torso is dear to lose, a helper bone without geometry free. Without it,

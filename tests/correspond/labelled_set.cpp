@@ -109,6 +109,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"chainsVoid", [](CostSettings& c, double x) { c.chainsMayStayVoid = x != 0; }},
       {"geomVerts", [](CostSettings& c, double x) { c.geometryFromVertices = x; }},
       {"beq1terms", [](CostSettings& c, double x) { c.branchEqOneTerms = unsigned(x); }},
+      {"bdirw", [](CostSettings& c, double x) { c.branchDirectionWeight = x; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);
