@@ -264,7 +264,11 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
     c += s_.octantWeight * o;
   }
   if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
-  if (s_.parentDirection && (terms & kDirectionTerm)) {
+  auto hangsFromFork = [](const CorrSkeleton& sk, const CorrSkeleton::Node& n) {
+    return n.parent >= 0 && n.parent < sk.bones && sk.nodes[n.parent].children.size() >= 2;
+  };
+  const bool limbRoot = s_.directionSkipsLimbRoots && (hangsFromFork(src_, a) || hangsFromFork(dst_, b));
+  if (s_.parentDirection && (terms & kDirectionTerm) && !limbRoot) {
     double la = length(a.direction), lb = length(b.direction);
     if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);
   }

@@ -278,6 +278,10 @@ struct CostSettings {
   /// (94.7%), 41/110 (90.7%); 0.5 14/21 (95.2%), 37/110 (90.8%); 0.75 14/21 (96.6%),
   /// 37/110 (90.5%).
   double branchDirectionWeight = 1;
+  /// The parent-direction term skips bones that hang from a fork (a limb's first bone,
+  /// where rest poses differ most: T-posed against hanging arms). Now: 14/21 (94.5%),
+  /// 43/110 (89.4%): more pairs of the broad set, fewer bones on both.
+  bool directionSkipsLimbRoots = false;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
   /// head or a torso is dear to lose, a helper bone without geometry free. Without it,

@@ -110,6 +110,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"geomVerts", [](CostSettings& c, double x) { c.geometryFromVertices = x; }},
       {"beq1terms", [](CostSettings& c, double x) { c.branchEqOneTerms = unsigned(x); }},
       {"bdirw", [](CostSettings& c, double x) { c.branchDirectionWeight = x; }},
+      {"dirLimb", [](CostSettings& c, double x) { c.directionSkipsLimbRoots = x != 0; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
   };
   auto it = setters.find(key);
