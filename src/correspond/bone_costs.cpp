@@ -275,21 +275,23 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   return c;
 }
 
-double BoneCosts::skipToVoid(int node, bool fromSource) const {
-  if (override_.lose) return override_.lose(node, fromSource);
+double BoneCosts::lengthToVoid(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  if (s_.skipPaysGeometry) return leafToVoid(node, fromSource);
   return s_.voidScale * voidFactor_ * sk.nodes[node].length *
          (fromSource ? voidScaleSource_ : voidScaleTarget_);
 }
 
+double BoneCosts::skipToVoid(int node, bool fromSource) const {
+  if (s_.skipPaysGeometry || override_.lose) return leafToVoid(node, fromSource);
+  return lengthToVoid(node, fromSource);
+}
+
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   if (override_.lose) return override_.lose(node, fromSource);
-  const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  return s_.voidScale * voidFactor_ * sk.nodes[node].length *
-             (fromSource ? voidScaleSource_ : voidScaleTarget_) +
-         s_.voidGeometryWeight * ((1 - s_.geometryFromVertices) * sk.nodes[node].volumeShare +
-                                  s_.geometryFromVertices * sk.nodes[node].vertexShare);
+  const CorrSkeleton::Node& n = (fromSource ? src_ : dst_).nodes[node];
+  return lengthToVoid(node, fromSource) +
+         s_.voidGeometryWeight * ((1 - s_.geometryFromVertices) * n.volumeShare +
+                                  s_.geometryFromVertices * n.vertexShare);
 }
 
 double BoneCosts::branchTerm(int s, int d) const {

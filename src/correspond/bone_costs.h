@@ -238,7 +238,9 @@ struct CostSettings {
   /// almost nothing is grouped; Algorithm 1's plain assignment is what pairs them.
   bool chainsMayStayVoid = false;
   /// Post-processing: a void run from a leaf-to-branch pair down to a leaf joins the pair
-  /// (ChainGroupingOptions::absorbLeafRuns).
+  /// (ChainGroupingOptions::absorbLeafRuns). Measured with leaf-only Eq. 1: 11/21 (92.8%)
+  /// against 13/21 (93.9%): the horse's tail then joins the llama's tail-less Back. Now:
+  /// 12/21 (95.7%).
   bool absorbLeafRuns = false;
 
   /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
@@ -379,6 +381,8 @@ class BoneCosts {
  private:
   double octantTerm(Vec3 a, Vec3 b) const;
   double eqOne(int s, int d, unsigned terms) const;
+  /// The α·L part of voiding `node` (with voidScale and voidByShare).
+  double lengthToVoid(int node, bool fromSource) const;
   const CorrSkeleton& src_;
   const CorrSkeleton& dst_;
   CostSettings s_;

@@ -23,10 +23,7 @@ struct ChainGroupingOptions {
   /// A run of void bones on one side *between* two paired bones (a three-bone neck
   /// against a one-bone neck) joins its parent's pair as a chain, since Algorithm 1 only
   /// groups chains that hang under a pair on both sides. Runs that end in a leaf (a
-  /// tail, toes) stay void. Measured: letting a leaf-ending run join a leaf-to-branch
-  /// pair above it (the fox's head under its neck paired with the horse's one-bone head)
-  /// gives 11/21 (92.8%) against 13/21 (93.9%): the horse's tail then joins the llama's
-  /// tail-less Back.
+  /// tail, toes) stay void (see absorbLeafRuns).
   bool absorbInteriorRuns = true;
   /// A void run from a paired bone down to a leaf, where that bone's partner is a leaf
   /// (a leaf-to-branch pair: a one-bone neck's head against the second bone of a

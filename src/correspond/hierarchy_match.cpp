@@ -88,10 +88,10 @@ double HierarchyMatcher::assign(const std::vector<int>& X0, const std::vector<in
   CostMatrix m(int(X.size()), int(Y.size()));
   std::vector<double> rv(X.size()), cv(Y.size());
   for (size_t i = 0; i < X.size(); ++i) {
-    rv[i] = voidCostSource(X[i]);
+    rv[i] = subtreeVoidCost(X[i], true);
     for (size_t j = 0; j < Y.size(); ++j) m.at(int(i), int(j)) = compute(X[i], Y[j]).cost;
   }
-  for (size_t j = 0; j < Y.size(); ++j) cv[j] = voidCostTarget(Y[j]);
+  for (size_t j = 0; j < Y.size(); ++j) cv[j] = subtreeVoidCost(Y[j], false);
   VoidAssignment r = solveWithVoid(m, rv, cv, requirePair);
   if (pairs) {
     pairs->clear();

@@ -68,8 +68,6 @@ class HierarchyMatcher {
   /// -1; `*price` is the void cost of the bones skipped on the way, fork included.
   int forkBelow(const CorrSkeleton& sk, const std::vector<int>& forced, int c,
                 double* price) const;
-  double voidCostSource(int a) const { return voidS_[a]; }
-  double voidCostTarget(int b) const { return voidD_[b]; }
   /// What skipping `node` (void while its children are matched) adds.
   double skipCharge(int node, bool fromSource) const;
   bool canPair(int a, int b) const;

@@ -65,12 +65,9 @@ TEST(Experiment, DISABLED_Settings) {
       SkeletonCorrespondence m = correspondSkeletons(a.skeleton, a.height, b.skeleton, b.height, c);
       std::printf("PAIRS %s -> %s total %.3f\n", sourceName.c_str(), targetName.c_str(),
                   m.totalCost);
-      for (const BonePair& bp : m.pairs) {
-        std::string x, y;
-        for (int i : bp.source) x += (x.empty() ? "" : ",") + a.skeleton.bones[i].name;
-        for (int j : bp.target) y += (y.empty() ? "" : ",") + b.skeleton.bones[j].name;
-        std::printf("      %-40s -> %-40s %7.3f\n", x.c_str(), y.c_str(), bp.cost);
-      }
+      for (const BonePair& bp : m.pairs)
+        std::printf("      %-40s -> %-40s %7.3f\n", boneNames(a.skeleton, bp.source).c_str(),
+                    boneNames(b.skeleton, bp.target).c_str(), bp.cost);
     }
     std::printf("EXP %2d/%d %5.1f%%  [%s] fails:%s\n", s.pairsRight, s.pairs,
                 100 * s.boneAccuracy(), one.c_str(), fails.c_str());

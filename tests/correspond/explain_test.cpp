@@ -87,9 +87,7 @@ TEST(Explain, DISABLED_LabelledPairs) {
       printTree(p.target.c_str(), d.skeleton, D);
     }
     for (const BonePair& bp : m.pairs) {
-      std::string a, b;
-      for (int x : bp.source) a += (a.empty() ? "" : ",") + s.skeleton.bones[x].name;
-      for (int y : bp.target) b += (b.empty() ? "" : ",") + d.skeleton.bones[y].name;
+      const std::string a = boneNames(s.skeleton, bp.source), b = boneNames(d.skeleton, bp.target);
       std::string t = bp.source.size() == 1 && bp.target.size() == 1
                           ? terms(S, D, bp.source[0], bp.target[0])
                           : "";

@@ -16,9 +16,9 @@ std::vector<LabelledPair> loadLabelledSet(const std::string& folder) {
   std::vector<std::string> files;
   // CHARMIX_LABELS: another folder of label files for the default set (diagnostics).
   const char* other = std::getenv("CHARMIX_LABELS");
-  const std::string dir = folder == "labels" && other ? std::string(other)
-                          : folder.rfind('/', 0) == 0 ? folder
-                                                      : std::string(CHARMIX_TEST_DATA) + "/" + folder;
+  const std::string dir = folder == "labels" && other
+                              ? std::string(other)
+                              : std::string(CHARMIX_TEST_DATA) + "/" + folder;
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".json") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
@@ -75,6 +75,12 @@ SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& sett
     total.bonesRight += ps.bonesRight;
   }
   return total;
+}
+
+std::string boneNames(const Skeleton& sk, const std::vector<int>& bones) {
+  std::string out;
+  for (int b : bones) out += (out.empty() ? "" : ",") + sk.bones[b].name;
+  return out;
 }
 
 bool applySetting(CostSettings& c, const std::string& key, const std::string& value) {

@@ -38,6 +38,9 @@ struct SetScore {
   double boneAccuracy() const { return bones ? double(bonesRight) / bones : 0; }
 };
 
+/// The names of `bones` of `sk`, comma-separated.
+std::string boneNames(const Skeleton& sk, const std::vector<int>& bones);
+
 /// Sets the CostSettings field named `key` (short names, see labelled_set.cpp) to `value`;
 /// false for an unknown name.
 bool applySetting(CostSettings& c, const std::string& key, const std::string& value);

@@ -123,30 +123,32 @@ CostOverride oracleCosts(const LabelledPair& labels, const RigFile& A, const Rig
   normal->d = normaliseSkeleton(D, B.height, settings.normalise);
   normal->costs = std::make_unique<BoneCosts>(normal->s, normal->d, CostSettings{});
   constexpr double tie = 1e-4;
+  struct Groups {  // per bone: its label group (null if none) and that group's name
+    std::vector<const LabelGroup*> of;
+    std::vector<std::string> names;
+  };
   auto groupsOf = [](const Skeleton& sk, const std::map<std::string, LabelGroup>& groups) {
-    std::vector<const LabelGroup*> of(sk.size(), nullptr);
-    std::vector<std::string> names(sk.size());
+    auto out = std::make_shared<Groups>();
+    out->of.assign(sk.size(), nullptr);
+    out->names.assign(sk.size(), "");
     for (const auto& [name, g] : groups)
       for (const std::string& b : g.bones) {
         int i = sk.find(b);
-        if (i >= 0) of[i] = &g, names[i] = name;
+        if (i >= 0) out->of[i] = &g, out->names[i] = name;
       }
-    return std::make_pair(of, names);
+    return out;
   };
-  auto s = std::make_shared<std::pair<std::vector<const LabelGroup*>, std::vector<std::string>>>(
-      groupsOf(S, labels.sourceGroups));
-  auto d = std::make_shared<std::pair<std::vector<const LabelGroup*>, std::vector<std::string>>>(
-      groupsOf(D, labels.targetGroups));
+  auto s = groupsOf(S, labels.sourceGroups), d = groupsOf(D, labels.targetGroups);
   auto accepts = [](const LabelGroup* g, const std::string& other) {
     return !g || std::find(g->accept.begin(), g->accept.end(), other) != g->accept.end();
   };
   CostOverride o;
   o.pair = [=](int a, int b) {
-    const bool ok = accepts(s->first[a], d->second[b]) && accepts(d->first[b], s->second[a]);
+    const bool ok = accepts(s->of[a], d->names[b]) && accepts(d->of[b], s->names[a]);
     return (ok ? 0.0 : 1.0) + tie * normal->costs->leafToLeaf(a, b);
   };
   o.lose = [=](int node, bool fromSource) {
-    const LabelGroup* g = (fromSource ? s : d)->first[node];
+    const LabelGroup* g = (fromSource ? s : d)->of[node];
     return (!g || g->voidOk || g->accept.empty() ? 0.0 : 1.0) +
            tie * normal->costs->leafToVoid(node, fromSource);
   };
