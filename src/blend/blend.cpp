@@ -339,24 +339,31 @@ BlendField::BlendField(const BlendSettings& s) {
       b.padded.extend(mapBox(sideLocal.min, sideBox, ub.box));
       b.padded.extend(mapBox(sideLocal.max, sideBox, ub.box));
     };
-    auto take = [&](int part, const std::vector<Box>& deformed, const Box& sideBox) {
-      if (part < 0 || deformed.empty() || sideBox.empty() || deformed[part].empty()) return;
-      takeIn(deformed[part], sideBox);
+    // A piece of a split bone keeps to its own slab along y: the part's whole extent, put
+    // through the mapping of a thin slab (a helper's sliver), would reach far off.
+    auto slab = [](Box s, const BoneRef& ref, const Box& sideBox) {
+      if (ref.from > 0 || ref.to < 1) {
+        s.min.y = std::max(s.min.y, sideBox.min.y);
+        s.max.y = std::min(s.max.y, sideBox.max.y);
+      }
+      return s;
     };
-    take(b.srcPart, impl_->srcDeformedBox, b.srcBox);
-    take(b.dstPart, impl_->dstDeformedBox, b.dstBox);
+    auto take = [&](int part, const std::vector<Box>& deformed, const BoneRef& ref, const Box& sideBox) {
+      if (part < 0 || deformed.empty() || sideBox.empty() || deformed[part].empty()) return;
+      Box s = slab(deformed[part], ref, sideBox);
+      if (!s.empty()) takeIn(s, sideBox);
+    };
+    take(b.srcPart, impl_->srcDeformedBox, ub.source, b.srcBox);
+    take(b.dstPart, impl_->dstDeformedBox, ub.target, b.dstBox);
     // The part's solid reaches past its box by the triangles that touch its vertices (a
     // low-poly fox's Spine01 by 11 voxels into the chest): culling it there would leave a
-    // hollow inside the union. A piece of a split bone keeps to its own slab along y.
+    // hollow inside the union.
     auto solid = [&](int part, const PartFieldSet& side, const BoneRef& ref, const Box& sideBox, double toSide) {
       if (part < 0 || sideBox.empty()) return;
       Box s = side.parts()[part].solidLocal;
       if (s.empty()) return;
-      if (ref.from > 0 || ref.to < 1) {
-        s.min.y = std::max(s.min.y, sideBox.min.y);
-        s.max.y = std::min(s.max.y, sideBox.max.y);
-        if (s.empty()) return;
-      }
+      s = slab(s, ref, sideBox);
+      if (s.empty()) return;
       // Widening the box by the solid is safe where the mapping does not magnify the part
       // (its own side at its own end, where the unified box is the part's box); where it
       // does, the reach shrinks with the magnification, in the shape's common size.

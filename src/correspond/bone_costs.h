@@ -227,11 +227,12 @@ struct CostSettings {
   bool absorbInteriorRuns = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
-  /// 13/21 (93.7%), off 13/21 (93.6%). Off: the one-to-many pair it makes at the top of
-  /// the skeleton (fox _rootJoint, b_Root_00, b_Hip_01 -> CesiumMan's torso_joint_1) is
-  /// not posed right downstream (tests/pose Pose.CesiumWalkRoundTripsAtOne is then off by
-  /// 0.063 heights, and BlendModes.PosedEndpointsFollowTheSkinnedCharacters fails).
-  bool absorbRootRuns = false;
+  /// 14/21 (97.1%, 1145/1179 bones), off 14/21 (96.9%); broad set on 37/110 (90.6%), off
+  /// 37/110 (90.4%). The one-to-many pair it makes at the top of the skeleton (fox
+  /// _rootJoint, b_Root_00, b_Hip_01 -> CesiumMan's torso_joint_1) is posed right since
+  /// unify gives part-less helpers a sliver of the single bone and the pose carries a
+  /// later chain bone's translation (the fox's root motion is in b_Hip_01) into it.
+  bool absorbRootRuns = true;
   /// Post-processing: Algorithm 1 may leave a void chain void, pairing chains only where
   /// that costs less than voiding both (ChainGroupingOptions::chainVoidCost). Now: 11/21
   /// (94.2%): the chains the recursion voided were voided against these same costs, so

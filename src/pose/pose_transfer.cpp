@@ -51,7 +51,11 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
     if (!r.empty()) pieces[r.bone].push_back(static_cast<int>(i));
   }
   Skeleton US = asSkeleton(U);
-  std::vector<Mat4> posedU;  // computed once, only if a bone is split
+  // The chain's shape is taken with the translations of its later pieces left out (they
+  // move the single bone's head instead, below): a chain whose root motion sits in a
+  // later piece (the fox's b_Hip_01 under _rootJoint and b_Root_00) would otherwise swing
+  // the single bone toward the displaced tip. Computed once, only if a bone is split.
+  std::vector<Mat4> shapeDeltas, posedU, posedFull;
   std::vector<Mat4> out(C.bones.size());
   for (auto& [bone, ks] : pieces) {
     if (ks.size() == 1) {
@@ -59,7 +63,14 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
       continue;
     }
     // A single bone against a chain: composed rotation, swung onto the posed chord.
-    if (posedU.empty()) posedU = posedTransforms(US, u);
+    if (posedU.empty()) {
+      shapeDeltas = u;
+      for (auto& [b, chain] : pieces)
+        for (size_t j = 1; j < chain.size(); ++j)
+          for (int a = 0; a < 3; ++a) shapeDeltas[chain[j]].m[3][a] = 0;
+      posedU = posedTransforms(US, shapeDeltas);
+      posedFull = posedTransforms(US, u);
+    }
     Mat4 composed;
     for (int k : ks) composed = composed * u[k];
     const UnifiedBone& first = U.bones[ks.front()];
@@ -67,7 +78,7 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
     Vec3 tip = transformPoint(posedU[ks.back()], Vec3{0, last.length, 0});
     Vec3 root = posedU[ks.front()].translation();
     // The first piece's frame before its own delta: parent posed * rest-local.
-    Mat4 base = posedU[ks.front()] * inverseAffine(u[ks.front()]);
+    Mat4 base = posedU[ks.front()] * inverseAffine(shapeDeltas[ks.front()]);
     Vec3 chord = transpose(base.linear()) * (tip - root);
     Trs c = decompose(composed);
     Mat3 rot = toMat3(c.rotation);
@@ -75,8 +86,15 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
       Vec3 axis = rot * Vec3{0, 1, 0};
       rot = minimalRotation(axis, normalize(chord), rot * Vec3{1, 0, 0}) * rot;
     }
+    // The later pieces' own moves, in world (rotations are the same in both posings, so
+    // the difference of the chain's spans is exactly what they add), into the head.
+    auto span = [&](const std::vector<Mat4>& posed) {
+      return posed[ks.back()].translation() - posed[ks.front()].translation();
+    };
+    Vec3 moved = span(posedFull) - span(posedU);
     Trs d = decompose(u[ks.front()]);
     d.rotation = toQuat(rot);
+    d.translation = d.translation + inverseAffine(base).linear() * moved;
     out[bone] = scaledTranslation(toMat4(d), ratio);
   }
   return out;

@@ -13,8 +13,13 @@
 
 namespace charmix {
 
+namespace {
+/// The least extent of a mapping box along any axis: the box mapping divides by it.
+double leastExtent(double restHeight) { return 1e-3 * std::max(restHeight, 1e-12); }
+}  // namespace
+
 Box mappingBox(const Bone& b, double restHeight) {
-  const double minExtent = 1e-3 * std::max(restHeight, 1e-12);
+  const double minExtent = leastExtent(restHeight);
   Box box = b.part;
   if (!hasPartGeometry(b, restHeight)) {  // a thin box along the bone
     box.min = {0, 0, 0};
@@ -58,6 +63,9 @@ RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double restHeight)
   if (r.from > 0 || r.to < 1) {  // split the box along y in the same proportion
     double y0 = box.min.y + (box.max.y - box.min.y) * r.from;
     double y1 = box.min.y + (box.max.y - box.min.y) * r.to;
+    // A piece of no length (a zero-length bone's share) keeps the least extent.
+    const double least = leastExtent(restHeight);
+    if (y1 - y0 < least) y0 = 0.5 * (y0 + y1) - 0.5 * least, y1 = y0 + least;
     box.min.y = y0;
     box.max.y = y1;
   }
@@ -93,8 +101,8 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
                                      const RigFile& dst, double t, const std::string& file) {
   const Skeleton& S = src.skeleton;
   const Skeleton& D = dst.skeleton;
-  const double minExtS = 1e-3 * std::max(src.height, 1e-12);
-  const double minExtD = 1e-3 * std::max(dst.height, 1e-12);
+  const double minExtS = leastExtent(src.height);
+  const double minExtD = leastExtent(dst.height);
 
   // --- 1. bones and references, in pair order
   std::vector<UnifiedBone> made;
@@ -112,11 +120,23 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     for (const auto& n : p.source) s.push_back(S.find(n));
     for (const auto& n : p.target) d.push_back(D.find(n));
     int first = static_cast<int>(made.size());
-    auto lengthsOf = [](const Skeleton& sk, const std::vector<int>& chain) {
+    // The single bone is split in proportion to the chain's lengths, except that a chain
+    // bone with no part (a helper such as the fox's b_Root_00, 0.64 of its chain's length
+    // and no vertex) takes only a sliver: the single bone's part belongs to the bones
+    // that carry geometry, and a long helper would otherwise carry most of it.
+    auto lengthsOf = [](const Skeleton& sk, const std::vector<int>& chain, double height) {
+      bool anyPart = false;
+      for (int b : chain) anyPart = anyPart || hasPartGeometry(sk.bones[b], height);
       std::vector<double> l;
       double sum = 0;
-      for (int b : chain) sum += std::max(sk.bones[b].length, 1e-12);
-      for (int b : chain) l.push_back(std::max(sk.bones[b].length, 1e-12) / sum);
+      for (int b : chain) {
+        const bool sliver = anyPart && !hasPartGeometry(sk.bones[b], height);
+        l.push_back(sliver ? 0 : std::max(sk.bones[b].length, 1e-12));
+        sum += l.back();
+      }
+      double kept = 0;
+      for (double& x : l) kept += x = std::max(x / sum, 1e-9);
+      for (double& x : l) x /= kept;
       return l;
     };
     if (s.size() == 1 && d.size() == 1) {
@@ -127,7 +147,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.name = uniqueName(S.bones[s[0]].name, "target:");
       made.push_back(k);
     } else if (s.size() > 1 && d.size() == 1) {  // source chain, target split
-      std::vector<double> f = lengthsOf(S, s);
+      std::vector<double> f = lengthsOf(S, s, src.height);
       double acc = 0;
       for (size_t i = 0; i < s.size(); ++i) {
         UnifiedBone k;
@@ -140,7 +160,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       }
       made.back().target.to = 1;
     } else if (s.size() == 1 && d.size() > 1) {  // target chain, source split
-      std::vector<double> f = lengthsOf(D, d);
+      std::vector<double> f = lengthsOf(D, d, dst.height);
       double acc = 0;
       for (size_t i = 0; i < d.size(); ++i) {
         UnifiedBone k;
@@ -260,6 +280,12 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.tail = lerp(ts, td, t);
       k.box = lerpBox(ownS, ownD, t);
       frameDir = k.tail - k.head;
+      // A piece of no length (a zero-length bone in a chain, or its share of the single
+      // bone it is split against) takes the direction of the bones it stands for, so that
+      // at t = 1 (or 0) its frame is that character's bone frame and the delta it carries
+      // means the same rotation there; the parent's frame would be another.
+      if (length(frameDir) <= 1e-9 * std::max(src.height, dst.height))
+        frameDir = lerp(S.bones[k.source.bone].frame.col(1), D.bones[k.target.bone].frame.col(1), t);
     } else {
       // The missing side's head and tail: through the anchor's box mapping at t (below), or
       // the whole characters' boxes without any anchor.

@@ -58,7 +58,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"charge skipped branches off", [](CostSettings& c) { c.chargeSkippedBranches = false; }},
       {"absorb interior void runs on", [](CostSettings& c) { c.absorbInteriorRuns = true; }},
       {"absorb interior void runs off", [](CostSettings& c) { c.absorbInteriorRuns = false; }},
-      {"absorb root void runs on", [](CostSettings& c) { c.absorbRootRuns = true; }},
+      {"absorb root void runs off", [](CostSettings& c) { c.absorbRootRuns = false; }},
       {"group void forest roots (virtual root pair)", [](CostSettings& c) { c.groupForestRoots = true; }},
       {"pair with all children void on", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
       {"pair with all children void off", [](CostSettings& c) { c.pairWithAllChildrenVoid = false; }},

@@ -23,7 +23,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
               score.pairs, 100 * score.pairAccuracy(), score.bonesRight, score.bones,
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
-  // Regression floor at the measured level (14/21, 1143/1179 bones = 96.9%). The issue's
+  // Regression floor at the measured level (14/21, 1145/1179 bones = 97.1%). The issue's
   // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
   // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso
   // bone must pair with the spider's Body or abdomen (Body.001, Body.002; the groups are
@@ -36,8 +36,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // abdomen, not in the spider's head. So 19/21 is the most the set allows.
   // Of the other five: fox -> horse and fox -> llama fail only on the fox's tail base
   // taking the Quaternius Back (labelled torso; its head lies behind the hind legs, where
-  // the fox's tail starts) and on the fox's zero-length _rootJoint left void (joining it
-  // to the pair below, absorbRootRuns, breaks the pose of that one-to-many pair);
+  // the fox's tail starts);
   // mannequin -> horse only on the mannequin's chest taking the horse's Neck (both
   // second in a three-bone chain; the labelled answer skips the horse's Shoulders); in
   // spider -> horse and fox -> spider a leg and the spine or tail trade places.
@@ -45,7 +44,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
   EXPECT_GE(score.pairsRight, 14);
-  EXPECT_GE(score.boneAccuracy(), 0.968);
+  EXPECT_GE(score.boneAccuracy(), 0.970);
 }
 
 }  // namespace charmix::testing
@@ -158,12 +157,12 @@ CostOverride oracleCosts(const LabelledPair& labels, const RigFile& A, const Rig
 }  // namespace
 
 // Not a check: what the search reaches when the costs are the labels themselves. Run with
-// --gtest_also_run_disabled_tests. Measured: 13/21 fully right. Besides the two pairs
+// --gtest_also_run_disabled_tests. Measured: 14/21 fully right (13/21 before root void
+// runs joined the pair below). Besides the two pairs
 // without a hierarchical answer (cesium_man -> luanti_spider, luanti_spider ->
 // kaykit_mannequin_medium: the spider's abdomen must pair with a torso bone, every torso
 // bone is an ancestor of the mannequin's head, so the head could not reach the spider's),
-// most of the rest fail in post-processing, which no cost sees: the fox's zero-length
-// _rootJoint stays void (absorbRootRuns is off), an interior void run joins the pair
+// most of the rest fail in post-processing, which no cost sees: an interior void run joins the pair
 // above it (the horse's Neck with the mannequin's chest and the horse's Shoulders), a
 // void chain is grouped one-to-many onto the horse's Back and tail. So 19/21 is the
 // set's ceiling, and reaching it takes grouping rules as well as costs.

@@ -156,6 +156,40 @@ TEST(Pose, SingleBoneOfALoosePairKeepsItsOwnClipExactly) {
   }
 }
 
+// The fox's chain _rootJoint, b_Root_00 (helpers, no part) and b_Hip_01 stands against
+// CesiumMan's torso_joint_1; the run's root motion sits in b_Hip_01, the third bone. At
+// t = 1 the helpers are slivers of torso_joint_1, so the bone must sit where the hip's
+// piece sits: its head moved by the hip's translation and its axis along the piece.
+TEST(Pose, RootMotionInALaterChainBoneMovesTheSingleBone) {
+  auto& p = foxToMan();
+  std::string u = unifiedAt(p, 1);
+  UnifiedFile uf = readUnifiedJson(u);
+  RigFile man = readRigJson(p.targetRig);
+  const int pelvis = man.skeleton.find("Skeleton_torso_joint_1");
+  int hipPiece = -1, pieces = 0;
+  for (size_t i = 0; i < uf.skeleton.bones.size(); ++i) {
+    const UnifiedBone& k = uf.skeleton.bones[i];
+    if (k.target.bone != pelvis) continue;
+    ++pieces;
+    if (k.name == "b_Hip_01") hipPiece = static_cast<int>(i);
+  }
+  ASSERT_EQ(pieces, 3);  // _rootJoint, b_Root_00, b_Hip_01
+  ASSERT_GE(hipPiece, 0);
+  EXPECT_GT(uf.skeleton.bones[hipPiece].target.to - uf.skeleton.bones[hipPiece].target.from, 0.999);
+  for (int frame : {5, 17}) {
+    PoseSettings s;
+    s.unifiedPath = u;
+    s.clip = "source:Run";
+    s.frame = frame;
+    PoseFile pose = computePose(s);
+    const Mat4& bone = pose.target.world[pelvis];
+    const Mat4& piece = pose.unifiedSide.world[hipPiece];
+    EXPECT_LE(length(bone.translation() - piece.translation()), 1e-4 * man.height) << frame;
+    const Vec3 a = normalize(bone.linear() * Vec3{0, 1, 0}), b = normalize(piece.linear() * Vec3{0, 1, 0});
+    EXPECT_GT(dot(a, b), std::cos(1e-3)) << frame;
+  }
+}
+
 // An animator's clip made on the exported unified rig (paper Fig. 9) drives both sides.
 TEST(Pose, ClipAnimatedOnTheExportedRigDrivesBothCharacters) {
   auto& p = foxToMan();

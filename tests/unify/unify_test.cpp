@@ -213,7 +213,11 @@ TEST(UnifyBadInput, RejectsBadTAndIncompleteCorrespondence) {
   EXPECT_EQ(testing::runCommand(bin + d.file("missing.json") + " -o " + d.file("u.json"), nullptr, &err), 2);
   EXPECT_NE(err.find("missing.json"), std::string::npos) << err;
   c = readCorrespondenceJson(p.correspondence);
-  c.pairs[0].source = {"no_such_bone"};
+  for (CorrespondencePair& pair : c.pairs)  // a one-to-one pair, so its kind still fits
+    if (pair.source.size() == 1 && pair.target.size() == 1) {
+      pair.source = {"no_such_bone"};
+      break;
+    }
   writeCorrespondenceJson(d.file("unknown.json"), c);
   EXPECT_EQ(testing::runCommand(bin + d.file("unknown.json") + " -o " + d.file("u.json"), nullptr, &err), 2);
   EXPECT_NE(err.find("no_such_bone"), std::string::npos) << err;
