@@ -212,6 +212,10 @@ struct CostSettings {
   /// to void at α·L each); see HierarchyMatcher::assignChildren. Measured: on 13/21
   /// (88.5%), off 13/21 (90.8%): off.
   bool flattenForks = false;
+  /// flattenForks also between the virtual roots' children (the skeletons' roots).
+  bool flattenAtRoots = true;
+  /// flattenForks only through a chain: the child replaced has one child itself.
+  bool flattenChainsOnly = false;
   /// A branch bone skipped by the recursion (it goes to void while its children are
   /// matched) costs α·L of its own, like a leaf; in Xu et al. skipping is free, which
   /// lets a chain drop its top bone to save a level difference. Measured: on 13/21

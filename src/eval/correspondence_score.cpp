@@ -131,6 +131,24 @@ LabelScore scoreCorrespondence(const CorrespondenceLabels& labels, const Corresp
   };
   side(labels.sourceGroups, labels.targetGroups, partnerS, "src");
   side(labels.targetGroups, labels.sourceGroups, partnerD, "dst");
+  auto allVoid = [](const LabelGroup& g, const std::map<std::string, std::vector<std::string>>& partners) {
+    return std::none_of(g.bones.begin(), g.bones.end(), [&](const std::string& b) {
+      auto f = partners.find(b);
+      return f != partners.end() && !f->second.empty();
+    });
+  };
+  for (const auto& [name, g] : labels.sourceGroups) {
+    if (g.accept.empty() || g.bones.empty() || !allVoid(g, partnerS)) continue;
+    std::string counterpart;
+    bool bothLost = true;
+    for (const std::string& a : g.accept) {
+      auto t = labels.targetGroups.find(a);
+      if (t == labels.targetGroups.end() || t->second.bones.empty()) continue;
+      bothLost = bothLost && allVoid(t->second, partnerD);
+      counterpart += (counterpart.empty() ? "dst:" : ",dst:") + a;
+    }
+    if (bothLost && !counterpart.empty()) score.lost.push_back("src:" + name + " <-> " + counterpart);
+  }
   return score;
 }
 

@@ -8,7 +8,8 @@
 /// is right when every partner it has lies in an accepted group; when it has no partner
 /// (void) it is right only if its group accepts nothing (the other side has no such
 /// part) or the group sets `void_ok` (it has more bones than its counterpart, or holds
-/// a detached root such as an IK foot). Bones in no group are not scored.
+/// a detached root such as an IK foot). Bones in no group are not scored. A pair is fully
+/// right when every bone is right and no part both characters have is lost whole.
 #pragma once
 
 #include <map>
@@ -41,7 +42,12 @@ CorrespondenceLabels readCorrespondenceLabels(const std::string& path);
 
 struct LabelScore {
   int bonesRight = 0, bones = 0;
-  bool fullyRight() const { return bonesRight == bones; }
+  /// Parts both characters have and both lost: a group whose bones are all void while
+  /// every group it accepts is wholly void too ("src:arm.L <-> dst:arm.L"). Each bone of
+  /// such groups may be right by `void_ok` (a limb with more bones than its counterpart
+  /// may lose some), but a limb that vanishes from both sides is not a correspondence.
+  std::vector<std::string> lost;
+  bool fullyRight() const { return bonesRight == bones && lost.empty(); }
   /// "src:BONE -> PARTNERS" (or "-> void") for each wrong bone, source side first.
   std::vector<std::string> wrong;
 };

@@ -206,6 +206,7 @@ nlohmann::ordered_json evalReportJson(const EvalReport& r) {
     c["bone_accuracy"] = r.labels->bones ? double(r.labels->bonesRight) / r.labels->bones : 0.0;
     c["fully_right"] = r.labels->fullyRight();
     c["wrong"] = r.labels->wrong;
+    c["lost"] = r.labels->lost;
     j["correspondence"] = c;
   }
   if (r.silhouette) {
@@ -284,6 +285,7 @@ std::string evalTable(const EvalReport& r) {
         fmt("%.1f%%", l.bones ? 100.0 * l.bonesRight / l.bones : 0.0));
     row("fully right", l.fullyRight() ? "yes" : "no");
     for (const std::string& w : l.wrong) o << "    wrong " << w << "\n";
+    for (const std::string& w : l.lost) o << "    lost " << w << "\n";
   }
   if (r.silhouette) {
     const SilhouetteOverlap& s = *r.silhouette;

@@ -48,6 +48,8 @@ TEST(Experiment, DISABLED_Settings) {
         fails += " " + set[i].file.substr(0, set[i].file.size() - 5);
         if (verbose)
           for (const std::string& w : s.perPair[i].wrong) fails += "\n      " + w;
+        if (verbose)
+          for (const std::string& w : s.perPair[i].lost) fails += "\n      lost " + w;
       }
     std::vector<std::pair<std::string, std::string>> show;
     if (const char* only = std::getenv("CHARMIX_EXP_PAIR"))

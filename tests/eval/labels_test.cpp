@@ -106,6 +106,33 @@ TEST(CorrespondenceScore, VoidIsRightOnlyWhereTheOtherSideHasNothingOrVoidIsAllo
   EXPECT_EQ(s.wrong[1], "dst:lowerR -> tail");
 }
 
+// A limb with more bones than its counterpart may lose bones (void_ok), but not vanish
+// from both characters: the left arm void on both sides is every bone right and yet a
+// lost part, so the pair is not fully right; one real pair between them mends it.
+TEST(CorrespondenceScore, APartVoidOnBothSidesIsLost) {
+  CorrespondenceLabels l = twoArms();
+  l.sourceGroups["arm.L"].voidOk = true;
+  Correspondence c;
+  c.pairs = {{"one_to_many", {"spine", "chest"}, {"torso"}},
+             {"one_to_void", {"armL"}, {}},
+             {"one_to_void", {}, {"upperL"}},
+             {"one_to_void", {}, {"lowerL"}},
+             {"one_to_many", {"armR"}, {"upperR", "lowerR"}},
+             {"one_to_void", {"tail"}, {}}};
+  LabelScore s = scoreCorrespondence(l, c);
+  EXPECT_EQ(s.bonesRight, s.bones);
+  ASSERT_EQ(s.lost.size(), 1u);
+  EXPECT_EQ(s.lost[0], "src:arm.L <-> dst:arm.L");
+  EXPECT_FALSE(s.fullyRight());
+  c.pairs[1] = {"one_to_one", {"armL"}, {"upperL"}};
+  c.pairs[2] = {"one_to_void", {}, {}};
+  s = scoreCorrespondence(l, c);
+  EXPECT_TRUE(s.lost.empty());
+  EXPECT_TRUE(s.fullyRight());
+  // The tail accepts nothing: void on its own is no loss.
+  EXPECT_EQ(s.bonesRight, s.bones);
+}
+
 TEST(CorrespondenceScore, UnknownBonesAndGroupsNameTheirKeyPath) {
   CorrespondenceLabels l = twoArms();
   Correspondence c;
