@@ -229,6 +229,9 @@ struct CostSettings {
   /// Post-processing: void runs between two pairs join the parent's pair (see
   /// groupVoidChains).
   bool absorbInteriorRuns = true;
+  /// Post-processing: a void run down to a fork joins its parent's pair
+  /// (ChainGroupingOptions::absorbForkRuns).
+  bool absorbForkRuns = false;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
   /// 14/21 (97.1%, 1145/1179 bones), off 14/21 (96.9%); broad set on 37/110 (90.6%), off

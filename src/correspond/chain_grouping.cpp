@@ -62,9 +62,21 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
     auto sc = voidChains(src, s, freeS);
     auto dc = voidChains(dst, d, freeD);
     if (sc.empty() || dc.empty()) continue;
+    // Two chains may pair only if the pairs already made lie below both or below neither:
+    // a chain that ends above paired bones (the fox's Spine01 above Spine02 -> Shoulders)
+    // must not take a chain beside them (the horse's Hips, Torso), or the bones below
+    // would hang from it on one side and beside it on the other.
+    auto fits = [&](int topS, int topD) {
+      for (const std::vector<BonePair>* made : {&ones, &many})
+        for (const BonePair& q : *made)
+          if (src.inSubtree(q.source.front(), topS) != dst.inSubtree(q.target.front(), topD))
+            return false;
+      return true;
+    };
     CostMatrix m(int(sc.size()), int(dc.size()));
     for (size_t i = 0; i < sc.size(); ++i)
-      for (size_t j = 0; j < dc.size(); ++j) m.at(int(i), int(j)) = chainCost(sc[i][0], dc[j][0]);
+      for (size_t j = 0; j < dc.size(); ++j)
+        m.at(int(i), int(j)) = fits(sc[i][0], dc[j][0]) ? chainCost(sc[i][0], dc[j][0]) : kForbidden;
     std::vector<int> match;
     if (options.chainVoidCost) {
       std::vector<double> rv(sc.size()), cv(dc.size());
@@ -139,8 +151,10 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         const std::vector<int>& other = sourceSide ? pair.target : pair.source;
         if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
         const std::vector<int> run = voidRun(v);
-        if (sk.nodes[run.back()].children.size() != 1) continue;  // ends in a leaf or a fork
-        if (sk.nodes[p].children.size() != 1) {
+        const size_t ends = sk.nodes[run.back()].children.size();
+        if (ends == 0) continue;  // ends in a leaf
+        if (ends >= 2 && !options.absorbForkRuns) continue;
+        if (ends == 1 && sk.nodes[p].children.size() != 1) {
           // The parent forks (the knight's Body: Hips and both legs): the run cannot join
           // its pair without limbs hanging from the middle of a chain, so it joins the
           // pair below, which then starts one-to-chain at the fork (Hips, Abdomen ->
@@ -149,6 +163,9 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
           joinBelow(run);
           continue;
         }
+        // A run down to a fork (the spine a flattened fork skipped: the knight's Hips,
+        // Abdomen, Torso between Body and its neck and arms) has no one pair below it:
+        // it joins the parent's pair, the limbs of both forks hanging from that chain.
         for (int r : run) {
           mine.push_back(r);
           isVoid[r] = 0;

@@ -25,6 +25,8 @@ struct ChainGroupingOptions {
   /// groups chains that hang under a pair on both sides. Runs that end in a leaf (a
   /// tail, toes) stay void (see absorbLeafRuns).
   bool absorbInteriorRuns = true;
+  /// With absorbInteriorRuns, a void run down to a fork joins its parent's pair too.
+  bool absorbForkRuns = false;
   /// A void run from a paired bone down to a leaf, where that bone's partner is a leaf
   /// (a leaf-to-branch pair: a one-bone neck's head against the second bone of a
   /// three-bone neck, the rest left void), joins the pair as the rest of its chain.

@@ -98,6 +98,29 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
 
 }  // namespace
 
+std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vector<BonePair>& pairs) {
+  auto below = [](const Skeleton& sk, int b, int a) {  // b a proper descendant of a
+    for (int p = sk.bones[b].parent; p >= 0; p = sk.bones[p].parent)
+      if (p == a) return true;
+    return false;
+  };
+  for (const BonePair& p : pairs) {
+    if (p.source.empty() || p.target.empty()) continue;
+    for (const BonePair& q : pairs) {
+      if (&p == &q || q.source.empty() || q.target.empty()) continue;
+      const bool s = below(S, q.source.front(), p.source.front());
+      const bool d = below(D, q.target.front(), p.target.front());
+      if (s != d) {
+        return S.bones[q.source.front()].name + " -> " + D.bones[q.target.front()].name +
+               (s ? " lies below " : " lies beside ") + S.bones[p.source.front()].name +
+               " on the source side but " + (d ? "below " : "beside ") +
+               D.bones[p.target.front()].name + " on the target side";
+      }
+    }
+  }
+  return "";
+}
+
 SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double sourceHeight,
                                            const Skeleton& target, double targetHeight,
                                            const CostSettings& settings,
@@ -141,6 +164,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   grouping.absorbInteriorRuns = settings.absorbInteriorRuns;
   grouping.absorbLeafRuns = settings.absorbLeafRuns;
   grouping.absorbRootRuns = settings.absorbRootRuns;
+  grouping.absorbForkRuns = settings.absorbForkRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;
   if (settings.chainsMayStayVoid)

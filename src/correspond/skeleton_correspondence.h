@@ -4,6 +4,7 @@
 /// (§4.2, supplement Algorithm 1).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/skeleton.h"
@@ -19,6 +20,13 @@ struct SkeletonCorrespondence {
   double voidFactor = 0;        ///< the leaf-to-void factor used (α or its variant)
   bool feasible = true;         ///< false when the constraints admit no hierarchical match
 };
+
+/// Where `pairs` break a hierarchy, or "" when they respect both: for any two pairs with
+/// bones on both sides, the one's top source bone lies below the other's top source bone
+/// exactly when its top target bone lies below the other's top target bone (so no limb
+/// hangs from a chain on one side and beside it on the other).
+std::string hierarchyBreak(const Skeleton& source, const Skeleton& target,
+                           const std::vector<BonePair>& pairs);
 
 /// `sourceHeight`, `targetHeight`: rest heights in each skeleton's world units (<= 0:
 /// use the skeleton's extent). Constraints index each skeleton's bones; `override`

@@ -39,6 +39,14 @@ TEST(Experiment, DISABLED_Settings) {
     }
     SetScore s = scoreSet(set, c);
     std::string fails;
+    int breaks = 0;  // correspondences that break a hierarchy
+    for (const LabelledPair& p : set) {
+      const RigFile& a = characterRig(p.source);
+      const RigFile& b = characterRig(p.target);
+      breaks += !hierarchyBreak(a.skeleton, b.skeleton,
+                                correspondSkeletons(a.skeleton, a.height, b.skeleton, b.height, c).pairs)
+                     .empty();
+    }
     if (std::getenv("CHARMIX_EXP_BONES"))
       for (size_t i = 0; i < set.size(); ++i)
         std::printf("BONES %-58s %d/%d\n", set[i].file.c_str(), s.perPair[i].bonesRight,
@@ -71,8 +79,8 @@ TEST(Experiment, DISABLED_Settings) {
         std::printf("      %-40s -> %-40s %7.3f\n", boneNames(a.skeleton, bp.source).c_str(),
                     boneNames(b.skeleton, bp.target).c_str(), bp.cost);
     }
-    std::printf("EXP %2d/%d %5.1f%%  [%s] fails:%s\n", s.pairsRight, s.pairs,
-                100 * s.boneAccuracy(), one.c_str(), fails.c_str());
+    std::printf("EXP %2d/%d %5.1f%% HB %d [%s] fails:%s\n", s.pairsRight, s.pairs,
+                100 * s.boneAccuracy(), breaks, one.c_str(), fails.c_str());
   }
 }
 

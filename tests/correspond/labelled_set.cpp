@@ -120,6 +120,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
       {"flattenRoots", [](CostSettings& c, double x) { c.flattenAtRoots = x != 0; }},
       {"flattenChains", [](CostSettings& c, double x) { c.flattenChainsOnly = x != 0; }},
+      {"absorbFork", [](CostSettings& c, double x) { c.absorbForkRuns = x != 0; }},
   };
   auto it = setters.find(key);
   if (it == setters.end()) return false;

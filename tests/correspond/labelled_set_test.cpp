@@ -45,7 +45,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
   EXPECT_GE(score.pairsRight, 13);
-  EXPECT_GE(score.boneAccuracy(), 0.970);
+  EXPECT_GE(score.boneAccuracy(), 0.973);
 }
 
 }  // namespace charmix::testing
@@ -208,8 +208,8 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", c.c_str(), n.first, n.second);
   std::printf("broad set: pairs fully right %d/%d, bones %d/%d (%.1f%%)\n", score.pairsRight,
               score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
-  EXPECT_GE(score.pairsRight, 30);
-  EXPECT_GE(score.boneAccuracy(), 0.905);
+  EXPECT_GE(score.pairsRight, 32);
+  EXPECT_GE(score.boneAccuracy(), 0.909);
 }
 
 }  // namespace charmix::testing

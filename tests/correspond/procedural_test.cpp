@@ -207,6 +207,36 @@ TEST(Coverage, EveryBoneOfEveryLabelledPairIsInExactlyOnePair) {
   }
 }
 
+// Every correspondence of the broad set (all 110 ordered pairs of the bundled characters)
+// respects both hierarchies, after Algorithm 1 and the run absorption too.
+TEST(Coverage, EveryBroadSetCorrespondenceRespectsBothHierarchies) {
+  for (const LabelledPair& p : loadLabelledSet("labels_all")) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    EXPECT_EQ(hierarchyBreak(s.skeleton, d.skeleton, m.pairs), "") << p.file;
+  }
+}
+
+// The check itself: a limb that hangs from a chain on one side and beside it on the other.
+TEST(Coverage, HierarchyBreakNamesTheLimbThatHangsInTwoPlaces) {
+  Skeleton a, b;  // a: root -> spine -> arm; b: root -> {spine, arm}
+  auto add = [](Skeleton& sk, const char* name, int parent) {
+    Bone bone;
+    bone.name = name;
+    bone.parent = parent;
+    sk.bones.push_back(bone);
+    if (parent >= 0) sk.bones[parent].children.push_back(int(sk.bones.size()) - 1);
+  };
+  add(a, "root", -1), add(a, "spine", 0), add(a, "arm", 1);
+  add(b, "root", -1), add(b, "spine", 0), add(b, "arm", 0);
+  std::vector<BonePair> pairs = {{{0}, {0}}, {{1}, {1}}, {{2}, {2}}};
+  EXPECT_EQ(hierarchyBreak(a, b, pairs), "arm -> arm lies below spine on the source side but beside spine on the target side");
+  pairs = {{{0, 1}, {0}}, {{2}, {2}}, {{}, {1}}};  // the spine joins the root's pair
+  EXPECT_EQ(hierarchyBreak(a, b, pairs), "");
+}
+
 TEST(LabelledSet, SameTopologyPairsAreTheIdentity) {
   int checked = 0;
   for (const LabelledPair& p : loadLabelledSet()) {
