@@ -204,10 +204,10 @@ BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
   }
 }
 
-double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
+double BoneCosts::octantTerm(Vec3 a, Vec3 b, double lateralWeight) const {
   auto sign = [&](double x, double zone) { return x > zone ? 1 : (x < -zone ? -1 : 0); };
   int mismatches = 0;
-  double soft = 0;
+  double soft = 0, lateral = 0;
   using F = CostSettings::OctantFrame;
   const bool perAxis = s_.deadZonePerAxis && s_.octantFrame != F::RootBone;
   const Vec3 ea = s_.octantFrame == F::Spine ? src_.spineExtent : src_.extent;
@@ -226,13 +226,14 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b) const {
     int sa = sign(a[k], za), sb = sign(b[k], zb);
     if (s_.octantRule == OctantRule::TernaryMismatches) {
       mismatches += sa != sb;
+      if (k == 0 && sa != sb) lateral += lateralWeight - 1;
     } else if (sa != 0 && sb != 0 && sa != sb) {
       ++mismatches;  // in the dead zone a coordinate is on neither side: no disagreement
     }
   }
   if (s_.octantRule == OctantRule::SoftMismatches) return soft;
   if (s_.octantRule == OctantRule::DifferentOctant) return mismatches > 0 ? 1 : 0;
-  return mismatches;
+  return mismatches + lateral;
 }
 
 double BoneCosts::leafToLeaf(int s, int d) const { return eqOne(s, d, ~0u); }
@@ -256,18 +257,22 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
                                                       : length(a.head - b.head));
   if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute && (terms & kLevelTerm))
     c += s_.levelWeight * std::abs(a.level - b.level);
-  if (s_.octant && (terms & kOctantTerm)) {
-    using F = CostSettings::OctantFrame;
-    double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame)
-               : s_.octantFrame == F::Spine  ? octantTerm(a.headInSpineFrame, b.headInSpineFrame)
-                                             : octantTerm(a.head, b.head);
-    c += s_.octantWeight * o;
-  }
-  if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
   auto hangsFromFork = [](const CorrSkeleton& sk, const CorrSkeleton::Node& n) {
     return n.parent >= 0 && n.parent < sk.bones && sk.nodes[n.parent].children.size() >= 2;
   };
-  const bool limbRoot = s_.directionSkipsLimbRoots && (hangsFromFork(src_, a) || hangsFromFork(dst_, b));
+  // A limb's first bone (hanging from a fork) decides its side; the bones below follow
+  // it, so a user's forced left-to-right swap carries its chain along.
+  const bool limbTop = hangsFromFork(src_, a) || hangsFromFork(dst_, b);
+  if (s_.octant && (terms & kOctantTerm)) {
+    using F = CostSettings::OctantFrame;
+    const double lw = limbTop ? s_.lateralWeight : 1;
+    double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame, lw)
+               : s_.octantFrame == F::Spine  ? octantTerm(a.headInSpineFrame, b.headInSpineFrame, lw)
+                                             : octantTerm(a.head, b.head, lw);
+    c += s_.octantWeight * o;
+  }
+  if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
+  const bool limbRoot = s_.directionSkipsLimbRoots && limbTop;
   if (s_.parentDirection && (terms & kDirectionTerm) && !limbRoot) {
     double la = length(a.direction), lb = length(b.direction);
     if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);

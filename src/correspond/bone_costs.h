@@ -176,6 +176,16 @@ struct CostSettings {
   /// fox's at ±0.088), which then pair with midline bones (the horse's Hips-Torso stub).
   /// Measured: 0.03 13/21 (93.6%), 0.02 and 0.05 the same, off (-1) 13/21 (93.2%).
   double lateralDeadZone = 0.03;
+  /// With the ternary rule, a left-right (X) mismatch counts this much instead of 1: a
+  /// limb off to one side against a bone on the middle line. With forks flattened, the
+  /// bulky midline stub beside a quadruped's legs (the horse's Hips-Torso, dear to void)
+  /// otherwise takes a hind leg of the fox. Only a limb's first bone (one hanging from a
+  /// fork) pays it: the bones below follow their limb's side, so a user's forced swap of
+  /// the arms carries the forearms along. Measured with the other defaults (issue set |
+  /// broad set; "lost": parts both characters lose, summed over the set): 3 14/21 (97.7%)
+  /// lost 6 | 46/110 (93.8%) lost 45; 4 the same; 2 13/21 (96.9%) | 44/110 (93.2%); 1
+  /// 13/21 (96.4%) | 44/110 (92.5%) lost 49.
+  double lateralWeight = 3;
   /// Axes of the octant term: the paper's root-bone axes, world axes, or the spine frame
   /// (CorrSkeleton::Node::headInSpineFrame). The shared rigs' root bones point wherever
   /// the mean of their children lies (down for the knight, back for the robot), so
@@ -209,13 +219,16 @@ struct CostSettings {
   /// Measured: on 13/21 (90.8%), off 9/21 (85.7%).
   bool leafBranchPair = true;
   /// Lets a child set include the children of a fork below a child (the bones skipped go
-  /// to void at α·L each); see HierarchyMatcher::assignChildren. Measured: on 13/21
-  /// (88.5%), off 13/21 (90.8%): off.
-  bool flattenForks = false;
-  /// flattenForks also between the virtual roots' children (the skeletons' roots).
-  bool flattenAtRoots = true;
-  /// flattenForks only through a chain: the child replaced has one child itself.
-  bool flattenChainsOnly = false;
+  /// to void at flattenSkipFactor of their void cost); see HierarchyMatcher::assignChildren.
+  /// It is what lets a biped's arms meet a quadruped's forelegs where the quadruped hangs
+  /// them beside its spine (the Quaternius animals' Body holds forelegs, hind legs, neck
+  /// base, tail base and the Hips-Torso stub as siblings): without it, the arms and the
+  /// forelegs both go to void. Measured with the lateral weight and limb-root direction
+  /// rule: on 14/21 (97.7%) lost 6 | 46/110 (93.8%) lost 45; off 13/21 (96.4%) lost 14 |
+  /// 42/110 (91.4%) lost 73. Only through chains (a child with one child), or not at the
+  /// skeletons' roots: no better. First measured alone, with leaf-only Eq. 1: on 13/21
+  /// (88.5%), off 13/21 (90.8%).
+  bool flattenForks = true;
   /// A branch bone skipped by the recursion (it goes to void while its children are
   /// matched) costs α·L of its own, like a leaf; in Xu et al. skipping is free, which
   /// lets a chain drop its top bone to save a level difference. Measured: on 13/21
@@ -230,8 +243,11 @@ struct CostSettings {
   /// groupVoidChains).
   bool absorbInteriorRuns = true;
   /// Post-processing: a void run down to a fork joins its parent's pair
-  /// (ChainGroupingOptions::absorbForkRuns).
-  bool absorbForkRuns = false;
+  /// (ChainGroupingOptions::absorbForkRuns): the spine a flattened fork skipped (the
+  /// Quaternius knight's Hips, Abdomen, Torso against the llama's Body) would otherwise
+  /// vanish from the in-between. Measured: on 14/21 (97.7%) lost 6 | 46/110 (93.8%) lost
+  /// 45; off 14/21 (97.5%) | 46/110 (94.1%) lost 51.
+  bool absorbForkRuns = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
   /// 14/21 (97.1%, 1145/1179 bones), off 14/21 (96.9%); broad set on 37/110 (90.6%), off
@@ -286,12 +302,20 @@ struct CostSettings {
   unsigned branchEqOneTerms = ~0u;
   /// Weight of the parent-direction term within Eq. 1 on branch pairs. Now: 0.25 14/21
   /// (94.7%), 41/110 (90.7%); 0.5 14/21 (95.2%), 37/110 (90.8%); 0.75 14/21 (96.6%),
-  /// 37/110 (90.5%).
-  double branchDirectionWeight = 1;
+  /// 37/110 (90.5%). With forks flattened and the other defaults: 0.75 14/21 (97.7%) |
+  /// 46/110 (93.8%) lost 45; 1 14/21 | 46/110 (92.7%) lost 51; 0.5 14/21 | 46/110 (94.4%)
+  /// lost 36 and 0.25 14/21 (96.9%) | 46/110 (94.0%) lost 30, but below 0.75 the demo's
+  /// fox legs regroup against CesiumMan's (thigh and shin against the thigh, the
+  /// metatarsus against shin and foot, instead of bone for bone).
+  double branchDirectionWeight = 0.75;
   /// The parent-direction term skips bones that hang from a fork (a limb's first bone,
-  /// where rest poses differ most: T-posed against hanging arms). Now: 14/21 (94.5%),
-  /// 43/110 (89.4%): more pairs of the broad set, fewer bones on both.
-  bool directionSkipsLimbRoots = false;
+  /// where rest poses differ most: T-posed against hanging arms), keeping it inside
+  /// chains (the fox's digitigrade hocks). Measured with forks flattened: on 14/21
+  /// (97.7%) | 46/110 (93.8%) lost 45, off 13/21 (96.9%) | 37/110 (91.3%) lost 59; the
+  /// whole term off 13/21 (97.1%) | 44/110 (94.5%) lost 28, and it regroups the demo's
+  /// fox legs.
+  /// Before forks were flattened: 14/21 (94.5%), 43/110 (89.4%).
+  bool directionSkipsLimbRoots = true;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
   /// head or a torso is dear to lose, a helper bone without geometry free. Without it,
@@ -300,8 +324,12 @@ struct CostSettings {
   /// 13/21 (96.4%), 16 13/21 (95.8%), 20 13/21 (95.3%), 24 11/21 (94.1%). Found by a random
   /// search over 2500 combinations of these settings (Experiment.DISABLED_Settings): its
   /// leave-one-pair-out estimate (the best combination on 20 pairs, scored on the 21st)
-  /// is also 14/21 and 96.9% of bones, the same as on the whole set.
-  double voidGeometryWeight = 12;
+  /// is also 14/21 and 96.9% of bones, the same as on the whole set. With forks flattened
+  /// (and the lateral weight, limb-root direction rule): 11 14/21 (97.7%) | 46/110
+  /// (93.8%); 12 14/21 | 42/110 (92.9%) lost 52; 9 and 10 14/21 | 50/110 (94.2%) lost 35,
+  /// but the procedural one-bone neck then pairs the head with the second neck bone (the
+  /// longer neck's head voided).
+  double voidGeometryWeight = 11;
   /// Skipped bones pay the part-volume term too: a skipped bone ends up in a neighbour's
   /// one-to-many pair, its part stretched over the other side's single bone. Now: off
   /// 10/21 (93.4%: CesiumMan's chest is skipped so that its neck meets the fox's, and
@@ -333,9 +361,10 @@ struct CostSettings {
   /// spine joining its parent's pair costs nothing: with flattenForks, 0: 13/21
   /// (92.6%), and with LevelRule::Skips too 13/21 (92.2%). It lets the Quaternius
   /// knight's neck and arms reach the llama's neck and forelegs (all under Body), but
-  /// the spider pairs then give the biped's neck the abdomen. Now: 11/21 (93.5%) either
-  /// way.
-  double flattenSkipFactor = 1;
+  /// the spider pairs then give the biped's neck the abdomen. With forks flattened by
+  /// default: 0.5 14/21 (97.7%) | 46/110 (93.8%) lost 45; 0.75 14/21 | 46/110 (93.2%); 1
+  /// 14/21 | 46/110 (92.9%) lost 47; 0.25 13/21 (97.1%) | 42/110.
+  double flattenSkipFactor = 0.5;
   /// Void lengths as shares of each skeleton's total bone length, times the smaller
   /// total (the spider's legs, 2.4 heights each, would no longer dwarf every other
   /// cost): 11/21 (90.4%): voiding becomes cheap for the spider and whole biped limbs go.
@@ -349,6 +378,11 @@ struct CostSettings {
   double arcWeight = 0, arcBranchWeight = 0;
   /// Every void and skip cost times this. Now: 2 11/21 (94.8%).
   double voidScale = 1;
+  // Also measured and removed (before forks were flattened, lost parts not yet scored):
+  // a part-size term in Eq. 1, w * |share_a^p - share_b^p| of the parts' volume shares,
+  // p = 1/3: w 0.5 11/21, 1 13/21, 2 10/21; p = 1/2: 0.5 13/21, 1 11/21; p = 1 and w up
+  // to 4: 14/21 (97.1%), no change. It did not stop the fox's tail base taking the
+  // horse's Back.
   NormaliseSettings normalise;
 };
 
@@ -387,7 +421,8 @@ class BoneCosts {
   const CostSettings& settings() const { return s_; }
 
  private:
-  double octantTerm(Vec3 a, Vec3 b) const;
+  /// `lateral`: what a left-right mismatch counts (CostSettings::lateralWeight, or 1).
+  double octantTerm(Vec3 a, Vec3 b, double lateral = 1) const;
   double eqOne(int s, int d, unsigned terms) const;
   /// The α·L part of voiding `node` (with voidScale and voidByShare).
   double lengthToVoid(int node, bool fromSource) const;

@@ -26,7 +26,7 @@ struct ChainGroupingOptions {
   /// tail, toes) stay void (see absorbLeafRuns).
   bool absorbInteriorRuns = true;
   /// With absorbInteriorRuns, a void run down to a fork joins its parent's pair too.
-  bool absorbForkRuns = false;
+  bool absorbForkRuns = true;
   /// A void run from a paired bone down to a leaf, where that bone's partner is a leaf
   /// (a leaf-to-branch pair: a one-bone neck's head against the second bone of a
   /// three-bone neck, the rest left void), joins the pair as the rest of its chain.

@@ -106,7 +106,6 @@ int HierarchyMatcher::forkBelow(const CorrSkeleton& sk, const std::vector<int>& 
                                 double* price) const {
   const bool fromSource = &sk == &src_;
   *price = 0;
-  if (costs_.settings().flattenChainsOnly && sk.nodes[c].children.size() != 1) return -1;
   for (int cur = c;; cur = sk.nodes[cur].children[0]) {
     if (forced[cur] >= 0) return -1;  // a forced pair cannot be skipped
     *price += costs_.settings().flattenSkipFactor * costs_.skipToVoid(cur, fromSource) +
@@ -122,7 +121,6 @@ double HierarchyMatcher::assignChildren(int a, int b, std::vector<std::pair<int,
   const bool require = !costs_.settings().pairWithAllChildrenVoid;
   double best = assign(X0, Y0, pairs, require);
   if (!costs_.settings().flattenForks) return best;
-  if (!costs_.settings().flattenAtRoots && a == src_.virtualRoot()) return best;
   // Xu et al.'s recursion pairs a child subtree with one child subtree only, so a fox's
   // neck and forelegs (all under one spine bone) cannot meet a horse's neck and forelegs
   // (siblings under its body). Replacing a child by the children of its fork, at the

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "correspond/labelled_set.h"
+#include "correspond/test_skeletons.h"
 
 namespace charmix::testing {
 
@@ -79,8 +80,42 @@ TEST(Experiment, DISABLED_Settings) {
         std::printf("      %-40s -> %-40s %7.3f\n", boneNames(a.skeleton, bp.source).c_str(),
                     boneNames(b.skeleton, bp.target).c_str(), bp.cost);
     }
-    std::printf("EXP %2d/%d %5.1f%% HB %d [%s] fails:%s\n", s.pairsRight, s.pairs,
-                100 * s.boneAccuracy(), breaks, one.c_str(), fails.c_str());
+    // The procedural answers (as procedural_test.cpp checks them): a one-bone neck against
+    // a three-bone one, a biped's legs against a quadruped's hind legs (and its arms
+    // against the forelegs), a forced swap of the arms carrying the forearms along.
+    auto partner = [](const SkeletonCorrespondence& m, const Skeleton& a, const Skeleton& b,
+                      const char* x) {
+      for (const BonePair& bp : m.pairs)
+        for (int s : bp.source)
+          if (a.bones[s].name == x) return boneNames(b, bp.target);
+      return std::string("?");
+    };
+    int proc = 0;
+    {
+      Skeleton a = biped(1), b = biped(3);
+      auto m = correspondSkeletons(a, 0, b, 0, c);
+      proc += partner(m, a, b, "neck1") == "neck1,neck2,neck3" && partner(m, a, b, "head") == "head";
+    }
+    {
+      Skeleton a = biped(1), b = quadruped(false);
+      auto m = correspondSkeletons(a, 0, b, 0, c);
+      proc += partner(m, a, b, "thigh.L") == "backleg.L" && partner(m, a, b, "shin.R") == "backshin.R";
+      proc += partner(m, a, b, "upperarm.L") == "frontleg.L";
+      if (std::getenv("CHARMIX_EXP_PROC"))
+        for (const BonePair& bp : m.pairs)
+          std::printf("PROC %s -> %s\n", boneNames(a, bp.source).c_str(), boneNames(b, bp.target).c_str());
+    }
+    {
+      Skeleton a = biped(), b = biped();
+      MatchConstraints mc;
+      mc.pairs = {{a.find("upperarm.L"), b.find("upperarm.R")}, {a.find("upperarm.R"), b.find("upperarm.L")}};
+      auto m = correspondSkeletons(a, 0, b, 0, c, mc);
+      proc += partner(m, a, b, "forearm.L") == "forearm.R";
+    }
+    size_t lost = 0;  // parts both characters lose, over the set
+    for (const PairScore& ps : s.perPair) lost += ps.lost.size();
+    std::printf("EXP %2d/%d %5.1f%% HB %d lost %zu proc %d/4 [%s] fails:%s\n", s.pairsRight, s.pairs,
+                100 * s.boneAccuracy(), breaks, lost, proc, one.c_str(), fails.c_str());
   }
 }
 

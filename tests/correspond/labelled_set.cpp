@@ -118,9 +118,8 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"bdirw", [](CostSettings& c, double x) { c.branchDirectionWeight = x; }},
       {"dirLimb", [](CostSettings& c, double x) { c.directionSkipsLimbRoots = x != 0; }},
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
-      {"flattenRoots", [](CostSettings& c, double x) { c.flattenAtRoots = x != 0; }},
-      {"flattenChains", [](CostSettings& c, double x) { c.flattenChainsOnly = x != 0; }},
       {"absorbFork", [](CostSettings& c, double x) { c.absorbForkRuns = x != 0; }},
+      {"latw", [](CostSettings& c, double x) { c.lateralWeight = x; }},
   };
   auto it = setters.find(key);
   if (it == setters.end()) return false;

@@ -24,28 +24,33 @@ TEST(LabelledSet, PrintsPerPairTable) {
               score.pairs, 100 * score.pairAccuracy(), score.bonesRight, score.bones,
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
-  // Regression floor at the measured level (14/21, 1145/1179 bones = 97.1%). The issue's
-  // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
-  // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso
-  // bone must pair with the spider's Body or abdomen (Body.001, Body.002; the groups are
-  // 3 against 3, so none may go to void), yet the bone holding the neck (torso_joint_3)
-  // can only pair with Body (the neck's partner must lie below its partner, and the
-  // spider's head is not below the abdomen), and every other torso bone is its ancestor,
-  // so its partner would have to be above Body. In luanti_spider ->
+  size_t lost = 0;
+  for (const PairScore& p : score.perPair) lost += p.lost.size();
+  std::printf("parts lost on both sides: %zu\n", lost);
+  // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
+  // on both sides, all of them a biped's arms against a quadruped's forelegs). The
+  // issue's target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met
+  // by any hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan
+  // torso bone must pair with the spider's Body or abdomen (Body.001, Body.002; the
+  // groups are 3 against 3, so none may go to void), yet the bone holding the neck
+  // (torso_joint_3) can only pair with Body (the neck's partner must lie below its
+  // partner, and the spider's head is not below the abdomen), and every other torso bone
+  // is its ancestor, so its partner would have to be above Body. In luanti_spider ->
   // kaykit_mannequin_medium the abdomen must pair with a mannequin torso bone, all of
   // which are ancestors of the head, so the head's partner would have to lie below the
   // abdomen, not in the spider's head. So 19/21 is the most the set allows.
-  // Of the other five: fox -> horse and fox -> llama fail only on the fox's tail base
-  // taking the Quaternius Back (labelled torso; its head lies behind the hind legs, where
-  // the fox's tail starts);
-  // mannequin -> horse only on the mannequin's chest taking the horse's Neck (both
-  // second in a three-bone chain; the labelled answer skips the horse's Shoulders); in
-  // spider -> horse and fox -> spider a leg and the spine or tail trade places.
+  // Of the other five: fox -> horse, fox -> llama and mannequin -> horse lose the arms
+  // and forelegs on both sides, and the fox's tail base takes the horse's Back (labelled
+  // torso) or the tail-less llama's Hips-Torso stub, the mannequin's chest the horse's
+  // Neck; in quaternius_knight -> llama the knight's neck takes the llama's Shoulders
+  // (its head the llama's neck, the llama's head void); in spider -> horse a spare leg
+  // takes the Hips-Torso stub.
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
-  EXPECT_GE(score.pairsRight, 13);
-  EXPECT_GE(score.boneAccuracy(), 0.973);
+  EXPECT_GE(score.pairsRight, 14);
+  EXPECT_GE(score.boneAccuracy(), 0.977);
+  EXPECT_LE(lost, 6u);
 }
 
 }  // namespace charmix::testing
@@ -191,9 +196,10 @@ namespace charmix::testing {
 
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the set), a check
-// that choices made on 21 pairs hold on the other 89 (the cost model of bone_costs.h:
-// 37/110 pairs, 90.4% of bones; the one before it 32/110, 89.4%). Prints each
-// character's share and holds the measured floor.
+// that choices made on 21 pairs hold on the other 89. The cost model of bone_costs.h
+// with flattened forks: 46/110 pairs, 93.8% of bones, 45 parts lost on both sides; the
+// one before it 32/110, 91.0%, 126 lost (scored with lost parts; without that rule it
+// had 37/110). Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
   auto set = loadLabelledSet("labels_all");
   ASSERT_EQ(set.size(), 110u);
@@ -208,8 +214,12 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", c.c_str(), n.first, n.second);
   std::printf("broad set: pairs fully right %d/%d, bones %d/%d (%.1f%%)\n", score.pairsRight,
               score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
-  EXPECT_GE(score.pairsRight, 32);
-  EXPECT_GE(score.boneAccuracy(), 0.909);
+  size_t lost = 0;
+  for (const PairScore& p : score.perPair) lost += p.lost.size();
+  std::printf("broad set: parts lost on both sides %zu\n", lost);
+  EXPECT_GE(score.pairsRight, 46);
+  EXPECT_GE(score.boneAccuracy(), 0.937);
+  EXPECT_LE(lost, 45u);
 }
 
 }  // namespace charmix::testing
