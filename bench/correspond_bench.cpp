@@ -41,16 +41,18 @@ void BM_Correspond60x60(benchmark::State& state) {
 }
 BENCHMARK(BM_Correspond60x60)->Arg(60)->Arg(120)->Unit(benchmark::kMillisecond);
 
-void BM_Correspond60x60Flattened(benchmark::State& state) {
-  Skeleton a = randomSkeleton(60, 3), b = randomSkeleton(60, 4);
+/// The same pairs with forks not flattened (the defaults flatten them, trying each
+/// child's fork expansion per pair): the baseline in the same run.
+void BM_Correspond60x60NotFlattened(benchmark::State& state) {
+  Skeleton a = randomSkeleton(int(state.range(0)), 1), b = randomSkeleton(int(state.range(0)), 2);
   CostSettings settings;
-  settings.flattenForks = true;  // the slowest option: tries fork expansions per pair
+  settings.flattenForks = false;
   for (auto _ : state) {
     SkeletonCorrespondence m = correspondSkeletons(a, 0, b, 0, settings);
     benchmark::DoNotOptimize(m.totalCost);
   }
 }
-BENCHMARK(BM_Correspond60x60Flattened)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Correspond60x60NotFlattened)->Arg(60)->Arg(120)->Unit(benchmark::kMillisecond);
 
 /// `sk` with `k` detached roots (IK controls without geometry) beside random bones' tails.
 Skeleton withSatellites(Skeleton sk, int k, unsigned seed) {

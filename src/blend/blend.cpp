@@ -311,6 +311,10 @@ BlendField::BlendField(const BlendSettings& s) {
     BoneField b;
     b.srcPart = ub.source.empty() ? -1 : src.find(ufr.sourceBones[ub.source.bone]);
     b.dstPart = ub.target.empty() ? -1 : dst.find(ufr.targetBones[ub.target.bone]);
+    // A sliver stands for a part-less bone: the single bone's part belongs to the pieces
+    // with a share (stretched over the sliver's long partner it left thin shells).
+    if (ub.source.sliver()) b.srcPart = -1;
+    if (ub.target.sliver()) b.dstPart = -1;
     if (b.srcPart < 0 && b.dstPart < 0) continue;  // no geometry on either side
     Vec3 e = ub.box.extents();
     if (ub.box.empty() || e.x <= 0 || e.y <= 0 || e.z <= 0) continue;  // shrunk away

@@ -20,6 +20,10 @@ struct BoneRef {
   int bone = -1;           ///< index in that character's skeleton; -1 = void
   double from = 0, to = 1; ///< fraction of the bone's length this piece covers
   bool empty() const { return bone < 0; }
+  /// A sliver: the share of a single bone that unify gives a part-less chain bone (the
+  /// fox's b_Root_00 against CesiumMan's pelvis). It carries none of the bone's part.
+  bool sliver() const { return !empty() && to - from <= 2 * kSliverShare; }
+  static constexpr double kSliverShare = 1e-9;
 };
 
 struct UnifiedBone {

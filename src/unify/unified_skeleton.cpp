@@ -135,7 +135,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
         sum += l.back();
       }
       double kept = 0;
-      for (double& x : l) kept += x = std::max(x / sum, 1e-9);
+      for (double& x : l) kept += x = std::max(x / sum, BoneRef::kSliverShare);
       for (double& x : l) x /= kept;
       return l;
     };

@@ -150,6 +150,20 @@ TEST(Blend, FoxRestUnionLiesOnTheFoxMesh) {
   EXPECT_LE(d.p95 / r.voxelSize, 1.0);
 }
 
+// The fox's part-less helpers _rootJoint and b_Root_00 (floor to hip) pair with
+// CesiumMan's pelvis together with b_Hip_01, as slivers of it: they must add nothing. A
+// sliver's slab of the pelvis, stretched over the long helper, left thin shells along
+// it (8 solid pieces at t = 0.4, against 1).
+TEST(Blend, FoxHelperSliversAddNoGeometry) {
+  for (double t : {0.3, 0.4, 0.5}) {
+    BlendResult r;
+    PlyMesh m = blendRest(foxMan(), t, &r);
+    SurfaceComponents pieces = surfaceComponents(surface(m));
+    std::printf("[ pieces   ] fox->cesium_man t=%.1f: %d solid pieces\n", t, pieces.solids);
+    EXPECT_EQ(pieces.solids, 1) << t;
+  }
+}
+
 testing::SegmentedPair& horseMannequin() {
   static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
       "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));

@@ -112,8 +112,7 @@ TEST(Experiment, DISABLED_Settings) {
       auto m = correspondSkeletons(a, 0, b, 0, c, mc);
       proc += partner(m, a, b, "forearm.L") == "forearm.R";
     }
-    size_t lost = 0;  // parts both characters lose, over the set
-    for (const PairScore& ps : s.perPair) lost += ps.lost.size();
+    const size_t lost = s.partsLost();
     std::printf("EXP %2d/%d %5.1f%% HB %d lost %zu proc %d/4 [%s] fails:%s\n", s.pairsRight, s.pairs,
                 100 * s.boneAccuracy(), breaks, lost, proc, one.c_str(), fails.c_str());
   }

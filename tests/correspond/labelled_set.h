@@ -36,6 +36,12 @@ struct SetScore {
   std::vector<PairScore> perPair;
   double pairAccuracy() const { return pairs ? double(pairsRight) / pairs : 0; }
   double boneAccuracy() const { return bones ? double(bonesRight) / bones : 0; }
+  /// Parts both characters lose (LabelScore::lost), summed over the pairs.
+  size_t partsLost() const {
+    size_t n = 0;
+    for (const PairScore& p : perPair) n += p.lost.size();
+    return n;
+  }
 };
 
 /// The names of `bones` of `sk`, comma-separated.

@@ -24,8 +24,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
               score.pairs, 100 * score.pairAccuracy(), score.bonesRight, score.bones,
               100 * score.boneAccuracy());
   EXPECT_GE(set.size(), 12u);
-  size_t lost = 0;
-  for (const PairScore& p : score.perPair) lost += p.lost.size();
+  const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
   // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
   // on both sides, all of them a biped's arms against a quadruped's forelegs). The
@@ -214,8 +213,7 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", c.c_str(), n.first, n.second);
   std::printf("broad set: pairs fully right %d/%d, bones %d/%d (%.1f%%)\n", score.pairsRight,
               score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
-  size_t lost = 0;
-  for (const PairScore& p : score.perPair) lost += p.lost.size();
+  const size_t lost = score.partsLost();
   std::printf("broad set: parts lost on both sides %zu\n", lost);
   EXPECT_GE(score.pairsRight, 46);
   EXPECT_GE(score.boneAccuracy(), 0.937);
