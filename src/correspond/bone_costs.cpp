@@ -287,16 +287,23 @@ double BoneCosts::lengthToVoid(int node, bool fromSource) const {
 }
 
 double BoneCosts::skipToVoid(int node, bool fromSource) const {
-  if (s_.skipPaysGeometry || override_.lose) return leafToVoid(node, fromSource);
-  return lengthToVoid(node, fromSource);
+  if (override_.lose) return leafToVoid(node, fromSource);
+  // Only a chain bone (one child) is sure to end in a one-to-many pair; a skipped fork
+  // may well go to void.
+  const bool chain = (fromSource ? src_ : dst_).nodes[node].children.size() == 1;
+  const double share = !s_.skipPaysGeometry ? 0 : chain ? s_.skipGeometryFactor : 1;
+  return lengthToVoid(node, fromSource) + share * geometryToVoid(node, fromSource);
+}
+
+double BoneCosts::geometryToVoid(int node, bool fromSource) const {
+  const CorrSkeleton::Node& n = (fromSource ? src_ : dst_).nodes[node];
+  return s_.voidGeometryWeight *
+         ((1 - s_.geometryFromVertices) * n.volumeShare + s_.geometryFromVertices * n.vertexShare);
 }
 
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   if (override_.lose) return override_.lose(node, fromSource);
-  const CorrSkeleton::Node& n = (fromSource ? src_ : dst_).nodes[node];
-  return lengthToVoid(node, fromSource) +
-         s_.voidGeometryWeight * ((1 - s_.geometryFromVertices) * n.volumeShare +
-                                  s_.geometryFromVertices * n.vertexShare);
+  return lengthToVoid(node, fromSource) + geometryToVoid(node, fromSource);
 }
 
 double BoneCosts::branchTerm(int s, int d) const {

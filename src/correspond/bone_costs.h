@@ -183,8 +183,8 @@ struct CostSettings {
   /// fork) pays it: the bones below follow their limb's side, so a user's forced swap of
   /// the arms carries the forearms along. Measured with the other defaults (issue set |
   /// broad set; "lost": parts both characters lose, summed over the set): 3 14/21 (97.7%)
-  /// lost 6 | 46/110 (93.8%) lost 45; 4 the same; 2 13/21 (96.9%) | 44/110 (93.2%); 1
-  /// 13/21 (96.4%) | 44/110 (92.5%) lost 49.
+  /// lost 6 | 50/110 (93.9%) lost 35; 4 the same; 2 14/21 (97.3%) | 50/110 (93.4%); 1
+  /// 13/21 (96.4%) | 48/110 (92.5%) lost 36.
   double lateralWeight = 3;
   /// Axes of the octant term: the paper's root-bone axes, world axes, or the spine frame
   /// (CorrSkeleton::Node::headInSpineFrame). The shared rigs' root bones point wherever
@@ -223,11 +223,10 @@ struct CostSettings {
   /// It is what lets a biped's arms meet a quadruped's forelegs where the quadruped hangs
   /// them beside its spine (the Quaternius animals' Body holds forelegs, hind legs, neck
   /// base, tail base and the Hips-Torso stub as siblings): without it, the arms and the
-  /// forelegs both go to void. Measured with the lateral weight and limb-root direction
-  /// rule: on 14/21 (97.7%) lost 6 | 46/110 (93.8%) lost 45; off 13/21 (96.4%) lost 14 |
-  /// 42/110 (91.4%) lost 73. Only through chains (a child with one child), or not at the
-  /// skeletons' roots: no better. First measured alone, with leaf-only Eq. 1: on 13/21
-  /// (88.5%), off 13/21 (90.8%).
+  /// forelegs both go to void. Measured with the other defaults: on 14/21 (97.7%) lost 6 |
+  /// 50/110 (93.9%) lost 35; off 13/21 (96.4%) lost 14 | 46/110 (92.0%) lost 63. Only
+  /// through chains (a child with one child), or not at the skeletons' roots: no better.
+  /// First measured alone, with leaf-only Eq. 1: on 13/21 (88.5%), off 13/21 (90.8%).
   bool flattenForks = true;
   /// A branch bone skipped by the recursion (it goes to void while its children are
   /// matched) costs α·L of its own, like a leaf; in Xu et al. skipping is free, which
@@ -245,8 +244,8 @@ struct CostSettings {
   /// Post-processing: a void run down to a fork joins its parent's pair
   /// (ChainGroupingOptions::absorbForkRuns): the spine a flattened fork skipped (the
   /// Quaternius knight's Hips, Abdomen, Torso against the llama's Body) would otherwise
-  /// vanish from the in-between. Measured: on 14/21 (97.7%) lost 6 | 46/110 (93.8%) lost
-  /// 45; off 14/21 (97.5%) | 46/110 (94.1%) lost 51.
+  /// vanish from the in-between. Measured: on 14/21 (97.7%) lost 6 | 50/110 (93.9%) lost
+  /// 35; off 14/21 (97.5%) | 50/110 (94.4%) lost 41.
   bool absorbForkRuns = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
@@ -302,19 +301,17 @@ struct CostSettings {
   unsigned branchEqOneTerms = ~0u;
   /// Weight of the parent-direction term within Eq. 1 on branch pairs. Now: 0.25 14/21
   /// (94.7%), 41/110 (90.7%); 0.5 14/21 (95.2%), 37/110 (90.8%); 0.75 14/21 (96.6%),
-  /// 37/110 (90.5%). With forks flattened and the other defaults: 0.75 14/21 (97.7%) |
-  /// 46/110 (93.8%) lost 45; 1 14/21 | 46/110 (92.7%) lost 51; 0.5 14/21 | 46/110 (94.4%)
-  /// lost 36 and 0.25 14/21 (96.9%) | 46/110 (94.0%) lost 30, but below 0.75 the demo's
-  /// fox legs regroup against CesiumMan's (thigh and shin against the thigh, the
-  /// metatarsus against shin and foot, instead of bone for bone).
-  double branchDirectionWeight = 0.75;
+  /// 37/110 (90.5%). With forks flattened and the other defaults: 1 14/21 (97.7%) |
+  /// 50/110 (93.9%) lost 35; 0.75 14/21 | 48/110 (94.1%); 0.5 14/21 | 46/110 (94.4%) lost
+  /// 36, and below 0.75 the demo's fox legs regroup against CesiumMan's (thigh and shin
+  /// against the thigh, the metatarsus against shin and foot, not bone for bone).
+  double branchDirectionWeight = 1;
   /// The parent-direction term skips bones that hang from a fork (a limb's first bone,
   /// where rest poses differ most: T-posed against hanging arms), keeping it inside
   /// chains (the fox's digitigrade hocks). Measured with forks flattened: on 14/21
-  /// (97.7%) | 46/110 (93.8%) lost 45, off 13/21 (96.9%) | 37/110 (91.3%) lost 59; the
-  /// whole term off 13/21 (97.1%) | 44/110 (94.5%) lost 28, and it regroups the demo's
-  /// fox legs.
-  /// Before forks were flattened: 14/21 (94.5%), 43/110 (89.4%).
+  /// (97.7%) | 50/110 (93.9%) lost 35, off 13/21 (96.9%) | 34/110 (90.6%) lost 63; the
+  /// whole term off 13/21 (97.1%) | 44/110 (94.7%) lost 28, and it regroups the demo's
+  /// fox legs. Before forks were flattened: 14/21 (94.5%), 43/110 (89.4%).
   bool directionSkipsLimbRoots = true;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
@@ -325,16 +322,24 @@ struct CostSettings {
   /// search over 2500 combinations of these settings (Experiment.DISABLED_Settings): its
   /// leave-one-pair-out estimate (the best combination on 20 pairs, scored on the 21st)
   /// is also 14/21 and 96.9% of bones, the same as on the whole set. With forks flattened
-  /// (and the lateral weight, limb-root direction rule): 11 14/21 (97.7%) | 46/110
-  /// (93.8%); 12 14/21 | 42/110 (92.9%) lost 52; 9 and 10 14/21 | 50/110 (94.2%) lost 35,
-  /// but the procedural one-bone neck then pairs the head with the second neck bone (the
-  /// longer neck's head voided).
+  /// (and the lateral weight, limb-root direction rule, skipGeometryFactor): 11 and 12
+  /// 14/21 (97.7%) | 50/110 (93.9%) lost 35; 14 12/21 | 42/110 lost 57; 10 12/21 | 46/110,
+  /// and the procedural one-bone neck then pairs the head with the second neck bone (the
+  /// longer neck's head voided) and the biped's legs no longer reach the hind legs.
   double voidGeometryWeight = 11;
   /// Skipped bones pay the part-volume term too: a skipped bone ends up in a neighbour's
   /// one-to-many pair, its part stretched over the other side's single bone. Now: off
   /// 10/21 (93.4%: CesiumMan's chest is skipped so that its neck meets the fox's, and
   /// the fox's arm chain takes CesiumMan's chest while both arms go to void).
   bool skipPaysGeometry = true;
+  /// The share of the part-volume term a skipped chain bone (one child) pays, with
+  /// skipPaysGeometry: its part is kept in a one-to-many pair, not lost as a void's is,
+  /// so skipping a bulky neck base (the horse's Shoulders, to pair neck with neck) costs
+  /// less than voiding it; a skipped fork may go to void and pays it all. Measured: 0.8
+  /// 14/21 (97.7%) | 50/110 (93.9%) lost 35; 0.75 14/21 | 50/110 (93.8%) lost 33; 0.9 the
+  /// same as 0.8; 1 14/21 | 46/110 (92.4%) lost 51; 0.7 12/21 | 46/110; 0 (skipPaysGeometry
+  /// off) 12/21 | 44/110.
+  double skipGeometryFactor = 0.8;
   /// The part-volume term uses this mix of vertex share (1) and box-volume share (0).
   /// Vertex counts follow mesh density, not size (the Quaternius horse's Hips has 32
   /// vertices over a box about as big as its Shoulders' with 92). Now: 0.25
@@ -362,9 +367,11 @@ struct CostSettings {
   /// (92.6%), and with LevelRule::Skips too 13/21 (92.2%). It lets the Quaternius
   /// knight's neck and arms reach the llama's neck and forelegs (all under Body), but
   /// the spider pairs then give the biped's neck the abdomen. With forks flattened by
-  /// default: 0.5 14/21 (97.7%) | 46/110 (93.8%) lost 45; 0.75 14/21 | 46/110 (93.2%); 1
-  /// 14/21 | 46/110 (92.9%) lost 47; 0.25 13/21 (97.1%) | 42/110.
-  double flattenSkipFactor = 0.5;
+  /// default: 0.6 14/21 (97.7%) | 50/110 (93.9%) lost 35; 0.75 14/21 | 50/110 (93.7%); 1
+  /// 14/21 | 50/110 (93.7%) lost 39; 0.5 14/21 | 50/110 (94.2%), but the procedural
+  /// biped's hips then go void and its legs with them (its arms take the forelegs); 0.25
+  /// 13/21 (97.1%) | 48/110.
+  double flattenSkipFactor = 0.6;
   /// Void lengths as shares of each skeleton's total bone length, times the smaller
   /// total (the spider's legs, 2.4 heights each, would no longer dwarf every other
   /// cost): 11/21 (90.4%): voiding becomes cheap for the spider and whole biped limbs go.
@@ -426,6 +433,8 @@ class BoneCosts {
   double eqOne(int s, int d, unsigned terms) const;
   /// The α·L part of voiding `node` (with voidScale and voidByShare).
   double lengthToVoid(int node, bool fromSource) const;
+  /// The part-volume part of voiding `node` (CostSettings::voidGeometryWeight).
+  double geometryToVoid(int node, bool fromSource) const;
   const CorrSkeleton& src_;
   const CorrSkeleton& dst_;
   CostSettings s_;

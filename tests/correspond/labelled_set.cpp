@@ -120,6 +120,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"detached", [](CostSettings& c, double x) { c.detachedRootsFollowLimbs = x != 0; }},
       {"absorbFork", [](CostSettings& c, double x) { c.absorbForkRuns = x != 0; }},
       {"latw", [](CostSettings& c, double x) { c.lateralWeight = x; }},
+      {"skipGeomF", [](CostSettings& c, double x) { c.skipGeometryFactor = x; }},
   };
   auto it = setters.find(key);
   if (it == setters.end()) return false;

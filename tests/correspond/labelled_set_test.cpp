@@ -196,7 +196,7 @@ namespace charmix::testing {
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the set), a check
 // that choices made on 21 pairs hold on the other 89. The cost model of bone_costs.h
-// with flattened forks: 46/110 pairs, 93.8% of bones, 45 parts lost on both sides; the
+// with flattened forks: 50/110 pairs, 93.9% of bones, 35 parts lost on both sides; the
 // one before it 32/110, 91.0%, 126 lost (scored with lost parts; without that rule it
 // had 37/110). Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
@@ -215,9 +215,9 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
               score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
   const size_t lost = score.partsLost();
   std::printf("broad set: parts lost on both sides %zu\n", lost);
-  EXPECT_GE(score.pairsRight, 46);
-  EXPECT_GE(score.boneAccuracy(), 0.937);
-  EXPECT_LE(lost, 45u);
+  EXPECT_GE(score.pairsRight, 50);
+  EXPECT_GE(score.boneAccuracy(), 0.938);
+  EXPECT_LE(lost, 35u);
 }
 
 }  // namespace charmix::testing
