@@ -53,6 +53,13 @@ struct CorrSkeleton {
   /// Euler-tour interval: j is in the subtree of i iff enter[i] <= enter[j] < leave[i].
   std::vector<int> enter, leave;
   bool inSubtree(int j, int i) const { return enter[i] <= enter[j] && enter[j] < leave[i]; }
+  /// The volume share of the parts in the subtree of bone i.
+  double subtreeShare(int i) const {
+    double s = 0;
+    for (int j = 0; j < bones; ++j)
+      if (inSubtree(j, i)) s += nodes[j].volumeShare;
+    return s;
+  }
 };
 
 /// How the centre (the "root head" of supplement §1.2) and level origin are chosen.
@@ -340,6 +347,14 @@ struct CostSettings {
   /// same as 0.8; 1 14/21 | 46/110 (92.4%) lost 51; 0.7 12/21 | 46/110; 0 (skipPaysGeometry
   /// off) 12/21 | 44/110.
   double skipGeometryFactor = 0.8;
+  /// Voiding a whole limb (a subtree with geometry hanging from a fork) costs this more.
+  /// It nearly ends lost parts but the pairs then trade neck and head bones: 1.5 12/21
+  /// (96.9%) lost 2 | 40/110 (94.9%) lost 8, and the procedural biped's arms reach the
+  /// forelegs too; 2 12/21 lost 0 | 40/110 (94.6%) lost 0; 0.5 12/21 | 40/110 lost 20. The
+  /// fox's hands against CesiumMan's then go void (cesium_man <-> fox fail), and where a
+  /// biped's arms meet the Quaternius forelegs its neck takes their Shoulders, leaving
+  /// their head void. Off.
+  double limbVoidPenalty = 0;
   /// The part-volume term uses this mix of vertex share (1) and box-volume share (0).
   /// Vertex counts follow mesh density, not size (the Quaternius horse's Hips has 32
   /// vertices over a box about as big as its Shoulders' with 92). Now: 0.25

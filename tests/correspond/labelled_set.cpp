@@ -121,6 +121,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"absorbFork", [](CostSettings& c, double x) { c.absorbForkRuns = x != 0; }},
       {"latw", [](CostSettings& c, double x) { c.lateralWeight = x; }},
       {"skipGeomF", [](CostSettings& c, double x) { c.skipGeometryFactor = x; }},
+      {"limbVoid", [](CostSettings& c, double x) { c.limbVoidPenalty = x; }},
   };
   auto it = setters.find(key);
   if (it == setters.end()) return false;
