@@ -288,8 +288,8 @@ double BoneCosts::lengthToVoid(int node, bool fromSource) const {
 
 double BoneCosts::skipToVoid(int node, bool fromSource) const {
   if (override_.lose) return leafToVoid(node, fromSource);
-  // Only a chain bone (one child) is sure to end in a one-to-many pair; a skipped fork
-  // may well go to void.
+  // A skipped chain bone (one child) mostly ends in a one-to-many pair (Algorithm 1 and
+  // the run absorption); a skipped fork may well go to void.
   const bool chain = (fromSource ? src_ : dst_).nodes[node].children.size() == 1;
   const double share = !s_.skipPaysGeometry ? 0 : chain ? s_.skipGeometryFactor : 1;
   return lengthToVoid(node, fromSource) + share * geometryToVoid(node, fromSource);

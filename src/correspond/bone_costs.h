@@ -256,8 +256,10 @@ struct CostSettings {
   bool absorbForkRuns = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
-  /// 14/21 (97.1%, 1145/1179 bones), off 14/21 (96.9%); broad set on 37/110 (90.6%), off
-  /// 37/110 (90.4%). The one-to-many pair it makes at the top of the skeleton (fox
+  /// 14/21 (97.7%) | 50/110 (93.9%), off 14/21 (97.5%) | 46/110 (93.8%); when first
+  /// turned on (before lost parts were scored): 14/21 (97.1%, 1145/1179 bones) against
+  /// 96.9%, broad set 37/110 (90.6%) against 90.4%. The one-to-many pair it makes at the
+  /// top of the skeleton (fox
   /// _rootJoint, b_Root_00, b_Hip_01 -> CesiumMan's torso_joint_1) is posed right since
   /// unify gives part-less helpers a sliver of the single bone and the pose carries a
   /// later chain bone's translation (the fox's root motion is in b_Hip_01) into it.
@@ -370,8 +372,9 @@ struct CostSettings {
   /// right foot pair with the llama's front feet (nearest in world space). Measured: on
   /// 13/21 (93.9%), off 13/21 (93.6%); now off 13/21 (96.6%).
   bool detachedRootsFollowLimbs = true;
-  /// Alternatives measured and not kept; each is off (1 or 0) by default. The first
-  /// numbers are against the defaults before the three above (13/21, 93.9%).
+  /// Alternatives measured and not kept; each is off (1 or 0) by default, except
+  /// flattenSkipFactor (kept at 0.6 with flattenForks). The first numbers are against the
+  /// defaults before the three above (13/21, 93.9%).
   /// Skipping a bone with one child (a chain bone, which Algorithm 1 later joins to a
   /// pair) charged at this share of α·L: 0.5 13/21 (93.8%), 0 11/21 (90.6%: cesium_man
   /// <-> fox then skip chain bones for free to line up leaves). Now: 0.5 10/21 (93.1%),
@@ -430,7 +433,7 @@ class BoneCosts {
   /// α(S,D) · L for a source (fromSource) or target leaf, per `voidRule`.
   double leafToVoid(int node, bool fromSource) const;
   /// What skipping `node` costs besides the skip penalty: α·L, plus the part-volume term
-  /// when CostSettings::skipPaysGeometry.
+  /// when CostSettings::skipPaysGeometry (a chain bone skipGeometryFactor of it).
   double skipToVoid(int node, bool fromSource) const;
   /// Supplement Eq. 2 with the chosen sign; 0 when either bone sits at its root head.
   double branchTerm(int s, int d) const;

@@ -146,10 +146,6 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
       for (int v = 0; v < sk.bones && options.absorbInteriorRuns; ++v) {
         int p = sk.nodes[v].parent;
         if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || pairOf[p] < 0) continue;
-        BonePair& pair = out[pairOf[p]];
-        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
-        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
-        if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
         const std::vector<int> run = voidRun(v);
         const size_t ends = sk.nodes[run.back()].children.size();
         if (ends == 0) continue;  // ends in a leaf
@@ -166,6 +162,10 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         // A run down to a fork (the spine a flattened fork skipped: the knight's Hips,
         // Abdomen, Torso between Body and its neck and arms) has no one pair below it:
         // it joins the parent's pair, the limbs of both forks hanging from that chain.
+        BonePair& pair = out[pairOf[p]];
+        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
+        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
+        if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
         for (int r : run) {
           mine.push_back(r);
           isVoid[r] = 0;

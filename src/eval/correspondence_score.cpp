@@ -137,18 +137,34 @@ LabelScore scoreCorrespondence(const CorrespondenceLabels& labels, const Corresp
       return f != partners.end() && !f->second.empty();
     });
   };
-  for (const auto& [name, g] : labels.sourceGroups) {
-    if (g.accept.empty() || g.bones.empty() || !allVoid(g, partnerS)) continue;
-    std::string counterpart;
-    bool bothLost = true;
-    for (const std::string& a : g.accept) {
-      auto t = labels.targetGroups.find(a);
-      if (t == labels.targetGroups.end() || t->second.bones.empty()) continue;
-      bothLost = bothLost && allVoid(t->second, partnerD);
-      counterpart += (counterpart.empty() ? "dst:" : ",dst:") + a;
+  // Each side's wholly void groups whose accepted groups are wholly void too; a part seen
+  // lost from the source side is not counted again from the target side.
+  std::set<std::string> lostSource;
+  auto lostFrom = [&](const std::map<std::string, LabelGroup>& mine,
+                      const std::map<std::string, LabelGroup>& theirs,
+                      const std::map<std::string, std::vector<std::string>>& myPartners,
+                      const std::map<std::string, std::vector<std::string>>& theirPartners,
+                      bool sourceSide) {
+    const char* me = sourceSide ? "src:" : "dst:";
+    const char* them = sourceSide ? "dst:" : "src:";
+    for (const auto& [name, g] : mine) {
+      if (g.accept.empty() || g.bones.empty() || !allVoid(g, myPartners)) continue;
+      std::string counterpart;
+      bool bothLost = true, seen = false;
+      for (const std::string& a : g.accept) {
+        auto t = theirs.find(a);
+        if (t == theirs.end() || t->second.bones.empty()) continue;
+        bothLost = bothLost && allVoid(t->second, theirPartners);
+        seen = seen || (!sourceSide && lostSource.count(a));
+        counterpart += (counterpart.empty() ? std::string(them) : std::string(",") + them) + a;
+      }
+      if (!bothLost || counterpart.empty() || seen) continue;
+      if (sourceSide) lostSource.insert(name);
+      score.lost.push_back(me + name + " <-> " + counterpart);
     }
-    if (bothLost && !counterpart.empty()) score.lost.push_back("src:" + name + " <-> " + counterpart);
-  }
+  };
+  lostFrom(labels.sourceGroups, labels.targetGroups, partnerS, partnerD, true);
+  lostFrom(labels.targetGroups, labels.sourceGroups, partnerD, partnerS, false);
   return score;
 }
 

@@ -198,20 +198,35 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     if (!k.source.empty() && k.source.to >= 1) srcEnd[k.source.bone] = static_cast<int>(i);
     if (!k.target.empty() && k.target.to >= 1) dstEnd[k.target.bone] = static_cast<int>(i);
   }
+  // The nearest ancestor on one side that a unified bone covers to its tail; whether that
+  // bone is whole there (a chain bone or a 1-to-1 pair) or one piece of a split bone.
+  auto nearest = [](const Skeleton& sk, int bone, const std::map<int, int>& end,
+                    const std::vector<UnifiedBone>& bones, bool sourceSide, bool* whole) {
+    for (int p = sk.bones[bone].parent; p >= 0; p = sk.bones[p].parent) {
+      auto it = end.find(p);
+      if (it == end.end()) continue;
+      const BoneRef& r = sourceSide ? bones[it->second].source : bones[it->second].target;
+      *whole = r.from <= 0 && r.to >= 1;
+      return it->second;
+    }
+    *whole = false;
+    return -1;
+  };
   for (size_t i = 0; i < made.size(); ++i) {
     UnifiedBone& k = made[i];
     if (groupFirst[i] != static_cast<int>(i)) {
       k.parent = static_cast<int>(i) - 1;
       continue;
     }
-    k.parent = -1;
-    if (!k.source.empty()) {
-      for (int p = S.bones[k.source.bone].parent; p >= 0 && k.parent < 0; p = S.bones[p].parent)
-        if (srcEnd.count(p)) k.parent = srcEnd[p];
-    } else {
-      for (int p = D.bones[k.target.bone].parent; p >= 0 && k.parent < 0; p = D.bones[p].parent)
-        if (dstEnd.count(p)) k.parent = dstEnd[p];
-    }
+    // Source side first, except where the source's ancestor is split against a chain and
+    // the target's is whole: only the chain side knows which of its bones a limb hangs
+    // from (a llama's Body split against the Quaternius knight's Body, Hips, Abdomen,
+    // Torso: the knight's legs hang from Body, not from the Torso piece at its end).
+    bool wholeS = false, wholeD = false;
+    const int fromS = k.source.empty() ? -1 : nearest(S, k.source.bone, srcEnd, made, true, &wholeS);
+    const int fromD = k.target.empty() ? -1 : nearest(D, k.target.bone, dstEnd, made, false, &wholeD);
+    k.parent = k.source.empty() ? fromD : fromS;
+    if (fromS >= 0 && !wholeS && fromD >= 0 && wholeD) k.parent = fromD;
   }
 
   // --- 3. order: depth-first from the roots, in pair order

@@ -154,7 +154,7 @@ TEST(Blend, FoxRestUnionLiesOnTheFoxMesh) {
 // CesiumMan's pelvis together with b_Hip_01, as slivers of it: they must add nothing. A
 // sliver's slab of the pelvis, stretched over the long helper, left thin shells along
 // it (8 solid pieces at t = 0.4, against 1).
-TEST(Blend, FoxHelperSliversAddNoGeometry) {
+TEST(Blend, FoxHelperSliversLeaveNoShells) {
   for (double t : {0.3, 0.4, 0.5}) {
     BlendResult r;
     PlyMesh m = blendRest(foxMan(), t, &r);

@@ -27,7 +27,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
   // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
-  // on both sides, all of them a biped's arms against a quadruped's forelegs). The
+  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The
   // issue's target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met
   // by any hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan
   // torso bone must pair with the spider's Body or abdomen (Body.001, Body.002; the
@@ -197,7 +197,7 @@ namespace charmix::testing {
 // by make_labels.py --all from the same per-character groups as the set), a check
 // that choices made on 21 pairs hold on the other 89. The cost model of bone_costs.h
 // with flattened forks: 50/110 pairs, 93.9% of bones, 35 parts lost on both sides; the
-// one before it 32/110, 91.0%, 126 lost (scored with lost parts; without that rule it
+// one before it 32/110, 91.0%, 128 lost (scored with lost parts; without that rule it
 // had 37/110). Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
   auto set = loadLabelledSet("labels_all");

@@ -127,10 +127,19 @@ TEST(CorrespondenceScore, APartVoidOnBothSidesIsLost) {
   c.pairs[1] = {"one_to_one", {"armL"}, {"upperL"}};
   c.pairs[2] = {"one_to_void", {}, {}};
   s = scoreCorrespondence(l, c);
-  EXPECT_TRUE(s.lost.empty());
+  EXPECT_TRUE(s.lost.empty());  // the tail, void, accepts nothing: no loss
   EXPECT_TRUE(s.fullyRight());
-  // The tail accepts nothing: void on its own is no loss.
-  EXPECT_EQ(s.bonesRight, s.bones);
+  // Seen from the target only: its right arm accepts the source's right arm, which also
+  // accepts the left arm that is paired, so the source side does not count it.
+  l.sourceGroups["arm.R"].accept = {"arm.R", "arm.L"};
+  l.targetGroups["arm.R"].voidOk = true;
+  c.pairs[4] = {"one_to_void", {"armR"}, {}};
+  c.pairs.push_back({"one_to_void", {}, {"upperR"}});
+  c.pairs.push_back({"one_to_void", {}, {"lowerR"}});
+  l.sourceGroups["arm.R"].voidOk = true;
+  s = scoreCorrespondence(l, c);
+  ASSERT_EQ(s.lost.size(), 1u);
+  EXPECT_EQ(s.lost[0], "dst:arm.R <-> src:arm.R");
 }
 
 TEST(CorrespondenceScore, UnknownBonesAndGroupsNameTheirKeyPath) {

@@ -37,6 +37,46 @@ void refEnds(const Skeleton& sk, const BoneRef& r, Vec3* head, Vec3* tail) {
   *tail = b.head + b.frame.col(1) * (b.length * r.to);
 }
 
+/// Where the unified skeleton disagrees with one character's hierarchy, or "": every
+/// unified bone holding the first piece of a bone b hangs (through unified bones without
+/// that side) from one that holds the nearest ancestor of b the unified skeleton covers.
+std::string sideHierarchyBreak(const UnifiedSkeleton& U, const Skeleton& sk, bool sourceSide) {
+  auto ref = [&](const UnifiedBone& k) -> const BoneRef& { return sourceSide ? k.source : k.target; };
+  std::vector<char> covered(sk.size(), 0);
+  for (const UnifiedBone& k : U.bones)
+    if (!ref(k).empty()) covered[ref(k).bone] = 1;
+  for (const UnifiedBone& k : U.bones) {
+    const BoneRef& r = ref(k);
+    if (r.empty() || r.from > 0) continue;
+    int want = sk.bones[r.bone].parent;
+    while (want >= 0 && !covered[want]) want = sk.bones[want].parent;
+    int got = -1;
+    for (int p = k.parent; p >= 0 && got < 0; p = U.bones[p].parent)
+      if (!ref(U.bones[p]).empty()) got = ref(U.bones[p]).bone;
+    if (got != want)
+      return k.name + " hangs from " + (got >= 0 ? sk.bones[got].name : "nothing") + ", its bone from " +
+             (want >= 0 ? sk.bones[want].name : "nothing");
+  }
+  return "";
+}
+
+// Both characters' hierarchies hold in the unified skeleton, also where a limb hangs from
+// the middle of a chain against a single bone: the llama's Body against the Quaternius
+// knight's Body, Hips, Abdomen, Torso, whose legs hang from Body (they once hung from the
+// Torso piece, the end of the llama's split Body, and swung with the spine).
+TEST(UnifiedSkeleton, BothHierarchiesHoldInTheUnifiedSkeleton) {
+  const std::pair<const char*, const char*> pairs[] = {
+      {"quaternius_llama/Llama.gltf", "quaternius_knight/KnightCharacter.gltf"},
+      {"quaternius_knight/KnightCharacter.gltf", "quaternius_llama/Llama.gltf"},
+      {"fox/Fox.glb", "cesium_man/CesiumMan.glb"}};
+  for (auto [a, b] : pairs) {
+    std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(a, b);
+    UnifiedFile u = unifyAt(*p, 0.5);
+    EXPECT_EQ(sideHierarchyBreak(u.skeleton, readRigJson(p->sourceRig).skeleton, true), "") << a << " -> " << b;
+    EXPECT_EQ(sideHierarchyBreak(u.skeleton, readRigJson(p->targetRig).skeleton, false), "") << a << " -> " << b;
+  }
+}
+
 void expectEndpointsOnCharacters(const testing::SegmentedPair& p) {
   RigFile src = readRigJson(p.sourceRig), dst = readRigJson(p.targetRig);
   UnifiedFile u0 = unifyAt(p, 0), u1 = unifyAt(p, 1);
