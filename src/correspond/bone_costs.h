@@ -349,7 +349,8 @@ struct CostSettings {
   /// same as 0.8; 1 14/21 | 46/110 (92.4%) lost 51; 0.7 12/21 | 46/110; 0 (skipPaysGeometry
   /// off) 12/21 | 44/110.
   double skipGeometryFactor = 0.8;
-  /// Voiding a whole limb (a subtree with geometry hanging from a fork) costs this more.
+  /// Voiding a subtree with geometry that hangs from a fork costs this more (nested: a
+  /// forking hand inside a voided arm adds it again).
   /// It nearly ends lost parts but the pairs then trade neck and head bones: 1.5 12/21
   /// (96.9%) lost 2 | 40/110 (94.9%) lost 8, and the procedural biped's arms reach the
   /// forelegs too; 2 12/21 lost 0 | 40/110 (94.6%) lost 0; 0.5 12/21 | 40/110 lost 20. The

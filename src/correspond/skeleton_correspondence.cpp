@@ -112,8 +112,8 @@ std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vect
       const bool d = below(D, q.target.front(), p.target.front());
       if (s != d) {
         return S.bones[q.source.front()].name + " -> " + D.bones[q.target.front()].name +
-               (s ? " lies below " : " lies beside ") + S.bones[p.source.front()].name +
-               " on the source side but " + (d ? "below " : "beside ") +
+               (s ? " lies below " : " does not lie below ") + S.bones[p.source.front()].name +
+               " on the source side but " + (d ? "below " : "not below ") +
                D.bones[p.target.front()].name + " on the target side";
       }
     }

@@ -23,8 +23,8 @@ struct SkeletonCorrespondence {
 
 /// Where `pairs` break a hierarchy, or "" when they respect both: for any two pairs with
 /// bones on both sides, the one's top source bone lies below the other's top source bone
-/// exactly when its top target bone lies below the other's top target bone (so no limb
-/// hangs from a chain on one side and beside it on the other).
+/// exactly when its top target bone lies below the other's top target bone. (Which bone
+/// of a chain a limb hangs from is unify's concern: see buildUnifiedSkeleton.)
 std::string hierarchyBreak(const Skeleton& source, const Skeleton& target,
                            const std::vector<BonePair>& pairs);
 

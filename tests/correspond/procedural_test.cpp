@@ -232,7 +232,7 @@ TEST(Coverage, HierarchyBreakNamesTheLimbThatHangsInTwoPlaces) {
   add(a, "root", -1), add(a, "spine", 0), add(a, "arm", 1);
   add(b, "root", -1), add(b, "spine", 0), add(b, "arm", 0);
   std::vector<BonePair> pairs = {{{0}, {0}}, {{1}, {1}}, {{2}, {2}}};
-  EXPECT_EQ(hierarchyBreak(a, b, pairs), "arm -> arm lies below spine on the source side but beside spine on the target side");
+  EXPECT_EQ(hierarchyBreak(a, b, pairs), "arm -> arm lies below spine on the source side but not below spine on the target side");
   pairs = {{{0, 1}, {0}}, {{2}, {2}}, {{}, {1}}};  // the spine joins the root's pair
   EXPECT_EQ(hierarchyBreak(a, b, pairs), "");
 }
