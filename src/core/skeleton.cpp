@@ -10,6 +10,12 @@ bool hasPartGeometry(const Bone& b, double restHeight) {
   return std::max({e.x, e.y, e.z}) >= restHeight / 256;
 }
 
+bool Skeleton::isAncestor(int a, int b) const {
+  for (int p = bones[b].parent; p >= 0; p = bones[p].parent)
+    if (p == a) return true;
+  return false;
+}
+
 int Skeleton::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i)
     if (bones[i].name == name) return i;

@@ -60,6 +60,8 @@ struct Skeleton {
   /// Index of the bone called `name`, or -1.
   int find(const std::string& name) const;
   std::vector<int> roots() const;
+  /// Whether bone `a` lies strictly above bone `b`.
+  bool isAncestor(int a, int b) const;
   /// World point in the bone's local frame.
   Vec3 toLocal(int bone, Vec3 world) const;
 };

@@ -257,12 +257,9 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
                                                       : length(a.head - b.head));
   if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute && (terms & kLevelTerm))
     c += s_.levelWeight * std::abs(a.level - b.level);
-  auto hangsFromFork = [](const CorrSkeleton& sk, const CorrSkeleton::Node& n) {
-    return n.parent >= 0 && n.parent < sk.bones && sk.nodes[n.parent].children.size() >= 2;
-  };
   // A limb's first bone (hanging from a fork) decides its side; the bones below follow
   // it, so a user's forced left-to-right swap carries its chain along.
-  const bool limbTop = hangsFromFork(src_, a) || hangsFromFork(dst_, b);
+  const bool limbTop = src_.hangsFromFork(s) || dst_.hangsFromFork(d);
   if (s_.octant && (terms & kOctantTerm)) {
     using F = CostSettings::OctantFrame;
     const double lw = limbTop ? s_.lateralWeight : 1;

@@ -53,6 +53,12 @@ struct CorrSkeleton {
   /// Euler-tour interval: j is in the subtree of i iff enter[i] <= enter[j] < leave[i].
   std::vector<int> enter, leave;
   bool inSubtree(int j, int i) const { return enter[i] <= enter[j] && enter[j] < leave[i]; }
+  /// Whether bone i hangs from a fork (a bone with two or more children): a limb's first
+  /// bone.
+  bool hangsFromFork(int i) const {
+    const int p = nodes[i].parent;
+    return p >= 0 && p < bones && nodes[p].children.size() >= 2;
+  }
   /// The volume share of the parts in the subtree of bone i.
   double subtreeShare(int i) const {
     double s = 0;

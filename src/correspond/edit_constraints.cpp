@@ -5,16 +5,6 @@
 #include "core/errors.h"
 
 namespace charmix {
-namespace {
-
-bool isAncestor(const Skeleton& sk, int a, int b) {  // a strictly above b
-  for (int p = sk.bones[b].parent; p >= 0; p = sk.bones[p].parent)
-    if (p == a) return true;
-  return false;
-}
-
-}  // namespace
-
 MatchConstraints resolveEdits(const CorrespondenceEdits& edits, const Skeleton& source,
                               const Skeleton& target) {
   MatchConstraints c;
@@ -52,7 +42,7 @@ MatchConstraints resolveEdits(const CorrespondenceEdits& edits, const Skeleton& 
       if (i == j) continue;
       auto [s1, d1] = c.pairs[i];
       auto [s2, d2] = c.pairs[j];
-      if (isAncestor(source, s1, s2) != isAncestor(target, d1, d2))
+      if (source.isAncestor(s1, s2) != target.isAncestor(d1, d2))
         throw InputError(edits.file, pairField[j],
                          "pair ('" + source.bones[s2].name + "', '" + target.bones[d2].name +
                              "') breaks the hierarchy with " + pairField[i] + " ('" +

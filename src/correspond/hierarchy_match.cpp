@@ -39,11 +39,7 @@ HierarchyMatcher::HierarchyMatcher(const CorrSkeleton& source, const CorrSkeleto
       }
       // A limb (a subtree with geometry hanging from a fork) lost whole costs extra.
       const double limb = costs_.settings().limbVoidPenalty;
-      if (limb > 0 && i < sk.bones) {
-        const int p = sk.nodes[i].parent;
-        if (p >= 0 && p < sk.bones && sk.nodes[p].children.size() >= 2 && sk.subtreeShare(i) > 0)
-          c += limb;
-      }
+      if (limb > 0 && i < sk.bones && sk.hangsFromFork(i) && sk.subtreeShare(i) > 0) c += limb;
       if (i < sk.bones && forced[i] >= 0) c = kForbidden;
       if (c > kForbidden) c = kForbidden;
       return v[i] = c;

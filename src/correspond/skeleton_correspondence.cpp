@@ -51,11 +51,7 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
 }
 
 bool onOnePath(const Skeleton& sk, int a, int b) {
-  for (int p = a; p >= 0; p = sk.bones[p].parent)
-    if (p == b) return true;
-  for (int p = b; p >= 0; p = sk.bones[p].parent)
-    if (p == a) return true;
-  return false;
+  return a == b || sk.isAncestor(a, b) || sk.isAncestor(b, a);
 }
 
 /// The partner of `bone` or of its nearest ancestor with one in `partner`, or -1.
@@ -99,17 +95,12 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
 }  // namespace
 
 std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vector<BonePair>& pairs) {
-  auto below = [](const Skeleton& sk, int b, int a) {  // b a proper descendant of a
-    for (int p = sk.bones[b].parent; p >= 0; p = sk.bones[p].parent)
-      if (p == a) return true;
-    return false;
-  };
   for (const BonePair& p : pairs) {
     if (p.source.empty() || p.target.empty()) continue;
     for (const BonePair& q : pairs) {
       if (&p == &q || q.source.empty() || q.target.empty()) continue;
-      const bool s = below(S, q.source.front(), p.source.front());
-      const bool d = below(D, q.target.front(), p.target.front());
+      const bool s = S.isAncestor(p.source.front(), q.source.front());
+      const bool d = D.isAncestor(p.target.front(), q.target.front());
       if (s != d) {
         return S.bones[q.source.front()].name + " -> " + D.bones[q.target.front()].name +
                (s ? " lies below " : " does not lie below ") + S.bones[p.source.front()].name +

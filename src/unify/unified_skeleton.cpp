@@ -276,6 +276,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     if (!b.empty()) b.min = b.min * f, b.max = b.max * f;
     return b;
   };
+  const double noLength = 1e-9 * std::max(src.height, dst.height);  // a bone without direction
   for (size_t i = 0; i < U.bones.size(); ++i) {
     UnifiedBone& k = U.bones[i];
     const UnifiedBone* parent = k.parent >= 0 ? &U.bones[k.parent] : nullptr;
@@ -299,7 +300,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       // bone it is split against) takes the direction of the bones it stands for, so that
       // at t = 1 (or 0) its frame is that character's bone frame and the delta it carries
       // means the same rotation there; the parent's frame would be another.
-      if (length(frameDir) <= 1e-9 * std::max(src.height, dst.height))
+      if (length(frameDir) <= noLength)
         frameDir = lerp(S.bones[k.source.bone].frame.col(1), D.bones[k.target.bone].frame.col(1), t);
     } else {
       // The missing side's head and tail: through the anchor's box mapping at t (below), or
@@ -367,8 +368,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     }
     k.length = length(k.tail - k.head);
     Mat3 base = parent ? parent->frame : Mat3{};
-    const double eps = 1e-9 * std::max(src.height, dst.height);
-    k.frame = length(frameDir) > eps ? dampedTrack(base, normalize(frameDir)) : base;
+    k.frame = length(frameDir) > noLength ? dampedTrack(base, normalize(frameDir)) : base;
   }
   return U;
 }
