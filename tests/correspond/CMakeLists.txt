@@ -3,6 +3,7 @@ charmix_test(correspond_tests
   assignment_test.cpp
   cli_test.cpp
   decisions_test.cpp
+  edit_repairs_test.cpp
   edits_test.cpp
   experiment_test.cpp
   explain_test.cpp
