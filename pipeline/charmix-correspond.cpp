@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
                      {"edit", "EDITS.json", "", "pairs forced by bone name (charmix.correspondence-edits/1)"},
                      {"image", "PNG", "", "also draw both characters coloured by pair"},
                      {"image-size", "N", "512", "pixels per character panel, 64-4096"},
+                     {"suggest-edits", "EDITS.json", "",
+                      "write the edits that would pair limbs both characters lose"},
                      {"force", "", "", "replace files charmix did not write"},
                      {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
     s.output = cli.value("output");
     s.edits = cli.value("edit");
     s.image = cli.value("image");
+    s.suggestEdits = cli.value("suggest-edits");
     s.imageSize = cli.integer("image-size", 64, 4096);
     s.force = cli.flag("force");
     if (s.output.empty()) throw ConfigError("-o FILE is required");
@@ -38,7 +41,18 @@ int main(int argc, char** argv) {
                   r.correspondence.source.name.c_str(), r.correspondence.source.bones,
                   r.correspondence.target.name.c_str(), r.correspondence.target.bones, ones, many,
                   voids);
+      if (!r.lostLimbs.pairs.empty()) {
+        std::fprintf(stderr, "charmix-correspond: warning: %zu limb%s void on both characters, so %s from the in-between:",
+                     r.lostLimbs.pairs.size(), r.lostLimbs.pairs.size() == 1 ? "" : "s",
+                     r.lostLimbs.pairs.size() == 1 ? "it vanishes" : "they vanish");
+        for (const CorrespondenceEdit& e : r.lostLimbs.pairs)
+          std::fprintf(stderr, " %s (source) / %s (target);", e.source.c_str(), e.target.c_str());
+        std::fprintf(stderr, " to pair them, pass --edit with %s\n",
+                     s.suggestEdits.empty() ? "these pairs (--suggest-edits writes the file)"
+                                            : s.suggestEdits.c_str());
+      }
       if (!s.image.empty()) std::printf("wrote %s\n", s.image.c_str());
+      if (!s.suggestEdits.empty()) std::printf("wrote %s\n", s.suggestEdits.c_str());
       std::printf("wrote %s\n", s.output.c_str());
     }
     return 0;

@@ -6,4 +6,5 @@ target_sources(charmix PRIVATE
   correspondence_image.cpp
   edit_constraints.cpp
   hierarchy_match.cpp
+  lost_limbs.cpp
   skeleton_correspondence.cpp)

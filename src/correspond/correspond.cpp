@@ -1,14 +1,19 @@
 #include "correspond/correspond.h"
 
+#include <filesystem>
+
 #include "core/errors.h"
 #include "correspond/correspondence_image.h"
 #include "correspond/edit_constraints.h"
+#include "correspond/lost_limbs.h"
 #include "io/correspondence_edits.h"
 #include "io/file_bytes.h"
 #include "io/image_file.h"
 #include "io/ply.h"
 
 namespace charmix {
+
+namespace fs = std::filesystem;
 
 Correspondence toCorrespondence(const SkeletonCorrespondence& match, const RigFile& source,
                                 const std::string& sourceFile, const RigFile& target,
@@ -30,6 +35,8 @@ Correspondence toCorrespondence(const SkeletonCorrespondence& match, const RigFi
 CorrespondResult runCorrespond(const CorrespondSettings& s) {
   if (s.output.empty()) throw ConfigError("-o correspondence.json is required");
   checkReplaceable(s.output, kCorrespondenceFormat, s.force);
+  if (!s.suggestEdits.empty() && !s.force && fs::exists(s.suggestEdits))
+    throw IoError(s.suggestEdits, "exists; pass --force to replace it");
   RigFile src = readRigJson(s.sourceRig);
   RigFile dst = readRigJson(s.targetRig);
   MatchConstraints constraints;
@@ -52,6 +59,10 @@ CorrespondResult runCorrespond(const CorrespondSettings& s) {
                      "the forced pairs admit no correspondence that respects both hierarchies");
   r.correspondence = toCorrespondence(r.match, src, s.sourceRig, dst, s.targetRig);
   checkCovers(r.correspondence, src.skeleton, dst.skeleton, s.output);  // an invariant
+  r.lostLimbs.file = s.suggestEdits;
+  for (auto [a, b] : lostLimbs(src.skeleton, src.height, dst.skeleton, dst.height, r.match.pairs))
+    r.lostLimbs.pairs.push_back({src.skeleton.bones[a].name, dst.skeleton.bones[b].name,
+                                 "pairs[" + std::to_string(r.lostLimbs.pairs.size()) + "]"});
 
   if (!s.image.empty()) {
     ImageCharacter a{&src.skeleton, &srcMesh, std::vector<int>(src.skeleton.size(), -1)};
@@ -65,6 +76,7 @@ CorrespondResult runCorrespond(const CorrespondSettings& s) {
     }
     writeImage8(s.image, drawCorrespondence(a, b, s.imageSize));
   }
+  if (!s.suggestEdits.empty()) writeCorrespondenceEdits(s.suggestEdits, r.lostLimbs);
   writeCorrespondenceJson(s.output, r.correspondence);
   return r;
 }

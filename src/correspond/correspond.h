@@ -7,6 +7,7 @@
 
 #include "correspond/bone_costs.h"
 #include "correspond/skeleton_correspondence.h"
+#include "io/correspondence_edits.h"
 #include "io/correspondence_json.h"
 #include "io/rig_json.h"
 
@@ -17,6 +18,9 @@ struct CorrespondSettings {
   std::string output;                ///< correspondence.json path
   std::string edits;                 ///< optional edits file ("" for none)
   std::string image;                 ///< optional PNG path ("" for none)
+  /// Optional edits file to write with the pairs that would keep the lost limbs (see
+  /// CorrespondResult::lostLimbs); "" for none. Never replaces a file without `force`.
+  std::string suggestEdits;
   int imageSize = 512;               ///< pixels per character panel
   bool force = false;                ///< replace files charmix did not write
   CostSettings costs;
@@ -25,6 +29,10 @@ struct CorrespondSettings {
 struct CorrespondResult {
   Correspondence correspondence;
   SkeletonCorrespondence match;
+  /// Limbs both characters lose where they could pair (correspond/lost_limbs.h), as
+  /// edits by bone name that would pair them: each vanishes from the in-between on both
+  /// sides unless forced.
+  CorrespondenceEdits lostLimbs;
 };
 
 /// Names the pairs of `match` with the rigs' bone names, in DESIGN.md's format.
@@ -33,7 +41,8 @@ Correspondence toCorrespondence(const SkeletonCorrespondence& match, const RigFi
                                 const std::string& targetFile);
 
 /// Runs the stage. All inputs are read and checked before anything is written; the image
-/// is written before correspondence.json. @throws InputError, ConfigError, IoError.
+/// and the suggested edits are written before correspondence.json. @throws InputError,
+/// ConfigError, IoError.
 CorrespondResult runCorrespond(const CorrespondSettings& settings);
 
 }  // namespace charmix

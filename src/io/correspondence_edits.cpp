@@ -41,4 +41,21 @@ CorrespondenceEdits readCorrespondenceEdits(const std::string& path) {
   return e;
 }
 
+std::string correspondenceEditsText(const CorrespondenceEdits& edits) {
+  nlohmann::ordered_json doc;
+  doc["format"] = kCorrespondenceEditsFormat;
+  doc["pairs"] = nlohmann::ordered_json::array();
+  for (const CorrespondenceEdit& e : edits.pairs) {
+    nlohmann::ordered_json p;
+    p["source"] = e.source.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(e.source);
+    p["target"] = e.target.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(e.target);
+    doc["pairs"].push_back(p);
+  }
+  return dumpReadable(doc);
+}
+
+void writeCorrespondenceEdits(const std::string& path, const CorrespondenceEdits& edits) {
+  writeFileAtomic(path, correspondenceEditsText(edits));
+}
+
 }  // namespace charmix

@@ -31,4 +31,10 @@ struct CorrespondenceEdits {
 /// @throws InputError naming the file and key path.
 CorrespondenceEdits readCorrespondenceEdits(const std::string& path);
 
+/// The file's text for `edits` (forced voids as `null`), as readCorrespondenceEdits reads it.
+std::string correspondenceEditsText(const CorrespondenceEdits& edits);
+
+/// Writes `edits` to `path` atomically. @throws IoError.
+void writeCorrespondenceEdits(const std::string& path, const CorrespondenceEdits& edits);
+
 }  // namespace charmix

@@ -9,6 +9,7 @@ charmix_test(correspond_tests
   explain_test.cpp
   labelled_set.cpp
   labelled_set_test.cpp
+  lost_limbs_test.cpp
   procedural_test.cpp
   test_skeletons.cpp)
 target_include_directories(correspond_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "io/correspondence_edits.h"
 #include "io/correspondence_json.h"
 #include "io/rig_json.h"
 #include "testkit/temp_dir.h"
@@ -103,6 +104,41 @@ TEST_F(CorrespondCli, DoesNotOverwriteAFileItDidNotWrite) {
   run(dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json") + " -o " + out + " --force --quiet", &rc);
   EXPECT_EQ(rc, 0);
   EXPECT_NO_THROW(readCorrespondenceJson(out));
+}
+
+TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
+  // The fox's forelegs hang from its spine, the horse's from its body: by default both
+  // pairs go to void.
+  const std::string rigs = dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json");
+  std::string out = dir_->file("lost.json"), edits = dir_->file("suggested.json");
+  int rc;
+  std::string err = run(rigs + " -o " + out + " --suggest-edits " + edits, &rc);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_NE(err.find("warning: 2 limbs void on both characters"), std::string::npos) << err;
+  EXPECT_NE(err.find("b_LeftUpperArm_09 (source) / FrontLeg.L (target)"), std::string::npos) << err;
+  CorrespondenceEdits e = readCorrespondenceEdits(edits);
+  ASSERT_EQ(e.pairs.size(), 2u);
+  // Re-solved with them, the forelegs pair and nothing is lost.
+  std::string fixed = dir_->file("kept.json");
+  err = run(rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " + dir_->file("none.json"), &rc);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+  EXPECT_TRUE(readCorrespondenceEdits(dir_->file("none.json")).pairs.empty());
+  int forelegs = 0;
+  for (const CorrespondencePair& p : readCorrespondenceJson(fixed).pairs)
+    forelegs += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
+                 p.target == std::vector<std::string>{"FrontLeg.L"}) ||
+                (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&
+                 p.target == std::vector<std::string>{"FrontLeg.R"});
+  EXPECT_EQ(forelegs, 2);
+  // The suggestions file is not replaced unasked, and then nothing is written.
+  const std::string before = readText(edits);
+  std::string again = dir_->file("again.json");
+  err = run(rigs + " -o " + again + " --suggest-edits " + edits, &rc);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(err.find("suggested.json"), std::string::npos) << err;
+  EXPECT_EQ(readText(edits), before);
+  EXPECT_FALSE(std::filesystem::exists(again));
 }
 
 TEST(CorrespondenceJson, RoundTripsAndRejectsAKindThatContradictsItsSides) {

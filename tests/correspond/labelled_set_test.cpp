@@ -215,6 +215,28 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
               score.pairs, score.bonesRight, score.bones, 100 * score.boneAccuracy());
   const size_t lost = score.partsLost();
   std::printf("broad set: parts lost on both sides %zu\n", lost);
+  // By rig family: characters whose torso is a chain of spine bones with the limbs, neck
+  // and tail hanging along it (the bipeds and the fox), the Quaternius animals, whose
+  // Body is a hub holding all four legs and a chain each for neck, tail and back, and the
+  // spider. Within a family every pair is right; across families the costs fail.
+  auto family = [](const std::string& c) {
+    if (c == "luanti_spider") return std::string("spider");
+    if (c == "quaternius_horse" || c == "quaternius_cow" || c == "quaternius_llama")
+      return std::string("hub");
+    return std::string("chain");
+  };
+  std::map<std::string, std::pair<int, int>> byFamilies;  // "a -> b": pairs right, pairs
+  for (size_t i = 0; i < set.size(); ++i) {
+    std::string a = family(set[i].source), b = family(set[i].target);
+    if (b < a) std::swap(a, b);
+    auto& n = byFamilies[a + " <-> " + b];
+    n.first += score.perPair[i].fullyRight();
+    ++n.second;
+  }
+  for (const auto& [f, n] : byFamilies)
+    std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
+  EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
+  EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
   EXPECT_GE(score.pairsRight, 50);
   EXPECT_GE(score.boneAccuracy(), 0.938);
   EXPECT_LE(lost, 35u);

@@ -1,0 +1,97 @@
+#include "correspond/lost_limbs.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "correspond/assignment.h"
+#include "correspond/bone_costs.h"
+
+namespace charmix {
+namespace {
+
+/// Limbs this close to the midline (rest heights, spine frame X) are on neither side.
+constexpr double kMidline = 0.03;
+/// Limbs with heads further apart than this (rest heights) are not reported together.
+constexpr double kFarthest = 0.6;
+/// Nor limbs whose longest chains differ by more than this factor.
+constexpr double kLengthRatio = 2.5;
+
+struct Limb {
+  int top;
+  double length;  ///< the longest chain of the subtree, normalised
+};
+
+std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
+                            const std::vector<char>& isVoid) {
+  const int n = sk.size();
+  std::vector<char> allVoid(n, 0), under(n, 0);
+  std::vector<int> vertices(n, 0);
+  std::vector<double> longest(n, 0);
+  for (int i = n - 1; i >= 0; --i) {  // parents precede children
+    bool all = isVoid[i];
+    for (int ch : sk.bones[i].children) all = all && allVoid[ch];
+    allVoid[i] = all;
+    vertices[i] += sk.bones[i].partVertices;
+    longest[i] += c.nodes[i].length;
+    if (const int p = sk.bones[i].parent; p >= 0) {
+      vertices[p] += vertices[i];
+      longest[p] = std::max(longest[p], longest[i]);
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    under[i] = c.bodyRoot >= 0 && (i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]));
+  std::vector<Limb> limbs;
+  for (int i = 0; i < n; ++i) {
+    const int p = sk.bones[i].parent;
+    if (p < 0 || !under[p] || isVoid[p] || !allVoid[i] || vertices[i] == 0) continue;
+    if (sk.bones[p].children.size() >= 2) limbs.push_back({i, longest[i]});
+  }
+  return limbs;
+}
+
+int side(double x) { return x > kMidline ? 1 : x < -kMidline ? -1 : 0; }
+
+}  // namespace
+
+std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double sourceHeight,
+                                           const Skeleton& target, double targetHeight,
+                                           const std::vector<BonePair>& pairs) {
+  std::vector<char> voidS(source.size(), 0), voidD(target.size(), 0);
+  std::vector<int> pairOfS(source.size(), -1), pairOfD(target.size(), -1);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const BonePair& p = pairs[k];
+    for (int s : p.source) (p.target.empty() ? voidS[s] = 1 : pairOfS[s] = int(k));
+    for (int d : p.target) (p.source.empty() ? voidD[d] = 1 : pairOfD[d] = int(k));
+  }
+  const CorrSkeleton S = normaliseSkeleton(source, sourceHeight);
+  const CorrSkeleton D = normaliseSkeleton(target, targetHeight);
+  const std::vector<Limb> a = voidLimbs(source, S, voidS), b = voidLimbs(target, D, voidD);
+  if (a.empty() || b.empty()) return {};
+  auto atOrAbove = [](const Skeleton& sk, int x, int y) { return x == y || sk.isAncestor(x, y); };
+  // Pair k lies at or above pair l in both hierarchies.
+  auto pairAbove = [&](int k, int l) {
+    return atOrAbove(source, pairs[k].source.front(), pairs[l].source.front()) &&
+           atOrAbove(target, pairs[k].target.front(), pairs[l].target.front());
+  };
+  CostMatrix m(int(a.size()), int(b.size()));
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) {
+      const Vec3 x = S.nodes[a[i].top].headInSpineFrame, y = D.nodes[b[j].top].headInSpineFrame;
+      const int ps = pairOfS[source.bones[a[i].top].parent];
+      const int pd = pairOfD[target.bones[b[j].top].parent];
+      const double ratio = std::max(a[i].length, b[j].length) /
+                           std::max(1e-9, std::min(a[i].length, b[j].length));
+      const bool ok = side(x.x) == side(y.x) && length(x - y) <= kFarthest &&
+                      ratio <= kLengthRatio && (pairAbove(ps, pd) || pairAbove(pd, ps));
+      m.at(int(i), int(j)) = ok ? length(x - y) : kForbidden;
+    }
+  const VoidAssignment r = solveWithVoid(m, std::vector<double>(a.size(), kFarthest),
+                                         std::vector<double>(b.size(), kFarthest), false);
+  std::vector<std::pair<int, int>> out;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (r.rowToCol[i] >= 0 && m.at(int(i), r.rowToCol[i]) < kForbidden)
+      out.push_back({a[i].top, b[r.rowToCol[i]].top});
+  return out;
+}
+
+}  // namespace charmix

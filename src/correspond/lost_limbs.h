@@ -1,0 +1,27 @@
+/// @file lost_limbs.h
+/// @brief Limbs a correspondence sends to void on both characters where they could pair,
+/// so that both vanish from the in-between (a biped's arms and a quadruped's forelegs),
+/// and the user edits that would pair them. No labels: only the pairs and the skeletons.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "core/skeleton.h"
+#include "correspond/chain_grouping.h"
+
+namespace charmix {
+
+/// Pairs (source limb top, target limb top), one per limb both characters lose. A limb
+/// top is a bone under the body root (not an IK satellite beside it) hanging from a fork
+/// (not the tip of a chain the other side is shorter by), void with its whole subtree,
+/// which holds part geometry. A source limb and a target limb are reported together when
+/// they lie on one side (left, right or middle), their heads lie within 0.6 rest heights
+/// of each other (each skeleton normalised and centred at its body root), their chain
+/// lengths differ by at most 2.5 times, and the pairs holding their parents lie on one
+/// path in both hierarchies, so that the edit `source top -> target top` can be honoured.
+std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double sourceHeight,
+                                           const Skeleton& target, double targetHeight,
+                                           const std::vector<BonePair>& pairs);
+
+}  // namespace charmix

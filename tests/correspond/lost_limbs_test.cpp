@@ -1,0 +1,124 @@
+// Lost limbs, the label-free check charmix-correspond warns with: exact on procedural
+// characters, and against the labels' lost parts on the broad set.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+
+#include "correspond/labelled_set.h"
+#include "correspond/lost_limbs.h"
+#include "correspond/test_skeletons.h"
+
+namespace charmix::testing {
+namespace {
+
+/// Every bone of `a` paired with the bone of `b` that `partner` names (by default the one
+/// of the same name); a bone of `a` whose partner is "" or missing, and every bone of `b`
+/// left over, goes to void.
+std::vector<BonePair> pairsByName(const Skeleton& a, const Skeleton& b,
+                                  const std::function<std::string(const std::string&)>& partner) {
+  std::vector<BonePair> pairs;
+  std::vector<char> usedB(b.size(), 0);
+  for (int i = 0; i < a.size(); ++i) {
+    const int j = b.find(partner(a.bones[i].name));
+    if (j >= 0) {
+      pairs.push_back({{i}, {j}});
+      usedB[j] = 1;
+    } else {
+      pairs.push_back({{i}, {}});
+    }
+  }
+  for (int j = 0; j < b.size(); ++j)
+    if (!usedB[j]) pairs.push_back({{}, {j}});
+  return pairs;
+}
+
+/// Same names, except the bones whose names end in one of `voided` (void on both sides).
+std::vector<BonePair> voiding(const Skeleton& a, const Skeleton& b,
+                              const std::vector<std::string>& voided) {
+  return pairsByName(a, b, [&](const std::string& n) {
+    for (const std::string& v : voided)
+      if (n.size() >= v.size() && n.compare(n.size() - v.size(), v.size(), v) == 0) return std::string();
+    return n;
+  });
+}
+
+/// `sk` without the subtree of `top`.
+Skeleton without(const Skeleton& sk, const std::string& top) {
+  SkeletonBuilder b;
+  const int t = sk.find(top);
+  for (int i = 0; i < sk.size(); ++i) {
+    if (i == t || sk.isAncestor(t, i)) continue;
+    const Bone& bone = sk.bones[i];
+    b.bone(bone.name, bone.parent >= 0 ? sk.bones[bone.parent].name : "", bone.head, bone.tail,
+           bone.partVertices);
+  }
+  return b.build();
+}
+
+}  // namespace
+
+TEST(LostLimbs, ReportsALimbVoidOnBothSidesWithTheEditThatPairsIt) {
+  const Skeleton a = biped(), b = biped();
+  // The left arm (upper arm, forearm, hand) void on both sides.
+  auto lost = lostLimbs(a, 0, b, 0, voiding(a, b, {"arm.L", "hand.L"}));
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0], std::make_pair(a.find("upperarm.L"), b.find("upperarm.L")));
+  // Both arms: each with the one on its side.
+  lost = lostLimbs(a, 0, b, 0, voiding(a, b, {"arm.L", "hand.L", "arm.R", "hand.R"}));
+  ASSERT_EQ(lost.size(), 2u);
+  for (auto [s, d] : lost) EXPECT_EQ(a.bones[s].name, b.bones[d].name);
+}
+
+TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
+  const Skeleton a = biped();
+  // The other character has no left arm: losing it is no loss of the pair's.
+  const Skeleton oneArm = without(a, "upperarm.L");
+  EXPECT_TRUE(lostLimbs(a, 0, oneArm, 0, pairsByName(a, oneArm, [](const std::string& n) { return n; })).empty());
+  // The left arm void on one side, the right on the other (the remaining arms swapped).
+  const Skeleton b = biped();
+  auto swapped = pairsByName(a, b, [](const std::string& n) {
+    const bool arm = n.find("arm") != std::string::npos || n.find("hand") != std::string::npos;
+    if (!arm) return n;
+    if (n.back() == 'L') return std::string();
+    return n.substr(0, n.size() - 1) + "L";
+  });
+  EXPECT_TRUE(lostLimbs(a, 0, b, 0, swapped).empty());
+  // A hand is a chain's tip, not a limb hanging from a fork.
+  EXPECT_TRUE(lostLimbs(a, 0, b, 0, voiding(a, b, {"hand.L"})).empty());
+}
+
+// Measured: the 19 broad-set pairs whose labels lose a part on both sides are all
+// reported; 5 more are (the KayKit bipeds' arms and the llama's hind legs, both void
+// while the bipeds' legs take the forelegs), and none of the 50 fully right pairs.
+TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
+  auto set = loadLabelledSet("labels_all");
+  SetScore score = scoreSet(set, CostSettings{});
+  int lossPairs = 0, reported = 0, extra = 0;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const RigFile& s = characterRig(set[i].source);
+    const RigFile& d = characterRig(set[i].target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    const auto lost = lostLimbs(s.skeleton, s.height, d.skeleton, d.height, m.pairs);
+    const PairScore& p = score.perPair[i];
+    if (!p.lost.empty()) {
+      ++lossPairs;
+      reported += !lost.empty();
+      EXPECT_FALSE(lost.empty()) << set[i].file << " loses " << p.lost[0];
+    } else {
+      extra += !lost.empty();
+    }
+    if (p.fullyRight()) {
+      EXPECT_TRUE(lost.empty()) << set[i].file;
+    }
+    for (auto [a, b] : lost)
+      std::printf("%-52s %s -> %s\n", set[i].file.c_str(), s.skeleton.bones[a].name.c_str(),
+                  d.skeleton.bones[b].name.c_str());
+  }
+  std::printf("pairs with labelled losses %d, reported %d; reported without one %d\n", lossPairs,
+              reported, extra);
+  EXPECT_EQ(lossPairs, 19);
+}
+
+}  // namespace charmix::testing
