@@ -364,6 +364,26 @@ struct CostSettings {
   /// biped's arms meet the Quaternius forelegs its neck takes their Shoulders, leaving
   /// their head void. Off.
   double limbVoidPenalty = 0;
+  /// Repair: limbs both characters lose where they could pair (lostLimbs: a biped's arms
+  /// and a Quaternius animal's forelegs, which hang from its Body beside the neck base)
+  /// are forced into those pairs and the rest re-solved, as the user's edits would be,
+  /// unless that moves a limb it did not name. Measured with repairLostTips (issue set |
+  /// broad set): both on 15/21 (97.5%) lost 0 | 58/110 (93.9%) lost 0, against 14/21
+  /// (97.7%) lost 6 | 50/110 (93.9%) lost 35 off; limbs only 14/21 (97.2%) lost 0 | 50/110
+  /// (93.4%) lost 0 (the neck then takes the Quaternius Shoulders and their head goes
+  /// void, which the tip repair undoes). Off by default all the same: the labels' answer
+  /// voids the Quaternius torso spokes (Shoulders, Back, Hips-Torso, 0.47 of the horse's
+  /// part volume), and the horse's forelegs, paired with the mannequin's arms, lose the
+  /// chest they hang from: the in-between falls apart (Blend.HorseIntoMannequinStaysInOnePiece:
+  /// 3 and 4 pieces of at least a voxel at t = 0.3 and 0.5, the forelegs apart; limbs only
+  /// the same; 1 off). The rig is
+  /// better (posing the in-between's arms moves the horse's forelegs); the blend is not.
+  /// `charmix-correspond --repair` turns both on.
+  bool repairLostLimbs = false;
+  /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the
+  /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:
+  /// 14/21 (97.7%) lost 6 | 54/110 (94.1%) lost 35.
+  bool repairLostTips = false;
   /// The part-volume term uses this mix of vertex share (1) and box-volume share (0).
   /// Vertex counts follow mesh density, not size (the Quaternius horse's Hips has 32
   /// vertices over a box about as big as its Shoulders' with 92). Now: 0.25

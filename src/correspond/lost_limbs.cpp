@@ -15,6 +15,11 @@ constexpr double kMidline = 0.03;
 constexpr double kFarthest = 0.6;
 /// Nor limbs whose longest chains differ by more than this factor.
 constexpr double kLengthRatio = 2.5;
+/// A lost tip is repaired only when its share of its character's part vertices is at
+/// least this times the leaf's share of its own: a head for a head, not a spider's pincer
+/// for the fox's head. Measured (issue set | broad set, with both repairs): 0.15 15/21 |
+/// 57/110, 0.2 and 0.25 15/21 | 58/110 (93.9%), 0.35 15/21 | 56/110, 0.5 15/21 | 54/110.
+constexpr double kTipShare = 0.25;
 
 struct Limb {
   int top;
@@ -81,7 +86,7 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
       const int pd = pairOfD[target.bones[b[j].top].parent];
       const double ratio = std::max(a[i].length, b[j].length) /
                            std::max(1e-9, std::min(a[i].length, b[j].length));
-      const bool ok = side(x.x) == side(y.x) && length(x - y) <= kFarthest &&
+      const bool ok = side(x.x) == side(y.x) && side(x.y) == side(y.y) && length(x - y) <= kFarthest &&
                       ratio <= kLengthRatio && (pairAbove(ps, pd) || pairAbove(pd, ps));
       m.at(int(i), int(j)) = ok ? length(x - y) : kForbidden;
     }
@@ -91,6 +96,55 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
   for (size_t i = 0; i < a.size(); ++i)
     if (r.rowToCol[i] >= 0 && m.at(int(i), r.rowToCol[i]) < kForbidden)
       out.push_back({a[i].top, b[r.rowToCol[i]].top});
+  return out;
+}
+
+std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceHeight,
+                                          const Skeleton& target, double targetHeight,
+                                          const std::vector<BonePair>& pairs) {
+  const CorrSkeleton S = normaliseSkeleton(source, sourceHeight);
+  const CorrSkeleton D = normaliseSkeleton(target, targetHeight);
+  auto midline = [](const CorrSkeleton& c, int i) { return side(c.nodes[i].headInSpineFrame.x) == 0; };
+  std::vector<char> voidS(source.size(), 0), voidD(target.size(), 0);
+  for (const BonePair& p : pairs) {
+    if (p.target.empty())
+      for (int s : p.source) voidS[s] = 1;
+    if (p.source.empty())
+      for (int d : p.target) voidD[d] = 1;
+  }
+  // The tip of the void chain below `b`, or -1 when b has no children or they are not a
+  // single void chain.
+  auto tipBelow = [](const Skeleton& sk, const std::vector<char>& isVoid, int b) {
+    int cur = b;
+    while (!sk.bones[cur].children.empty()) {
+      if (sk.bones[cur].children.size() != 1) return -1;
+      cur = sk.bones[cur].children[0];
+      if (!isVoid[cur]) return -1;
+    }
+    return cur == b ? -1 : cur;
+  };
+  auto share = [](const Skeleton& sk, int i) {
+    double total = 0;
+    for (const Bone& b : sk.bones) total += b.partVertices;
+    return total > 0 ? sk.bones[i].partVertices / total : 0.0;
+  };
+  std::vector<std::pair<int, int>> out;
+  for (const BonePair& p : pairs) {
+    if (p.source.size() != 1 || p.target.size() != 1) continue;
+    const int s = p.source[0], d = p.target[0];
+    if (!midline(S, s) || !midline(D, d)) continue;
+    if (source.bones[s].children.empty()) {
+      const int t = tipBelow(target, voidD, d);
+      if (t >= 0 && target.bones[t].partVertices > target.bones[d].partVertices &&
+          share(target, t) >= kTipShare * share(source, s))
+        out.push_back({s, t});
+    } else if (target.bones[d].children.empty()) {
+      const int t = tipBelow(source, voidS, s);
+      if (t >= 0 && source.bones[t].partVertices > source.bones[s].partVertices &&
+          share(source, t) >= kTipShare * share(target, d))
+        out.push_back({t, d});
+    }
+  }
   return out;
 }
 

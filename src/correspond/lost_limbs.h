@@ -24,4 +24,12 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
                                            const Skeleton& target, double targetHeight,
                                            const std::vector<BonePair>& pairs);
 
+/// Pairs (leaf, tip): a leaf paired one-to-one with a bone of the other side whose whole
+/// subtree is void and a single chain, ending in a tip with more part vertices than the
+/// leaf's partner (a one-bone head against the base of a two-bone neck, the head left
+/// void): the edit `leaf -> tip` keeps that tip. Source leaves first.
+std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceHeight,
+                                          const Skeleton& target, double targetHeight,
+                                          const std::vector<BonePair>& pairs);
+
 }  // namespace charmix

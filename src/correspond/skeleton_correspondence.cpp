@@ -6,9 +6,16 @@
 #include <optional>
 
 #include "correspond/assignment.h"
+#include "correspond/lost_limbs.h"
 
 namespace charmix {
 namespace {
+
+/// At most this many rounds of repairs (each may uncover the next: a limb kept, then
+/// the tip a shifted neck left void).
+constexpr int kRepairRounds = 3;
+/// A limb's first bone lies at least this far off the midline (rest heights).
+constexpr double kLimbSideOffset = 0.03;
 
 double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
   Vec3 ab = b - a;
@@ -112,13 +119,15 @@ std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vect
   return "";
 }
 
-SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double sourceHeight,
-                                           const Skeleton& target, double targetHeight,
-                                           const CostSettings& settings,
-                                           const MatchConstraints& constraints,
-                                           const CostOverride& override) {
-  CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
-  CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
+namespace {
+
+/// The recursion and Algorithm 1 under `constraints`, on normalised skeletons; no void
+/// run joins the pairs in `fixed` (the user's).
+SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, const Skeleton& target,
+                             const CorrSkeleton& d, const CostSettings& settings,
+                             const MatchConstraints& constraints,
+                             const std::vector<std::pair<int, int>>& fixed,
+                             const CostOverride& override) {
   BoneCosts costs(s, d, settings, override);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
@@ -157,7 +166,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.absorbForkRuns = settings.absorbForkRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
-  grouping.fixedPairs = constraints.pairs;
+  grouping.fixedPairs = fixed;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);
@@ -166,6 +175,73 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
       s, d, initial.pairs, initial.pairCost, chainCost, constraints.sourceVoid,
       constraints.targetVoid,
       grouping);
+  return out;
+}
+
+/// Whether `after` moved a limb that `repairs` does not name: a one-to-one pair of two
+/// limbs' first bones (hanging from forks, off the midline) of `before` is gone.
+bool movesOtherLimbs(const CorrSkeleton& s, const CorrSkeleton& d,
+                     const std::vector<BonePair>& before, const std::vector<BonePair>& after,
+                     const std::vector<std::pair<int, int>>& repairs) {
+  auto limb = [](const CorrSkeleton& c, int i) {
+    return c.hangsFromFork(i) && std::abs(c.nodes[i].headInSpineFrame.x) >= kLimbSideOffset;
+  };
+  auto oneToOne = [](const BonePair& p) { return p.source.size() == 1 && p.target.size() == 1; };
+  for (const BonePair& p : before) {
+    if (!oneToOne(p) || !limb(s, p.source[0]) || !limb(d, p.target[0])) continue;
+    bool named = false;
+    for (auto [a, b] : repairs) named = named || a == p.source[0] || b == p.target[0];
+    if (named) continue;
+    const bool kept = std::any_of(after.begin(), after.end(), [&](const BonePair& q) {
+      return oneToOne(q) && q.source == p.source && q.target == p.target;
+    });
+    if (!kept) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double sourceHeight,
+                                           const Skeleton& target, double targetHeight,
+                                           const CostSettings& settings,
+                                           const MatchConstraints& constraints,
+                                           const CostOverride& override) {
+  const CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
+  const CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
+  SkeletonCorrespondence out =
+      solve(source, s, target, d, settings, constraints, constraints.pairs, override);
+  // Repairs: limbs both characters lose, and tips lost beside a leaf, are forced into the
+  // pairs the checks name and the rest re-solved, as a user's edits would be, unless
+  // that moves another limb. Bones already forced are left alone. Like a user's pairs, a
+  // repaired pair takes in no void run (the labels keep a Quaternius neck base, torso,
+  // out of the head's pair: with runs joining, 14/21 | 50/110).
+  MatchConstraints current = constraints;
+  for (int round = 0; round < kRepairRounds && out.feasible && !override.pair; ++round) {
+    std::vector<std::pair<int, int>> repairs;
+    if (settings.repairLostLimbs)
+      repairs = lostLimbs(source, sourceHeight, target, targetHeight, out.pairs);
+    if (settings.repairLostTips)
+      for (auto t : lostTips(source, sourceHeight, target, targetHeight, out.pairs))
+        repairs.push_back(t);
+    std::vector<char> usedS(source.size(), 0), usedD(target.size(), 0);
+    for (auto [a, b] : current.pairs) usedS[a] = usedD[b] = 1;
+    for (int a : current.sourceVoid) usedS[a] = 1;
+    for (int b : current.targetVoid) usedD[b] = 1;
+    std::vector<std::pair<int, int>> fresh;
+    for (auto [a, b] : repairs)
+      if (!usedS[a] && !usedD[b]) {
+        fresh.push_back({a, b});
+        usedS[a] = usedD[b] = 1;
+      }
+    if (fresh.empty()) break;
+    MatchConstraints more = current;
+    more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
+    SkeletonCorrespondence again = solve(source, s, target, d, settings, more, more.pairs, override);
+    if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
+    out = std::move(again);
+    current = std::move(more);
+  }
   return out;
 }
 

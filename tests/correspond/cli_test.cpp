@@ -120,12 +120,26 @@ TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   ASSERT_EQ(e.pairs.size(), 2u);
   // Re-solved with them, the forelegs pair and nothing is lost.
   std::string fixed = dir_->file("kept.json");
-  err = run(rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " + dir_->file("none.json"), &rc);
+  err = run(rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " +
+                dir_->file("none.json"),
+            &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
   EXPECT_TRUE(readCorrespondenceEdits(dir_->file("none.json")).pairs.empty());
   int forelegs = 0;
   for (const CorrespondencePair& p : readCorrespondenceJson(fixed).pairs)
+    forelegs += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
+                 p.target == std::vector<std::string>{"FrontLeg.L"}) ||
+                (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&
+                 p.target == std::vector<std::string>{"FrontLeg.R"});
+  EXPECT_EQ(forelegs, 2);
+  // --repair does the same unasked.
+  std::string repaired = dir_->file("repaired.json");
+  err = run(rigs + " -o " + repaired + " --repair", &rc);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+  forelegs = 0;
+  for (const CorrespondencePair& p : readCorrespondenceJson(repaired).pairs)
     forelegs += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
                  p.target == std::vector<std::string>{"FrontLeg.L"}) ||
                 (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&

@@ -13,6 +13,8 @@ namespace {
 struct Variant {
   const char* name;
   std::function<void(CostSettings&)> change;
+  /// False for a choice the labels do not decide (see the setting's comment).
+  bool labelsDecide = true;
 };
 
 }  // namespace
@@ -103,6 +105,10 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"skipped bones free of the volume term", [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
       {"part size by vertex share", [](CostSettings& c) { c.geometryFromVertices = 1; }},
+      // Off by default for the blend: the repaired horse -> mannequin falls apart.
+      {"repair lost limbs and tips", [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
+      {"repair lost limbs", [](CostSettings& c) { c.repairLostLimbs = true; }, false},
+      {"repair lost tips", [](CostSettings& c) { c.repairLostTips = true; }, false},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;
@@ -112,7 +118,9 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
     SetScore s = scoreSet(set, c);
     if (std::string(v.name) == "defaults") defaults = s;
     std::printf("%-48s %3d/%-4d %5.1f%%\n", v.name, s.pairsRight, s.pairs, 100 * s.boneAccuracy());
-    EXPECT_GE(defaults.pairsRight, s.pairsRight) << v.name;
+    if (v.labelsDecide) {
+      EXPECT_GE(defaults.pairsRight, s.pairsRight) << v.name;
+    }
   }
 }
 

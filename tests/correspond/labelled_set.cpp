@@ -121,6 +121,8 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"absorbFork", [](CostSettings& c, double x) { c.absorbForkRuns = x != 0; }},
       {"latw", [](CostSettings& c, double x) { c.lateralWeight = x; }},
       {"skipGeomF", [](CostSettings& c, double x) { c.skipGeometryFactor = x; }},
+      {"repairLimbs", [](CostSettings& c, double x) { c.repairLostLimbs = x != 0; }},
+      {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
       {"limbVoid", [](CostSettings& c, double x) { c.limbVoidPenalty = x; }},
   };
   auto it = setters.find(key);

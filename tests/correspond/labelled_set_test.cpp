@@ -27,29 +27,51 @@ TEST(LabelledSet, PrintsPerPairTable) {
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
   // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
-  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The
-  // issue's target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met
-  // by any hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan
-  // torso bone must pair with the spider's Body or abdomen (Body.001, Body.002; the
-  // groups are 3 against 3, so none may go to void), yet the bone holding the neck
-  // (torso_joint_3) can only pair with Body (the neck's partner must lie below its
-  // partner, and the spider's head is not below the abdomen), and every other torso bone
-  // is its ancestor, so its partner would have to be above Body. In luanti_spider ->
-  // kaykit_mannequin_medium the abdomen must pair with a mannequin torso bone, all of
-  // which are ancestors of the head, so the head's partner would have to lie below the
-  // abdomen, not in the spider's head. So 19/21 is the most the set allows.
-  // Of the other five: fox -> horse, fox -> llama and mannequin -> horse lose the arms
-  // and forelegs on both sides, and the fox's tail base takes the horse's Back (labelled
-  // torso) or the tail-less llama's Hips-Torso stub, the mannequin's chest the horse's
-  // Neck; in quaternius_knight -> llama the knight's neck takes the llama's Shoulders
-  // (its head the llama's neck, the llama's head void); in spider -> horse a spare leg
-  // takes the Hips-Torso stub.
+  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The target (90% of pairs fully right, 19/21) is NOT met. Two
+  // pairs cannot be met by any hierarchical correspondence. In cesium_man ->
+  // luanti_spider every CesiumMan torso bone must pair with the spider's Body or abdomen
+  // (Body.001, Body.002; the groups are 3 against 3, so none may go to void), yet the
+  // bone holding the neck (torso_joint_3) can only pair with Body (the neck's partner
+  // must lie below its partner, and the spider's head is not below the abdomen), and
+  // every other torso bone is its ancestor, so its partner would have to be above Body.
+  // In luanti_spider -> kaykit_mannequin_medium the abdomen must pair with a mannequin
+  // torso bone, all of which are ancestors of the head, so the head's partner would have
+  // to lie below the abdomen, not in the spider's head. So 19/21 is the most the set
+  // allows. Of the other five: fox -> horse, fox -> llama and mannequin -> horse lose the
+  // arms and forelegs on both sides, and the fox's tail base takes the horse's Back
+  // (labelled torso) or the tail-less llama's Hips-Torso stub, the mannequin's chest the
+  // horse's Neck; in quaternius_knight -> llama the knight's neck takes the llama's
+  // Shoulders (its head the llama's neck, the llama's head void); in spider -> horse a
+  // spare leg takes the Hips-Torso stub. LabelledSet.RepairsKeepEveryPart scores the
+  // repairs (off by default); tests/data/edits holds the few edits that make each of the
+  // five fully right.
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
   EXPECT_GE(score.pairsRight, 14);
   EXPECT_GE(score.boneAccuracy(), 0.977);
   EXPECT_LE(lost, 6u);
+}
+
+// With CostSettings::repairLostLimbs and repairLostTips (charmix-correspond --repair):
+// measured 15/21 (97.5%) and 58/110 (93.9%), no part lost on both sides in either set;
+// the pairs fully right without them stay right.
+TEST(LabelledSet, RepairsKeepEveryPart) {
+  CostSettings repair;
+  repair.repairLostLimbs = repair.repairLostTips = true;
+  for (const char* folder : {"labels", "labels_all"}) {
+    auto set = loadLabelledSet(folder);
+    SetScore plain = scoreSet(set, CostSettings{}), repaired = scoreSet(set, repair);
+    std::printf("%-10s repairs: %d/%zu pairs, %.1f%% bones, %zu lost (without: %d, %.1f%%, %zu)\n",
+                folder, repaired.pairsRight, set.size(), 100 * repaired.boneAccuracy(),
+                repaired.partsLost(), plain.pairsRight, 100 * plain.boneAccuracy(), plain.partsLost());
+    EXPECT_EQ(repaired.partsLost(), 0u) << folder;
+    for (size_t i = 0; i < set.size(); ++i)
+      if (plain.perPair[i].fullyRight()) {
+        EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
+      }
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 15 : 58) << folder;
+  }
 }
 
 }  // namespace charmix::testing

@@ -88,18 +88,20 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
   EXPECT_TRUE(lostLimbs(a, 0, b, 0, voiding(a, b, {"hand.L"})).empty());
 }
 
-// Measured: the 19 broad-set pairs whose labels lose a part on both sides are all
-// reported; 5 more are (the KayKit bipeds' arms and the llama's hind legs, both void
-// while the bipeds' legs take the forelegs), and none of the 50 fully right pairs.
+// With the defaults (no repairs, which act on what this reports): the 19 broad-set pairs
+// whose labels lose a part on both sides are all reported, one more is, and none of the
+// 50 fully right pairs.
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   auto set = loadLabelledSet("labels_all");
-  SetScore score = scoreSet(set, CostSettings{});
+  CostSettings plain;
+  plain.repairLostLimbs = plain.repairLostTips = false;
+  SetScore score = scoreSet(set, plain);
   int lossPairs = 0, reported = 0, extra = 0;
   for (size_t i = 0; i < set.size(); ++i) {
     const RigFile& s = characterRig(set[i].source);
     const RigFile& d = characterRig(set[i].target);
     SkeletonCorrespondence m =
-        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, plain);
     const auto lost = lostLimbs(s.skeleton, s.height, d.skeleton, d.height, m.pairs);
     const PairScore& p = score.perPair[i];
     if (!p.lost.empty()) {
@@ -119,6 +121,7 @@ TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   std::printf("pairs with labelled losses %d, reported %d; reported without one %d\n", lossPairs,
               reported, extra);
   EXPECT_EQ(lossPairs, 19);
+  EXPECT_EQ(score.pairsRight, 50);
 }
 
 }  // namespace charmix::testing
