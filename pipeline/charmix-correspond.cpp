@@ -36,6 +36,17 @@ int main(int argc, char** argv) {
     if (cli.flag("repair")) s.costs.repairLostLimbs = s.costs.repairLostTips = true;
     if (s.output.empty()) throw ConfigError("-o FILE is required");
     CorrespondResult r = runCorrespond(s);
+    // A warning, not a report: printed with --quiet too.
+    if (!r.lostLimbs.pairs.empty()) {
+      std::fprintf(stderr, "charmix-correspond: warning: %zu limb%s void on both characters, so %s from the in-between:",
+                   r.lostLimbs.pairs.size(), r.lostLimbs.pairs.size() == 1 ? "" : "s",
+                   r.lostLimbs.pairs.size() == 1 ? "it vanishes" : "they vanish");
+      for (const CorrespondenceEdit& e : r.lostLimbs.pairs)
+        std::fprintf(stderr, " %s (source) / %s (target);", e.source.c_str(), e.target.c_str());
+      std::fprintf(stderr, " to pair them, pass --repair, or --edit with %s\n",
+                   s.suggestEdits.empty() ? "these pairs (--suggest-edits writes the file)"
+                                          : s.suggestEdits.c_str());
+    }
     if (!cli.flag("quiet")) {
       int ones = 0, many = 0, voids = 0;
       for (const auto& p : r.correspondence.pairs)
@@ -44,16 +55,6 @@ int main(int argc, char** argv) {
                   r.correspondence.source.name.c_str(), r.correspondence.source.bones,
                   r.correspondence.target.name.c_str(), r.correspondence.target.bones, ones, many,
                   voids);
-      if (!r.lostLimbs.pairs.empty()) {
-        std::fprintf(stderr, "charmix-correspond: warning: %zu limb%s void on both characters, so %s from the in-between:",
-                     r.lostLimbs.pairs.size(), r.lostLimbs.pairs.size() == 1 ? "" : "s",
-                     r.lostLimbs.pairs.size() == 1 ? "it vanishes" : "they vanish");
-        for (const CorrespondenceEdit& e : r.lostLimbs.pairs)
-          std::fprintf(stderr, " %s (source) / %s (target);", e.source.c_str(), e.target.c_str());
-        std::fprintf(stderr, " to pair them, pass --repair, or --edit with %s\n",
-                     s.suggestEdits.empty() ? "these pairs (--suggest-edits writes the file)"
-                                            : s.suggestEdits.c_str());
-      }
       if (!s.image.empty()) std::printf("wrote %s\n", s.image.c_str());
       if (!s.suggestEdits.empty()) std::printf("wrote %s\n", s.suggestEdits.c_str());
       std::printf("wrote %s\n", s.output.c_str());

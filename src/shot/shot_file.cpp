@@ -343,7 +343,7 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   Reader r(path, overridden);
   Shot shot;
   shot.file = path;
-  r.requireMap(root, "", {"version", "name", "source", "target", "correspondence", "edits", "animation",
+  r.requireMap(root, "", {"version", "name", "source", "target", "correspondence", "edits", "repair", "animation",
                           "frames", "t", "voxel", "blend", "camera", "render", "output", "compare"});
   // version first: a future format's other keys would only confuse the messages.
   if (!root["version"]) r.fail(root, "version", "missing: a shot starts with 'version: 1'");
@@ -365,6 +365,11 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
     if (!shot.correspondence.empty())
       r.fail(root["edits"], "edits", "edits apply to an automatic correspondence; edit the correspondence file instead");
     shot.edits = r.inputFile(root["edits"], "edits");
+  }
+  if (root["repair"]) {
+    if (!shot.correspondence.empty())
+      r.fail(root["repair"], "repair", "repairs apply to an automatic correspondence; edit the correspondence file instead");
+    shot.repair = r.boolean(root["repair"], "repair");
   }
   if (root["animation"]) readAnimation(r, root["animation"], &shot);
 

@@ -106,6 +106,17 @@ TEST_F(CorrespondCli, DoesNotOverwriteAFileItDidNotWrite) {
   EXPECT_NO_THROW(readCorrespondenceJson(out));
 }
 
+/// How many of the fox's upper arms pair one-to-one with the horse's forelegs in `file`.
+int forelegPairs(const std::string& file) {
+  int n = 0;
+  for (const CorrespondencePair& p : readCorrespondenceJson(file).pairs)
+    n += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
+          p.target == std::vector<std::string>{"FrontLeg.L"}) ||
+         (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&
+          p.target == std::vector<std::string>{"FrontLeg.R"});
+  return n;
+}
+
 TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   // The fox's forelegs hang from its spine, the horse's from its body: by default both
   // pairs go to void.
@@ -126,25 +137,13 @@ TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   ASSERT_EQ(rc, 0) << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
   EXPECT_TRUE(readCorrespondenceEdits(dir_->file("none.json")).pairs.empty());
-  int forelegs = 0;
-  for (const CorrespondencePair& p : readCorrespondenceJson(fixed).pairs)
-    forelegs += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
-                 p.target == std::vector<std::string>{"FrontLeg.L"}) ||
-                (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&
-                 p.target == std::vector<std::string>{"FrontLeg.R"});
-  EXPECT_EQ(forelegs, 2);
+  EXPECT_EQ(forelegPairs(fixed), 2);
   // --repair does the same unasked.
   std::string repaired = dir_->file("repaired.json");
   err = run(rigs + " -o " + repaired + " --repair", &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
-  forelegs = 0;
-  for (const CorrespondencePair& p : readCorrespondenceJson(repaired).pairs)
-    forelegs += (p.source == std::vector<std::string>{"b_LeftUpperArm_09"} &&
-                 p.target == std::vector<std::string>{"FrontLeg.L"}) ||
-                (p.source == std::vector<std::string>{"b_RightUpperArm_06"} &&
-                 p.target == std::vector<std::string>{"FrontLeg.R"});
-  EXPECT_EQ(forelegs, 2);
+  EXPECT_EQ(forelegPairs(repaired), 2);
   // The suggestions file is not replaced unasked, and then nothing is written.
   const std::string before = readText(edits);
   std::string again = dir_->file("again.json");

@@ -72,6 +72,13 @@ TEST_F(NinjaPlan, PutsEachFramesTOnItsBlendCommand) {
   EXPECT_NE(edgeFor(p.ninja, "build/p/frames/blend.0004.vdb").find("--t 1 "), std::string::npos);
 }
 
+TEST_F(NinjaPlan, RepairReachesTheCorrespondCommandOnly) {
+  EXPECT_EQ(edgeFor(plan().ninja, "build/p/correspondence.json").find("--repair"), std::string::npos);
+  Plan p = plan({"repair=true"});
+  EXPECT_NE(edgeFor(p.ninja, "build/p/correspondence.json").find(" --repair"), std::string::npos);
+  EXPECT_EQ(edgeFor(p.ninja, "build/p/unified.json").find("--repair"), std::string::npos);
+}
+
 TEST_F(NinjaPlan, ACameraChangeLeavesEveryBlendEdgeAlone) {
   Plan a = plan(), b = plan({"camera={turntable: 5}"});
   for (int f = 0; f < 5; ++f) {
