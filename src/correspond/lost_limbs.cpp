@@ -86,8 +86,9 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
       const int pd = pairOfD[target.bones[b[j].top].parent];
       const double ratio = std::max(a[i].length, b[j].length) /
                            std::max(1e-9, std::min(a[i].length, b[j].length));
-      const bool ok = side(x.x) == side(y.x) && side(x.y) == side(y.y) && length(x - y) <= kFarthest &&
-                      ratio <= kLengthRatio && (pairAbove(ps, pd) || pairAbove(pd, ps));
+      const bool ok = ps >= 0 && pd >= 0 && side(x.x) == side(y.x) && side(x.y) == side(y.y) &&
+                      length(x - y) <= kFarthest && ratio <= kLengthRatio &&
+                      (pairAbove(ps, pd) || pairAbove(pd, ps));
       m.at(int(i), int(j)) = ok ? length(x - y) : kForbidden;
     }
   const VoidAssignment r = solveWithVoid(m, std::vector<double>(a.size(), kFarthest),

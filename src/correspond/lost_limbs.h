@@ -16,7 +16,8 @@ namespace charmix {
 /// top is a bone under the body root (not an IK satellite beside it) hanging from a fork
 /// (not the tip of a chain the other side is shorter by), void with its whole subtree,
 /// which holds part geometry. A source limb and a target limb are reported together when
-/// they lie on one side (left, right or middle), their heads lie within 0.6 rest heights
+/// they lie on one side (left, right or middle) and in one half along the body (the spine
+/// frame's Y: arms with forelegs, not with hind legs), their heads lie within 0.6 rest heights
 /// of each other (each skeleton normalised and centred at its body root), their chain
 /// lengths differ by at most 2.5 times, and the pairs holding their parents lie on one
 /// path in both hierarchies, so that the edit `source top -> target top` can be honoured.
