@@ -8,21 +8,22 @@
 int main(int argc, char** argv) {
   using namespace charmix;
   return guardedMain("charmix-correspond", [&] {
-    CommandLine cli("charmix-correspond",
-                    "Matches the bones of two segmented characters (paper §4: hierarchical\n"
-                    "recursion with void, then 1-to-many grouping) and writes\n"
-                    "correspondence.json. Every bone of both skeletons is in exactly one pair.",
-                    {"SOURCE_RIG", "TARGET_RIG"},
-                    {{"output", "FILE", "", "correspondence.json to write (required)"},
-                     {"edit", "EDITS.json", "", "pairs forced by bone name (charmix.correspondence-edits/1)"},
-                     {"image", "PNG", "", "also draw both characters coloured by pair"},
-                     {"image-size", "N", "512", "pixels per character panel, 64-4096"},
-                     {"suggest-edits", "EDITS.json", "",
-                      "write the edits that would pair limbs both characters lose"},
-                     {"repair", "", "",
-                      "force limbs both characters lose, and heads lost beside a leaf, into pairs"},
-                     {"force", "", "", "replace files charmix did not write"},
-                     {"quiet", "", "", "print nothing on success"}});
+    CommandLine cli(
+        "charmix-correspond",
+        "Matches the bones of two segmented characters (paper §4: hierarchical\n"
+        "recursion with void, then 1-to-many grouping) and writes\n"
+        "correspondence.json. Every bone of both skeletons is in exactly one pair.",
+        {"SOURCE_RIG", "TARGET_RIG"},
+        {{"output", "FILE", "", "correspondence.json to write (required)"},
+         {"edit", "EDITS.json", "", "pairs forced by bone name (charmix.correspondence-edits/1)"},
+         {"image", "PNG", "", "also draw both characters coloured by pair"},
+         {"image-size", "N", "512", "pixels per character panel, 64-4096"},
+         {"suggest-edits", "EDITS.json", "",
+          "write the edits that would pair limbs both characters lose"},
+         {"repair", "", "",
+          "force limbs both characters lose, and heads lost beside a leaf, into pairs"},
+         {"force", "", "", "replace files charmix did not write"},
+         {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
     CorrespondSettings s;
     s.sourceRig = cli.positional()[0];
@@ -38,7 +39,9 @@ int main(int argc, char** argv) {
     CorrespondResult r = runCorrespond(s);
     // A warning, not a report: printed with --quiet too.
     if (!r.lostLimbs.pairs.empty()) {
-      std::fprintf(stderr, "charmix-correspond: warning: %zu limb%s void on both characters, so %s from the in-between:",
+      std::fprintf(stderr,
+                   "charmix-correspond: warning: %zu limb%s void on both characters, so %s from "
+                   "the in-between:",
                    r.lostLimbs.pairs.size(), r.lostLimbs.pairs.size() == 1 ? "" : "s",
                    r.lostLimbs.pairs.size() == 1 ? "it vanishes" : "they vanish");
       for (const CorrespondenceEdit& e : r.lostLimbs.pairs)

@@ -44,7 +44,8 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
     }
   }
   for (int i = 0; i < n; ++i)
-    under[i] = c.bodyRoot >= 0 && (i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]));
+    under[i] = c.bodyRoot >= 0 &&
+               (i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]));
   std::vector<Limb> limbs;
   for (int i = 0; i < n; ++i) {
     const int p = sk.bones[i].parent;
@@ -54,7 +55,9 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
   return limbs;
 }
 
-int side(double x) { return x > kMidline ? 1 : x < -kMidline ? -1 : 0; }
+int side(double x) {
+  return x > kMidline ? 1 : x < -kMidline ? -1 : 0;
+}
 
 }  // namespace
 
@@ -84,8 +87,8 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
       const Vec3 x = S.nodes[a[i].top].headInSpineFrame, y = D.nodes[b[j].top].headInSpineFrame;
       const int ps = pairOfS[source.bones[a[i].top].parent];
       const int pd = pairOfD[target.bones[b[j].top].parent];
-      const double ratio = std::max(a[i].length, b[j].length) /
-                           std::max(1e-9, std::min(a[i].length, b[j].length));
+      const double ratio =
+          std::max(a[i].length, b[j].length) / std::max(1e-9, std::min(a[i].length, b[j].length));
       const bool ok = ps >= 0 && pd >= 0 && side(x.x) == side(y.x) && side(x.y) == side(y.y) &&
                       length(x - y) <= kFarthest && ratio <= kLengthRatio &&
                       (pairAbove(ps, pd) || pairAbove(pd, ps));
@@ -105,7 +108,9 @@ std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceH
                                           const std::vector<BonePair>& pairs) {
   const CorrSkeleton S = normaliseSkeleton(source, sourceHeight);
   const CorrSkeleton D = normaliseSkeleton(target, targetHeight);
-  auto midline = [](const CorrSkeleton& c, int i) { return side(c.nodes[i].headInSpineFrame.x) == 0; };
+  auto midline = [](const CorrSkeleton& c, int i) {
+    return side(c.nodes[i].headInSpineFrame.x) == 0;
+  };
   std::vector<char> voidS(source.size(), 0), voidD(target.size(), 0);
   for (const BonePair& p : pairs) {
     if (p.target.empty())

@@ -237,7 +237,8 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
-    SkeletonCorrespondence again = solve(source, s, target, d, settings, more, more.pairs, override);
+    SkeletonCorrespondence again =
+        solve(source, s, target, d, settings, more, more.pairs, override);
     if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
     out = std::move(again);
     current = std::move(more);

@@ -343,8 +343,10 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   Reader r(path, overridden);
   Shot shot;
   shot.file = path;
-  r.requireMap(root, "", {"version", "name", "source", "target", "correspondence", "edits", "repair", "animation",
-                          "frames", "t", "voxel", "blend", "camera", "render", "output", "compare"});
+  r.requireMap(
+      root, "",
+      {"version", "name", "source", "target", "correspondence", "edits", "repair", "animation",
+       "frames", "t", "voxel", "blend", "camera", "render", "output", "compare"});
   // version first: a future format's other keys would only confuse the messages.
   if (!root["version"]) r.fail(root, "version", "missing: a shot starts with 'version: 1'");
   if (!root["version"].IsScalar() || root["version"].Scalar() != "1")
@@ -368,7 +370,8 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   }
   if (root["repair"]) {
     if (!shot.correspondence.empty())
-      r.fail(root["repair"], "repair", "repairs apply to an automatic correspondence; edit the correspondence file instead");
+      r.fail(root["repair"], "repair",
+             "repairs apply to an automatic correspondence; edit the correspondence file instead");
     shot.repair = r.boolean(root["repair"], "repair");
   }
   if (root["animation"]) readAnimation(r, root["animation"], &shot);

@@ -131,9 +131,9 @@ TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   ASSERT_EQ(e.pairs.size(), 2u);
   // Re-solved with them, the forelegs pair and nothing is lost.
   std::string fixed = dir_->file("kept.json");
-  err = run(rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " +
-                dir_->file("none.json"),
-            &rc);
+  err = run(
+      rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " + dir_->file("none.json"),
+      &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
   EXPECT_TRUE(readCorrespondenceEdits(dir_->file("none.json")).pairs.empty());

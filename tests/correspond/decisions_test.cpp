@@ -24,16 +24,22 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
   std::vector<Variant> variants = {
       {"defaults", [](CostSettings&) {}},
       {"branch sign: +cos (paper)", [](CostSettings& c) { c.branchSign = BranchSign::PlusCosine; }},
-      {"branch sign: -cos (authors)", [](CostSettings& c) { c.branchSign = BranchSign::MinusCosine; }},
+      {"branch sign: -cos (authors)",
+       [](CostSettings& c) { c.branchSign = BranchSign::MinusCosine; }},
       {"branch sign: 1-cos", [](CostSettings& c) { c.branchSign = BranchSign::CosineDistance; }},
       {"octant dead zone 0", [](CostSettings& c) { c.octantDeadZone = 0; }},
       {"octant dead zone 0.05", [](CostSettings& c) { c.octantDeadZone = 0.05; }},
       {"octant dead zone 0.1", [](CostSettings& c) { c.octantDeadZone = 0.1; }},
-      {"octant: 1 if octants differ", [](CostSettings& c) { c.octantRule = OctantRule::DifferentOctant; }},
-      {"octant: axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::AxisMismatches; }},
-      {"octant: ternary axis mismatches", [](CostSettings& c) { c.octantRule = OctantRule::TernaryMismatches; }},
-      {"octant: soft ternary mismatches", [](CostSettings& c) { c.octantRule = OctantRule::SoftMismatches; }},
-      {"octant: soft ternary, dead zone 0.2", [](CostSettings& c) {
+      {"octant: 1 if octants differ",
+       [](CostSettings& c) { c.octantRule = OctantRule::DifferentOctant; }},
+      {"octant: axis mismatches",
+       [](CostSettings& c) { c.octantRule = OctantRule::AxisMismatches; }},
+      {"octant: ternary axis mismatches",
+       [](CostSettings& c) { c.octantRule = OctantRule::TernaryMismatches; }},
+      {"octant: soft ternary mismatches",
+       [](CostSettings& c) { c.octantRule = OctantRule::SoftMismatches; }},
+      {"octant: soft ternary, dead zone 0.2",
+       [](CostSettings& c) {
          c.octantRule = OctantRule::SoftMismatches;
          c.octantDeadZone = 0.2;
        }},
@@ -41,17 +47,23 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"octant lateral dead zone off", [](CostSettings& c) { c.lateralDeadZone = -1; }},
       {"octant lateral dead zone 0.02", [](CostSettings& c) { c.lateralDeadZone = 0.02; }},
       {"octant lateral dead zone 0.05", [](CostSettings& c) { c.lateralDeadZone = 0.05; }},
-      {"octant axes: world", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::World; }},
-      {"octant axes: root bone", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::RootBone; }},
-      {"octant axes: spine frame", [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
-      {"spine frame: up to the highest head", [](CostSettings& c) { c.normalise.bodyAxisFromStance = false; }},
-      {"octant + position: spine frame", [](CostSettings& c) {
+      {"octant axes: world",
+       [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::World; }},
+      {"octant axes: root bone",
+       [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::RootBone; }},
+      {"octant axes: spine frame",
+       [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
+      {"spine frame: up to the highest head",
+       [](CostSettings& c) { c.normalise.bodyAxisFromStance = false; }},
+      {"octant + position: spine frame",
+       [](CostSettings& c) {
          c.octantFrame = CostSettings::OctantFrame::Spine;
          c.positionInSpineFrame = true;
        }},
       {"void: alpha*L (paper)", [](CostSettings& c) { c.voidRule = VoidRule::Paper; }},
       {"void: round(alpha)*L", [](CostSettings& c) { c.voidRule = VoidRule::Rounded; }},
-      {"void: (1+round alpha)*L, 5 if >=30 (authors)", [](CostSettings& c) { c.voidRule = VoidRule::Authors; }},
+      {"void: (1+round alpha)*L, 5 if >=30 (authors)",
+       [](CostSettings& c) { c.voidRule = VoidRule::Authors; }},
       {"parent-direction term on", [](CostSettings& c) { c.parentDirection = true; }},
       {"parent-direction term off", [](CostSettings& c) { c.parentDirection = false; }},
       {"leaf-to-branch pair on", [](CostSettings& c) { c.leafBranchPair = true; }},
@@ -61,31 +73,40 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"absorb interior void runs on", [](CostSettings& c) { c.absorbInteriorRuns = true; }},
       {"absorb interior void runs off", [](CostSettings& c) { c.absorbInteriorRuns = false; }},
       {"absorb root void runs off", [](CostSettings& c) { c.absorbRootRuns = false; }},
-      {"group void forest roots (virtual root pair)", [](CostSettings& c) { c.groupForestRoots = true; }},
+      {"group void forest roots (virtual root pair)",
+       [](CostSettings& c) { c.groupForestRoots = true; }},
       {"pair with all children void on", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
-      {"pair with all children void off", [](CostSettings& c) { c.pairWithAllChildrenVoid = false; }},
+      {"pair with all children void off",
+       [](CostSettings& c) { c.pairWithAllChildrenVoid = false; }},
       {"flatten forks on", [](CostSettings& c) { c.flattenForks = true; }},
       {"flatten forks off", [](CostSettings& c) { c.flattenForks = false; }},
-      {"centre: skeleton box centre", [](CostSettings& c) { c.normalise.centreAtSkeletonBox = true; }},
+      {"centre: skeleton box centre",
+       [](CostSettings& c) { c.normalise.centreAtSkeletonBox = true; }},
       {"centre: root head as stored", [](CostSettings& c) { c.normalise.skipHelperRoots = false; }},
       {"levels: count forks only", [](CostSettings& c) { c.normalise.levelCountsForks = true; }},
       {"levels: count every bone", [](CostSettings& c) { c.normalise.levelCountsForks = false; }},
-      {"levels: from the stored root", [](CostSettings& c) { c.normalise.levelsFromBodyRoot = false; }},
-      {"levels: charged per skipped bone", [](CostSettings& c) { c.levelRule = CostSettings::LevelRule::Skips; }},
-      {"levels: per skip, flatten forks", [](CostSettings& c) {
+      {"levels: from the stored root",
+       [](CostSettings& c) { c.normalise.levelsFromBodyRoot = false; }},
+      {"levels: charged per skipped bone",
+       [](CostSettings& c) { c.levelRule = CostSettings::LevelRule::Skips; }},
+      {"levels: per skip, flatten forks",
+       [](CostSettings& c) {
          c.levelRule = CostSettings::LevelRule::Skips;
          c.flattenForks = true;
        }},
       {"branch pairs pay Eq. 1 too", [](CostSettings& c) { c.branchPairsPayEqOne = true; }},
       {"scale: largest extent", [](CostSettings& c) { c.normalise.scaleByLargestExtent = true; }},
-      {"satellites follow their limbs off", [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
+      {"satellites follow their limbs off",
+       [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
       {"chain bones skipped at half charge", [](CostSettings& c) { c.chainSkipFactor = 0.5; }},
       {"chain bones skipped free", [](CostSettings& c) { c.chainSkipFactor = 0; }},
-      {"flatten forks, skipped bones free", [](CostSettings& c) {
+      {"flatten forks, skipped bones free",
+       [](CostSettings& c) {
          c.flattenForks = true;
          c.flattenSkipFactor = 0;
        }},
-      {"flatten forks free, levels per skip", [](CostSettings& c) {
+      {"flatten forks free, levels per skip",
+       [](CostSettings& c) {
          c.flattenForks = true;
          c.flattenSkipFactor = 0;
          c.levelRule = CostSettings::LevelRule::Skips;
@@ -98,15 +119,20 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"flattened forks' bones at full charge", [](CostSettings& c) { c.flattenSkipFactor = 1; }},
       {"absorb runs down to a fork off", [](CostSettings& c) { c.absorbForkRuns = false; }},
       {"left-right mismatch counts 1", [](CostSettings& c) { c.lateralWeight = 1; }},
-      {"direction term on limb roots too", [](CostSettings& c) { c.directionSkipsLimbRoots = false; }},
-      {"direction term on branch pairs at weight 0.75", [](CostSettings& c) { c.branchDirectionWeight = 0.75; }},
-      {"skipped bones pay the whole volume term", [](CostSettings& c) { c.skipGeometryFactor = 1; }},
+      {"direction term on limb roots too",
+       [](CostSettings& c) { c.directionSkipsLimbRoots = false; }},
+      {"direction term on branch pairs at weight 0.75",
+       [](CostSettings& c) { c.branchDirectionWeight = 0.75; }},
+      {"skipped bones pay the whole volume term",
+       [](CostSettings& c) { c.skipGeometryFactor = 1; }},
       {"void by part volume off", [](CostSettings& c) { c.voidGeometryWeight = 0; }},
-      {"skipped bones free of the volume term", [](CostSettings& c) { c.skipPaysGeometry = false; }},
+      {"skipped bones free of the volume term",
+       [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
       {"part size by vertex share", [](CostSettings& c) { c.geometryFromVertices = 1; }},
       // Off by default for the blend: the repaired horse -> mannequin falls apart.
-      {"repair lost limbs and tips", [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
+      {"repair lost limbs and tips",
+       [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
       {"repair lost limbs", [](CostSettings& c) { c.repairLostLimbs = true; }, false},
       {"repair lost tips", [](CostSettings& c) { c.repairLostTips = true; }, false},
   };

@@ -50,8 +50,9 @@ TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
     const CorrespondenceEdits e = readCorrespondenceEdits(editsPath(p));
     edits += e.pairs.size();
     EXPECT_LE(e.pairs.size(), 4u) << p.file << ": an edit file is a hint, not the answer";
-    SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height,
-                                                   CostSettings{}, resolveEdits(e, s.skeleton, d.skeleton));
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{},
+                            resolveEdits(e, s.skeleton, d.skeleton));
     ASSERT_TRUE(m.feasible) << p.file;
     const PairScore score = scorePair(p, m);
     std::printf("%-50s %zu edits: %d/%d bones -> %d/%d%s\n", p.file.c_str(), e.pairs.size(),

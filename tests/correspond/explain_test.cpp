@@ -21,9 +21,9 @@ void printTree(const char* title, const Skeleton& sk, const CorrSkeleton& c) {
   std::printf("  %s (%d bones)\n", title, sk.size());
   std::function<void(int, int)> rec = [&](int i, int depth) {
     const CorrSkeleton::Node& n = c.nodes[i];
-    std::printf("    %*s%-22s lv%3d head(%6.3f %6.3f %6.3f) len %.3f verts %d vol %.3f\n", 2 * depth, "",
-                sk.bones[i].name.c_str(), n.level, n.head.x, n.head.y, n.head.z, n.length,
-                sk.bones[i].partVertices, n.volumeShare);
+    std::printf("    %*s%-22s lv%3d head(%6.3f %6.3f %6.3f) len %.3f verts %d vol %.3f\n",
+                2 * depth, "", sk.bones[i].name.c_str(), n.level, n.head.x, n.head.y, n.head.z,
+                n.length, sk.bones[i].partVertices, n.volumeShare);
     for (int ch : n.children) rec(ch, depth + 1);
   };
   for (int r : c.nodes[c.virtualRoot()].children) rec(r, 0);

@@ -88,7 +88,8 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
   using Set = void (*)(CostSettings&, double);
   static const std::map<std::string, Set> setters = {
       {"flatten", [](CostSettings& c, double x) { c.flattenForks = x != 0; }},
-      {"levelSkips", [](CostSettings& c, double x) { c.levelRule = x != 0 ? L::Skips : L::Absolute; }},
+      {"levelSkips",
+       [](CostSettings& c, double x) { c.levelRule = x != 0 ? L::Skips : L::Absolute; }},
       {"charge", [](CostSettings& c, double x) { c.chargeSkippedBranches = x != 0; }},
       {"countForks", [](CostSettings& c, double x) { c.normalise.levelCountsForks = x != 0; }},
       {"lw", [](CostSettings& c, double x) { c.levelWeight = x; }},

@@ -27,12 +27,12 @@ TEST(LabelledSet, PrintsPerPairTable) {
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
   // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
-  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The target (90% of pairs fully right, 19/21) is NOT met. Two
-  // pairs cannot be met by any hierarchical correspondence. In cesium_man ->
-  // luanti_spider every CesiumMan torso bone must pair with the spider's Body or abdomen
-  // (Body.001, Body.002; the groups are 3 against 3, so none may go to void), yet the
-  // bone holding the neck (torso_joint_3) can only pair with Body (the neck's partner
-  // must lie below its partner, and the spider's head is not below the abdomen), and
+  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The issue's
+  // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
+  // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso bone must
+  // pair with the spider's Body or abdomen (Body.001, Body.002; the groups are 3 against 3, so none
+  // may go to void), yet the bone holding the neck (torso_joint_3) can only pair with Body (the
+  // neck's partner must lie below its partner, and the spider's head is not below the abdomen), and
   // every other torso bone is its ancestor, so its partner would have to be above Body.
   // In luanti_spider -> kaykit_mannequin_medium the abdomen must pair with a mannequin
   // torso bone, all of which are ancestors of the head, so the head's partner would have
@@ -64,7 +64,8 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
     SetScore plain = scoreSet(set, CostSettings{}), repaired = scoreSet(set, repair);
     std::printf("%-10s repairs: %d/%zu pairs, %.1f%% bones, %zu lost (without: %d, %.1f%%, %zu)\n",
                 folder, repaired.pairsRight, set.size(), 100 * repaired.boneAccuracy(),
-                repaired.partsLost(), plain.pairsRight, 100 * plain.boneAccuracy(), plain.partsLost());
+                repaired.partsLost(), plain.pairsRight, 100 * plain.boneAccuracy(),
+                plain.partsLost());
     EXPECT_EQ(repaired.partsLost(), 0u) << folder;
     for (size_t i = 0; i < set.size(); ++i)
       if (plain.perPair[i].fullyRight()) {

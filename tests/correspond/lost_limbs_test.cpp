@@ -38,7 +38,8 @@ std::vector<BonePair> voiding(const Skeleton& a, const Skeleton& b,
                               const std::vector<std::string>& voided) {
   return pairsByName(a, b, [&](const std::string& n) {
     for (const std::string& v : voided)
-      if (n.size() >= v.size() && n.compare(n.size() - v.size(), v.size(), v) == 0) return std::string();
+      if (n.size() >= v.size() && n.compare(n.size() - v.size(), v.size(), v) == 0)
+        return std::string();
     return n;
   });
 }
@@ -74,7 +75,9 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
   const Skeleton a = biped();
   // The other character has no left arm: losing it is no loss of the pair's.
   const Skeleton oneArm = without(a, "upperarm.L");
-  EXPECT_TRUE(lostLimbs(a, 0, oneArm, 0, pairsByName(a, oneArm, [](const std::string& n) { return n; })).empty());
+  EXPECT_TRUE(
+      lostLimbs(a, 0, oneArm, 0, pairsByName(a, oneArm, [](const std::string& n) { return n; }))
+          .empty());
   // The left arm void on one side, the right on the other (the remaining arms swapped).
   const Skeleton b = biped();
   auto swapped = pairsByName(a, b, [](const std::string& n) {

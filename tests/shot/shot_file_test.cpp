@@ -204,7 +204,8 @@ TEST_F(ShotFile, RejectsMissingKeysBadNamesClipsAndCameras) {
   EXPECT_NE(e.find("edits (line 8): edits apply to an automatic correspondence"), std::string::npos)
       << e;
   e = errorOf("correspondence: corr.json\nrepair: true\n");
-  EXPECT_NE(e.find("repair (line 8): repairs apply to an automatic correspondence"), std::string::npos)
+  EXPECT_NE(e.find("repair (line 8): repairs apply to an automatic correspondence"),
+            std::string::npos)
       << e;
   e = errorOf("repair: sometimes\n");
   EXPECT_NE(e.find("repair (line 7)"), std::string::npos) << e;
