@@ -155,10 +155,6 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       total += volume[i];
     }
     for (int i = 0; i < c.bones; ++i) c.nodes[i].volumeShare = total > 0 ? volume[i] / total : 0;
-    double vertices = 0;
-    for (int i = 0; i < c.bones; ++i) vertices += sk.bones[i].partVertices;
-    for (int i = 0; i < c.bones; ++i)
-      c.nodes[i].vertexShare = vertices > 0 ? sk.bones[i].partVertices / vertices : 0;
   }
   CorrSkeleton::Node& v = c.nodes[c.bones];
   v.parent = -1;
@@ -189,18 +185,6 @@ BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
       if (ns >= 30 && nd >= 30) alpha = 5;
       voidFactor_ = 1 + std::round(alpha);
       break;
-  }
-  if (s.voidByShare) {
-    auto total = [](const CorrSkeleton& c) {
-      double t = 0;
-      for (int i = 0; i < c.bones; ++i) t += c.nodes[i].length;
-      return t;
-    };
-    const double ts = total(source), td = total(target), tmin = std::min(ts, td);
-    if (ts > 0 && td > 0) {
-      voidScaleSource_ = tmin / ts;
-      voidScaleTarget_ = tmin / td;
-    }
   }
 }
 
@@ -253,8 +237,7 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   double c = 0;  // supplement Eq. 1
   if (s_.length && (terms & kLengthTerm)) c += s_.lengthWeight * std::abs(a.length - b.length);
   if (s_.position && (terms & kPositionTerm))
-    c += s_.positionWeight * (s_.positionInSpineFrame ? length(a.headInSpineFrame - b.headInSpineFrame)
-                                                      : length(a.head - b.head));
+    c += s_.positionWeight * length(a.head - b.head);
   if (s_.level && s_.levelRule == CostSettings::LevelRule::Absolute && (terms & kLevelTerm))
     c += s_.levelWeight * std::abs(a.level - b.level);
   // A limb's first bone (hanging from a fork) decides its side; the bones below follow
@@ -279,8 +262,7 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
 
 double BoneCosts::lengthToVoid(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
-  return s_.voidScale * voidFactor_ * sk.nodes[node].length *
-         (fromSource ? voidScaleSource_ : voidScaleTarget_);
+  return voidFactor_ * sk.nodes[node].length;
 }
 
 double BoneCosts::skipToVoid(int node, bool fromSource) const {
@@ -294,8 +276,7 @@ double BoneCosts::skipToVoid(int node, bool fromSource) const {
 
 double BoneCosts::geometryToVoid(int node, bool fromSource) const {
   const CorrSkeleton::Node& n = (fromSource ? src_ : dst_).nodes[node];
-  return s_.voidGeometryWeight *
-         ((1 - s_.geometryFromVertices) * n.volumeShare + s_.geometryFromVertices * n.vertexShare);
+  return s_.voidGeometryWeight * n.volumeShare;
 }
 
 double BoneCosts::leafToVoid(int node, bool fromSource) const {

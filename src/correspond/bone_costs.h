@@ -37,8 +37,6 @@ struct CorrSkeleton {
     double arc = 0;
     /// The part's box volume as a share of the sum over all parts (0 without geometry).
     double volumeShare = 0;
-    /// The part's vertices as a share of all part vertices.
-    double vertexShare = 0;
   };
   std::vector<Node> nodes;  ///< bones + 1
   /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
@@ -58,13 +56,6 @@ struct CorrSkeleton {
   bool hangsFromFork(int i) const {
     const int p = nodes[i].parent;
     return p >= 0 && p < bones && nodes[p].children.size() >= 2;
-  }
-  /// The volume share of the parts in the subtree of bone i.
-  double subtreeShare(int i) const {
-    double s = 0;
-    for (int j = 0; j < bones; ++j)
-      if (inSubtree(j, i)) s += nodes[j].volumeShare;
-    return s;
   }
 };
 
@@ -211,8 +202,6 @@ struct CostSettings {
   /// defaults, fox->horse goes from 31 to 46 of 52 bones right, mannequin->horse from 38
   /// to 49 of 51.
   enum class OctantFrame { RootBone, World, Spine } octantFrame = OctantFrame::Spine;
-  /// The position term also compares heads in the spine frame.
-  bool positionInSpineFrame = false;
   /// Measured: α·L 12/21 (90.6%), round(α)·L 12/21 (90.5%) — rounding alone changes
   /// nothing measurable — and the authors' (1 + round α)·L with α = 5 for two large
   /// skeletons 13/21 (90.8%). With the paper's α, two 28-bone rigs get α = 0.1 and
@@ -275,11 +264,6 @@ struct CostSettings {
   /// (94.2%): the chains the recursion voided were voided against these same costs, so
   /// almost nothing is grouped; Algorithm 1's plain assignment is what pairs them.
   bool chainsMayStayVoid = false;
-  /// Post-processing: a void run from a leaf-to-branch pair down to a leaf joins the pair
-  /// (ChainGroupingOptions::absorbLeafRuns). Measured with leaf-only Eq. 1: 11/21 (92.8%)
-  /// against 13/21 (93.9%): the horse's tail then joins the llama's tail-less Back. Now:
-  /// 12/21 (95.7%).
-  bool absorbLeafRuns = false;
 
   /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
   /// paper groups chains under a pair of corresponding bones; the virtual roots are no
@@ -355,15 +339,6 @@ struct CostSettings {
   /// same as 0.8; 1 14/21 | 46/110 (92.4%) lost 51; 0.7 12/21 | 46/110; 0 (skipPaysGeometry
   /// off) 12/21 | 44/110.
   double skipGeometryFactor = 0.8;
-  /// Voiding a subtree with geometry that hangs from a fork costs this more (nested: a
-  /// forking hand inside a voided arm adds it again).
-  /// It nearly ends lost parts but the pairs then trade neck and head bones: 1.5 12/21
-  /// (96.9%) lost 2 | 40/110 (94.9%) lost 8, and the procedural biped's arms reach the
-  /// forelegs too; 2 12/21 lost 0 | 40/110 (94.6%) lost 0; 0.5 12/21 | 40/110 lost 20. The
-  /// fox's hands against CesiumMan's then go void (cesium_man <-> fox fail), and where a
-  /// biped's arms meet the Quaternius forelegs its neck takes their Shoulders, leaving
-  /// their head void. Off.
-  double limbVoidPenalty = 0;
   /// Repair: limbs both characters lose where they could pair (lostLimbs: a biped's arms
   /// and a Quaternius animal's forelegs, which hang from its Body beside the neck base)
   /// are forced into those pairs and the rest re-solved, as the user's edits would be,
@@ -384,12 +359,6 @@ struct CostSettings {
   /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:
   /// 14/21 (97.7%) lost 6 | 54/110 (94.1%) lost 35.
   bool repairLostTips = false;
-  /// The part-volume term uses this mix of vertex share (1) and box-volume share (0).
-  /// Vertex counts follow mesh density, not size (the Quaternius horse's Hips has 32
-  /// vertices over a box about as big as its Shoulders' with 92). Now: 0.25
-  /// 14/21 (96.9%), 0.5 14/21 (96.6%), 0.75 12/21 (96.3%), 1 11/21 (96.1%; CesiumMan <->
-  /// fox lose the fox's hands, few vertices each).
-  double geometryFromVertices = 0;
   /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
   /// targets beside the body under a floor bone, the spider's detached leg IK roots)
   /// pair only with satellites of the other skeleton whose limb corresponds: each is
@@ -402,11 +371,6 @@ struct CostSettings {
   /// Alternatives measured and not kept; each is off (1 or 0) by default, except
   /// flattenSkipFactor (kept at 0.6 with flattenForks). The first numbers are against the
   /// defaults before the three above (13/21, 93.9%).
-  /// Skipping a bone with one child (a chain bone, which Algorithm 1 later joins to a
-  /// pair) charged at this share of α·L: 0.5 13/21 (93.8%), 0 11/21 (90.6%: cesium_man
-  /// <-> fox then skip chain bones for free to line up leaves). Now: 0.5 10/21 (93.1%),
-  /// 0 10/21 (92.5%).
-  double chainSkipFactor = 1;
   /// The bones a flattened fork skips (flattenForks) charged at this share of α·L, so a
   /// spine joining its parent's pair costs nothing: with flattenForks, 0: 13/21
   /// (92.6%), and with LevelRule::Skips too 13/21 (92.2%). It lets the Quaternius
@@ -417,24 +381,43 @@ struct CostSettings {
   /// biped's hips then go void and its legs with them (its arms take the forelegs); 0.25
   /// 13/21 (97.1%) | 48/110.
   double flattenSkipFactor = 0.6;
-  /// Void lengths as shares of each skeleton's total bone length, times the smaller
-  /// total (the spider's legs, 2.4 heights each, would no longer dwarf every other
-  /// cost): 11/21 (90.4%): voiding becomes cheap for the spider and whole biped limbs go.
-  /// Now: 12/21 (93.0%).
-  bool voidByShare = false;
   /// A continuous, bone-count-free stand-in for the level term: Node::arc, the bone's
   /// place along its longest root-to-leaf path. Leaf pairs pay arcWeight·|Δarc|: 0.5
   /// 12/21 (93.5%; quaternius_llama -> cow fails: the llama's tail-less Back is a leaf at
   /// arc 0.5, the cow's a tail's first bone). Branch pairs pay arcBranchWeight·|Δarc|:
-  /// 0.5 13/21 (93.9%), 1 13/21 (93.8%). Now: either at 0.5 14/21 (96.9%), no change.
-  double arcWeight = 0, arcBranchWeight = 0;
-  /// Every void and skip cost times this. Now: 2 11/21 (94.8%).
-  double voidScale = 1;
+  /// 0.5 13/21 (93.9%), 1 13/21 (93.8%). Now: either at 0.5 14/21 (96.9%), no change;
+  /// with forks flattened, leaves 0.5 14/21 (97.7%), no change (branch pairs: below).
+  double arcWeight = 0;
   // Also measured and removed (before forks were flattened, lost parts not yet scored):
   // a part-size term in Eq. 1, w * |share_a^p - share_b^p| of the parts' volume shares,
   // p = 1/3: w 0.5 11/21, 1 13/21, 2 10/21; p = 1/2: 0.5 13/21, 1 11/21; p = 1 and w up
   // to 4: 14/21 (97.1%), no change. It did not stop the fox's tail base taking the
   // horse's Back.
+  // Measured and removed with forks flattened (issue set | broad set; "lost": parts both
+  // characters lose; each against the defaults of its time, 14/21 (97.7%) | 50/110):
+  // - Skipping a chain bone (one child, which Algorithm 1 later joins to a pair) at a
+  //   share of α·L: first 0.5 13/21 (93.8%), 0 11/21 (90.6%: cesium_man <-> fox then skip
+  //   chain bones for free to line up leaves); last 0.5 11/21 (95.9%), 0 8/21 (94.8%).
+  // - Void lengths as shares of each skeleton's total bone length, times the smaller
+  //   total (the spider's legs, 2.4 heights each, would no longer dwarf every other
+  //   cost): first 11/21 (90.4%): voiding becomes cheap for the spider and whole biped
+  //   limbs go; last 11/21 (96.6%).
+  // - Every void and skip cost times 2: 11/21 (95.8%) | 40/110.
+  // - The arc term on branch pairs at 0.5: first 13/21 (93.9%), last 12/21 (97.5%).
+  // - Heads compared in the spine frame for the position term too: 12/21 (97.0%) |
+  //   44/110.
+  // - A void run from a leaf-to-branch pair down to a leaf joining the pair: first 11/21
+  //   (92.8%: the horse's tail joins the llama's tail-less Back), last 12/21 (96.6%) |
+  //   46/110.
+  // - The part-volume term from vertex shares instead of box volumes (vertex counts follow
+  //   mesh density, not size: the Quaternius horse's Hips has 32 vertices over a box about
+  //   as big as its Shoulders' with 92): first 0.25 14/21 (96.9%), 1 11/21 (96.1%;
+  //   CesiumMan <-> fox lose the fox's hands, few vertices each); last 1 12/21 (97.5%).
+  // - Voiding a subtree with geometry that hangs from a fork costing 1.5 more (nested): it
+  //   nearly ends lost parts, 12/21 (96.9%) lost 2 | 40/110 (94.9%) lost 8, and at 2 lost
+  //   0 | 0 with 12/21 | 40/110, but the fox's hands against CesiumMan's then go void and
+  //   where a biped's arms meet the Quaternius forelegs its neck takes their Shoulders,
+  //   leaving their head void. repairLostLimbs keeps those limbs without that trade.
   NormaliseSettings normalise;
 };
 
@@ -476,7 +459,7 @@ class BoneCosts {
   /// `lateral`: what a left-right mismatch counts (CostSettings::lateralWeight, or 1).
   double octantTerm(Vec3 a, Vec3 b, double lateral = 1) const;
   double eqOne(int s, int d, unsigned terms) const;
-  /// The α·L part of voiding `node` (with voidScale and voidByShare).
+  /// The α·L part of voiding `node`.
   double lengthToVoid(int node, bool fromSource) const;
   /// The part-volume part of voiding `node` (CostSettings::voidGeometryWeight).
   double geometryToVoid(int node, bool fromSource) const;
@@ -484,7 +467,6 @@ class BoneCosts {
   const CorrSkeleton& dst_;
   CostSettings s_;
   double voidFactor_ = 1;
-  double voidScaleSource_ = 1, voidScaleTarget_ = 1;
   CostOverride override_;
 };
 

@@ -109,7 +109,7 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
   }
   std::vector<BonePair> out = ones;
   out.insert(out.end(), many.begin(), many.end());
-  if (options.absorbInteriorRuns || options.absorbRootRuns || options.absorbLeafRuns) {
+  if (options.absorbInteriorRuns || options.absorbRootRuns) {
     auto absorb = [&](const CorrSkeleton& sk, std::vector<char>& isVoid, const std::vector<char>& keep,
                       bool sourceSide) {
       std::vector<int> pairOf(sk.bones, -1);
@@ -166,25 +166,6 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         std::vector<int>& mine = sourceSide ? pair.source : pair.target;
         const std::vector<int>& other = sourceSide ? pair.target : pair.source;
         if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
-        for (int r : run) {
-          mine.push_back(r);
-          isVoid[r] = 0;
-        }
-        pair.cost = -1;
-      }
-      // A run below a leaf-to-branch pair, down to a leaf: the rest of the branch side.
-      for (size_t k = 0; k < out.size() && options.absorbLeafRuns; ++k) {
-        BonePair& pair = out[k];
-        std::vector<int>& mine = sourceSide ? pair.source : pair.target;
-        const std::vector<int>& other = sourceSide ? pair.target : pair.source;
-        if (mine.empty() || other.size() != 1 || pairOf[mine.back()] != int(k)) continue;
-        if (!(sourceSide ? dst : src).isLeaf(other[0])) continue;
-        const int last = mine.back();
-        if (sk.nodes[last].children.size() != 1) continue;
-        const int c = sk.nodes[last].children[0];
-        if (!isVoid[c] || keep[c]) continue;
-        const std::vector<int> run = voidRun(c);
-        if (!sk.isLeaf(run.back())) continue;
         for (int r : run) {
           mine.push_back(r);
           isVoid[r] = 0;

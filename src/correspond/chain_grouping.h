@@ -23,14 +23,10 @@ struct ChainGroupingOptions {
   /// A run of void bones on one side *between* two paired bones (a three-bone neck
   /// against a one-bone neck) joins its parent's pair as a chain, since Algorithm 1 only
   /// groups chains that hang under a pair on both sides. Runs that end in a leaf (a
-  /// tail, toes) stay void (see absorbLeafRuns).
+  /// tail, toes) stay void.
   bool absorbInteriorRuns = true;
   /// With absorbInteriorRuns, a void run down to a fork joins its parent's pair too.
   bool absorbForkRuns = true;
-  /// A void run from a paired bone down to a leaf, where that bone's partner is a leaf
-  /// (a leaf-to-branch pair: a one-bone neck's head against the second bone of a
-  /// three-bone neck, the rest left void), joins the pair as the rest of its chain.
-  bool absorbLeafRuns = false;
   /// A void run from a root of the skeleton down to a paired bone joins that pair at
   /// its top (helper joints above the body: the fox's _rootJoint).
   bool absorbRootRuns = false;

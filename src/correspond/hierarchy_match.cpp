@@ -37,9 +37,6 @@ HierarchyMatcher::HierarchyMatcher(const CorrSkeleton& source, const CorrSkeleto
         if (costs_.settings().chargeSkippedBranches && i < sk.bones)
           c += costs_.leafToVoid(i, fromSource);
       }
-      // A limb (a subtree with geometry hanging from a fork) lost whole costs extra.
-      const double limb = costs_.settings().limbVoidPenalty;
-      if (limb > 0 && i < sk.bones && sk.hangsFromFork(i) && sk.subtreeShare(i) > 0) c += limb;
       if (i < sk.bones && forced[i] >= 0) c = kForbidden;
       if (c > kForbidden) c = kForbidden;
       return v[i] = c;
@@ -248,7 +245,6 @@ const HierarchyMatcher::Entry& HierarchyMatcher::compute(int a, int b) {
     const CostSettings& cs = costs_.settings();
     if (c < kForbidden && cs.branchPairsPayEqOne)
       c += cs.branchEqOneWeight * costs_.branchToBranch(a, b);
-    if (c < kForbidden) c += cs.arcBranchWeight * std::abs(src_.nodes[a].arc - dst_.nodes[b].arc);
     consider(c, Choice::Pair);
   }
   const double skipA = skipCharge(a, true);
@@ -262,10 +258,7 @@ double HierarchyMatcher::skipCharge(int node, bool fromSource) const {
   const CorrSkeleton& sk = fromSource ? src_ : dst_;
   if (node >= sk.bones) return costs_.skipPenalty();
   double c = 0;
-  if (costs_.settings().chargeSkippedBranches) {
-    c = costs_.skipToVoid(node, fromSource);
-    if (sk.nodes[node].children.size() == 1) c *= costs_.settings().chainSkipFactor;
-  }
+  if (costs_.settings().chargeSkippedBranches) c = costs_.skipToVoid(node, fromSource);
   return c + costs_.skipPenalty();
 }
 

@@ -162,7 +162,6 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   };
   ChainGroupingOptions grouping;
   grouping.absorbInteriorRuns = settings.absorbInteriorRuns;
-  grouping.absorbLeafRuns = settings.absorbLeafRuns;
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.absorbForkRuns = settings.absorbForkRuns;
   grouping.groupForestRoots = settings.groupForestRoots;

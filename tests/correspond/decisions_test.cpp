@@ -55,11 +55,6 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        [](CostSettings& c) { c.octantFrame = CostSettings::OctantFrame::Spine; }},
       {"spine frame: up to the highest head",
        [](CostSettings& c) { c.normalise.bodyAxisFromStance = false; }},
-      {"octant + position: spine frame",
-       [](CostSettings& c) {
-         c.octantFrame = CostSettings::OctantFrame::Spine;
-         c.positionInSpineFrame = true;
-       }},
       {"void: alpha*L (paper)", [](CostSettings& c) { c.voidRule = VoidRule::Paper; }},
       {"void: round(alpha)*L", [](CostSettings& c) { c.voidRule = VoidRule::Rounded; }},
       {"void: (1+round alpha)*L, 5 if >=30 (authors)",
@@ -98,8 +93,6 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"scale: largest extent", [](CostSettings& c) { c.normalise.scaleByLargestExtent = true; }},
       {"satellites follow their limbs off",
        [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
-      {"chain bones skipped at half charge", [](CostSettings& c) { c.chainSkipFactor = 0.5; }},
-      {"chain bones skipped free", [](CostSettings& c) { c.chainSkipFactor = 0; }},
       {"flatten forks, skipped bones free",
        [](CostSettings& c) {
          c.flattenForks = true;
@@ -111,9 +104,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
          c.flattenSkipFactor = 0;
          c.levelRule = CostSettings::LevelRule::Skips;
        }},
-      {"void lengths as shares", [](CostSettings& c) { c.voidByShare = true; }},
       {"arc term on leaves 0.5", [](CostSettings& c) { c.arcWeight = 0.5; }},
-      {"arc term on branch pairs 0.5", [](CostSettings& c) { c.arcBranchWeight = 0.5; }},
       {"void by part volume, weight 8", [](CostSettings& c) { c.voidGeometryWeight = 8; }},
       {"void by part volume, weight 12", [](CostSettings& c) { c.voidGeometryWeight = 12; }},
       {"flattened forks' bones at full charge", [](CostSettings& c) { c.flattenSkipFactor = 1; }},
@@ -129,7 +120,6 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"skipped bones free of the volume term",
        [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
-      {"part size by vertex share", [](CostSettings& c) { c.geometryFromVertices = 1; }},
       // Off by default for the blend: the repaired horse -> mannequin falls apart.
       {"repair lost limbs and tips",
        [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
