@@ -25,10 +25,12 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
                                            const Skeleton& target, double targetHeight,
                                            const std::vector<BonePair>& pairs);
 
-/// Pairs (leaf, tip): a leaf paired one-to-one with a bone of the other side whose whole
-/// subtree is void and a single chain, ending in a tip with more part vertices than the
-/// leaf's partner (a one-bone head against the base of a two-bone neck, the head left
-/// void): the edit `leaf -> tip` keeps that tip. Source leaves first.
+/// Pairs (source bone, target bone) that would keep a lost tip: a leaf on the midline,
+/// paired one-to-one with a midline bone of the other side whose whole subtree is void
+/// and a single chain, ending in a tip with more part vertices than the leaf's partner
+/// and at least 0.25 times the leaf's share of its own character's vertices (a one-bone
+/// head against the base of a two-bone neck, the head beyond it void; not a spider's
+/// pincer for a fox's head). The edit pairs the leaf with that tip.
 std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceHeight,
                                           const Skeleton& target, double targetHeight,
                                           const std::vector<BonePair>& pairs);

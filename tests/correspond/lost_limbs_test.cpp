@@ -91,6 +91,26 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
   EXPECT_TRUE(lostLimbs(a, 0, b, 0, voiding(a, b, {"hand.L"})).empty());
 }
 
+TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
+  // A one-bone neck against a two-bone neck, the head paired with the second neck bone
+  // and the other head void: the edit is head -> head.
+  Skeleton a = biped(1), b = biped(2);
+  a.bones[a.find("head")].partVertices = b.bones[b.find("head")].partVertices = 100;
+  auto pairs = pairsByName(a, b, [](const std::string& n) {
+    return n == "head" ? std::string("neck2") : n;
+  });
+  auto tips = lostTips(a, 0, b, 0, pairs);
+  ASSERT_EQ(tips.size(), 1u);
+  EXPECT_EQ(tips[0], std::make_pair(a.find("head"), b.find("head")));
+  // A tip lighter than the bone it hangs below is no head.
+  b.bones[b.find("head")].partVertices = 5;
+  EXPECT_TRUE(lostTips(a, 0, b, 0, pairs).empty());
+  // Nor one that is tiny beside the leaf (a pincer beside a head).
+  b.bones[b.find("head")].partVertices = 20;
+  a.bones[a.find("head")].partVertices = 2000;
+  EXPECT_TRUE(lostTips(a, 0, b, 0, pairs).empty());
+}
+
 // With the defaults (no repairs, which act on what this reports): the 19 broad-set pairs
 // whose labels lose a part on both sides are all reported, one more is, and none of the
 // 50 fully right pairs.
