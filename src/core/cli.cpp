@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <new>
@@ -99,11 +100,15 @@ std::string CommandLine::usage() const {
   s << "usage: " << program_;
   for (const auto& p : positionalNames_) s << " " << p;
   s << " [options]\n\n" << summary_ << "\n\noptions:\n";
+  auto leftOf = [](const OptionSpec& o) {
+    return "  " + std::string(o.name == "output" ? "-o, " : "") + "--" + o.name +
+           (o.value.empty() ? "" : " " + o.value);
+  };
+  size_t column = 28;  // the help texts start in one column, past the longest option
+  for (const OptionSpec& o : options_) column = std::max(column, leftOf(o).size() + 2);
   for (const OptionSpec& o : options_) {
-    std::string left = "  " + std::string(o.name == "output" ? "-o, " : "") + "--" + o.name +
-                       (o.value.empty() ? "" : " " + o.value);
-    s << left;
-    s << std::string(left.size() < 28 ? 28 - left.size() : 1, ' ') << o.help;
+    const std::string left = leftOf(o);
+    s << left << std::string(column - left.size(), ' ') << o.help;
     if (!o.defaultValue.empty()) s << " (default: " << o.defaultValue << ")";
     s << "\n";
   }

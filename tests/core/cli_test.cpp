@@ -63,6 +63,18 @@ TEST(CommandLine, UsageListsEveryOptionWithDefault) {
   EXPECT_NE(u.find("--help"), std::string::npos);
 }
 
+TEST(CommandLine, UsageStartsEveryHelpTextInOneColumn) {
+  CommandLine cli("tool", "does things", {"IN"},
+                  {{"force", "", "", "replace"},
+                   {"a-rather-long-option-name", "EDITS.json", "", "the long one"}});
+  const std::string u = cli.usage();
+  const size_t shortLine = u.rfind('\n', u.find("replace")) + 1;
+  const size_t longLine = u.rfind('\n', u.find("the long one")) + 1;
+  EXPECT_EQ(u.find("replace") - shortLine, u.find("the long one") - longLine) << u;
+  // and at least two spaces after the longest option
+  EXPECT_NE(u.find("--a-rather-long-option-name EDITS.json  the long one"), std::string::npos) << u;
+}
+
 TEST(GuardedMain, MapsErrorsToExitCodes) {
   EXPECT_EQ(guardedMain("t", [] { return 0; }), 0);
   EXPECT_EQ(guardedMain("t", []() -> int { throw InputError("f", "x", "bad"); }), 2);
