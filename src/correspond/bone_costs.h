@@ -351,8 +351,8 @@ struct CostSettings {
   /// part volume), and the horse's forelegs, paired with the mannequin's arms, lose the
   /// chest they hang from: the in-between falls apart (Blend.HorseIntoMannequinStaysInOnePiece:
   /// 3 and 4 pieces of at least a voxel at t = 0.3 and 0.5, the forelegs apart; limbs only
-  /// the same; 1 off). The rig is
-  /// better (posing the in-between's arms moves the horse's forelegs); the blend is not.
+  /// the same; 1 off). The rig is better (posing the in-between's arms moves the horse's
+  /// forelegs); the blend is not.
   /// `charmix-correspond --repair` turns both on.
   bool repairLostLimbs = false;
   /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the

@@ -60,7 +60,9 @@ CorrespondResult runCorrespond(const CorrespondSettings& s) {
   r.correspondence = toCorrespondence(r.match, src, s.sourceRig, dst, s.targetRig);
   checkCovers(r.correspondence, src.skeleton, dst.skeleton, s.output);  // an invariant
   r.lostLimbs.file = s.suggestEdits;
-  for (auto [a, b] : lostLimbs(src.skeleton, src.height, dst.skeleton, dst.height, r.match.pairs))
+  const CorrSkeleton S = normaliseSkeleton(src.skeleton, src.height, s.costs.normalise);
+  const CorrSkeleton D = normaliseSkeleton(dst.skeleton, dst.height, s.costs.normalise);
+  for (auto [a, b] : lostLimbs(src.skeleton, S, dst.skeleton, D, r.match.pairs))
     r.lostLimbs.pairs.push_back({src.skeleton.bones[a].name, dst.skeleton.bones[b].name,
                                  "pairs[" + std::to_string(r.lostLimbs.pairs.size()) + "]"});
 

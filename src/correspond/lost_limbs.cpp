@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "correspond/assignment.h"
-#include "correspond/bone_costs.h"
 
 namespace charmix {
 namespace {
@@ -21,6 +20,28 @@ constexpr double kLengthRatio = 2.5;
 /// 57/110, 0.2 and 0.25 15/21 | 58/110 (93.9%), 0.35 15/21 | 56/110, 0.5 15/21 | 54/110.
 constexpr double kTipShare = 0.25;
 
+int side(double x) {
+  return x > kMidline ? 1 : x < -kMidline ? -1 : 0;
+}
+
+/// Per bone of one side: whether `pairs` send it to void.
+std::vector<char> voidBones(int bones, const std::vector<BonePair>& pairs, bool sourceSide) {
+  std::vector<char> v(bones, 0);
+  for (const BonePair& p : pairs)
+    if ((sourceSide ? p.target : p.source).empty())
+      for (int b : sourceSide ? p.source : p.target) v[b] = 1;
+  return v;
+}
+
+/// Per bone of one side: the index in `pairs` of its pair with the other side, or -1.
+std::vector<int> pairOfBones(int bones, const std::vector<BonePair>& pairs, bool sourceSide) {
+  std::vector<int> of(bones, -1);
+  for (size_t k = 0; k < pairs.size(); ++k)
+    if (!pairs[k].source.empty() && !pairs[k].target.empty())
+      for (int b : sourceSide ? pairs[k].source : pairs[k].target) of[b] = int(k);
+  return of;
+}
+
 struct Limb {
   int top;
   double length;  ///< the longest chain of the subtree, normalised
@@ -29,7 +50,7 @@ struct Limb {
 std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
                             const std::vector<char>& isVoid) {
   const int n = sk.size();
-  std::vector<char> allVoid(n, 0), under(n, 0);
+  std::vector<char> allVoid(n, 0);
   std::vector<int> vertices(n, 0);
   std::vector<double> longest(n, 0);
   for (int i = n - 1; i >= 0; --i) {  // parents precede children
@@ -43,37 +64,28 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
       longest[p] = std::max(longest[p], longest[i]);
     }
   }
-  for (int i = 0; i < n; ++i)
-    under[i] = c.bodyRoot >= 0 &&
-               (i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]));
   std::vector<Limb> limbs;
   for (int i = 0; i < n; ++i) {
     const int p = sk.bones[i].parent;
-    if (p < 0 || !under[p] || isVoid[p] || !allVoid[i] || vertices[i] == 0) continue;
-    if (sk.bones[p].children.size() >= 2) limbs.push_back({i, longest[i]});
+    if (p < 0 || c.bodyRoot < 0 || !c.inSubtree(p, c.bodyRoot) || isVoid[p] || !allVoid[i] ||
+        vertices[i] == 0)
+      continue;
+    if (c.hangsFromFork(i)) limbs.push_back({i, longest[i]});
   }
   return limbs;
 }
 
-int side(double x) {
-  return x > kMidline ? 1 : x < -kMidline ? -1 : 0;
-}
-
 }  // namespace
 
-std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double sourceHeight,
-                                           const Skeleton& target, double targetHeight,
+int sideOfMidline(const CorrSkeleton& c, int i) { return side(c.nodes[i].headInSpineFrame.x); }
+
+std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSkeleton& S,
+                                           const Skeleton& target, const CorrSkeleton& D,
                                            const std::vector<BonePair>& pairs) {
-  std::vector<char> voidS(source.size(), 0), voidD(target.size(), 0);
-  std::vector<int> pairOfS(source.size(), -1), pairOfD(target.size(), -1);
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const BonePair& p = pairs[k];
-    for (int s : p.source) (p.target.empty() ? voidS[s] = 1 : pairOfS[s] = int(k));
-    for (int d : p.target) (p.source.empty() ? voidD[d] = 1 : pairOfD[d] = int(k));
-  }
-  const CorrSkeleton S = normaliseSkeleton(source, sourceHeight);
-  const CorrSkeleton D = normaliseSkeleton(target, targetHeight);
-  const std::vector<Limb> a = voidLimbs(source, S, voidS), b = voidLimbs(target, D, voidD);
+  const std::vector<int> pairOfS = pairOfBones(source.size(), pairs, true);
+  const std::vector<int> pairOfD = pairOfBones(target.size(), pairs, false);
+  const std::vector<Limb> a = voidLimbs(source, S, voidBones(source.size(), pairs, true));
+  const std::vector<Limb> b = voidLimbs(target, D, voidBones(target.size(), pairs, false));
   if (a.empty() || b.empty()) return {};
   auto atOrAbove = [](const Skeleton& sk, int x, int y) { return x == y || sk.isAncestor(x, y); };
   // Pair k lies at or above pair l in both hierarchies.
@@ -103,21 +115,11 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
   return out;
 }
 
-std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceHeight,
-                                          const Skeleton& target, double targetHeight,
+std::vector<std::pair<int, int>> lostTips(const Skeleton& source, const CorrSkeleton& S,
+                                          const Skeleton& target, const CorrSkeleton& D,
                                           const std::vector<BonePair>& pairs) {
-  const CorrSkeleton S = normaliseSkeleton(source, sourceHeight);
-  const CorrSkeleton D = normaliseSkeleton(target, targetHeight);
-  auto midline = [](const CorrSkeleton& c, int i) {
-    return side(c.nodes[i].headInSpineFrame.x) == 0;
-  };
-  std::vector<char> voidS(source.size(), 0), voidD(target.size(), 0);
-  for (const BonePair& p : pairs) {
-    if (p.target.empty())
-      for (int s : p.source) voidS[s] = 1;
-    if (p.source.empty())
-      for (int d : p.target) voidD[d] = 1;
-  }
+  const std::vector<char> voidS = voidBones(source.size(), pairs, true);
+  const std::vector<char> voidD = voidBones(target.size(), pairs, false);
   // The tip of the void chain below `b`, or -1 when b has no children or they are not a
   // single void chain.
   auto tipBelow = [](const Skeleton& sk, const std::vector<char>& isVoid, int b) {
@@ -129,25 +131,30 @@ std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceH
     }
     return cur == b ? -1 : cur;
   };
-  auto share = [](const Skeleton& sk, int i) {
+  auto vertices = [](const Skeleton& sk) {
     double total = 0;
     for (const Bone& b : sk.bones) total += b.partVertices;
+    return total;
+  };
+  const double totalS = vertices(source), totalD = vertices(target);
+  // Bone i's share of its character's part vertices.
+  auto share = [](const Skeleton& sk, double total, int i) {
     return total > 0 ? sk.bones[i].partVertices / total : 0.0;
   };
   std::vector<std::pair<int, int>> out;
   for (const BonePair& p : pairs) {
     if (p.source.size() != 1 || p.target.size() != 1) continue;
     const int s = p.source[0], d = p.target[0];
-    if (!midline(S, s) || !midline(D, d)) continue;
+    if (sideOfMidline(S, s) != 0 || sideOfMidline(D, d) != 0) continue;
     if (source.bones[s].children.empty()) {
       const int t = tipBelow(target, voidD, d);
       if (t >= 0 && target.bones[t].partVertices > target.bones[d].partVertices &&
-          share(target, t) >= kTipShare * share(source, s))
+          share(target, totalD, t) >= kTipShare * share(source, totalS, s))
         out.push_back({s, t});
     } else if (target.bones[d].children.empty()) {
       const int t = tipBelow(source, voidS, s);
       if (t >= 0 && source.bones[t].partVertices > source.bones[s].partVertices &&
-          share(source, t) >= kTipShare * share(target, d))
+          share(source, totalS, t) >= kTipShare * share(target, totalD, d))
         out.push_back({t, d});
     }
   }

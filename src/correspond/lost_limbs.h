@@ -8,9 +8,15 @@
 #include <vector>
 
 #include "core/skeleton.h"
+#include "correspond/bone_costs.h"
 #include "correspond/chain_grouping.h"
 
 namespace charmix {
+
+/// Which side of the midline bone `i`'s head lies on (spine frame X): -1, 1, or 0 within
+/// 0.03 rest heights of it (every shared rig's midline bones lie within 0.011, its limbs
+/// 0.038 or more off it).
+int sideOfMidline(const CorrSkeleton& c, int i);
 
 /// Pairs (source limb top, target limb top), one per limb both characters lose. A limb
 /// top is a bone under the body root (not an IK satellite beside it) hanging from a fork
@@ -18,11 +24,11 @@ namespace charmix {
 /// which holds part geometry. A source limb and a target limb are reported together when
 /// they lie on one side (left, right or middle) and in one half along the body (the spine
 /// frame's Y: arms with forelegs, not with hind legs), their heads lie within 0.6 rest heights
-/// of each other (each skeleton normalised and centred at its body root), their chain
+/// of each other (`S`, `D`: the skeletons normalised by normaliseSkeleton), their chain
 /// lengths differ by at most 2.5 times, and the pairs holding their parents lie on one
 /// path in both hierarchies, so that the edit `source top -> target top` can be honoured.
-std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double sourceHeight,
-                                           const Skeleton& target, double targetHeight,
+std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSkeleton& S,
+                                           const Skeleton& target, const CorrSkeleton& D,
                                            const std::vector<BonePair>& pairs);
 
 /// Pairs (source bone, target bone) that would keep a lost tip: a leaf on the midline,
@@ -31,8 +37,8 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, double source
 /// and at least 0.25 times the leaf's share of its own character's vertices (a one-bone
 /// head against the base of a two-bone neck, the head beyond it void; not a spider's
 /// pincer for a fox's head). The edit pairs the leaf with that tip.
-std::vector<std::pair<int, int>> lostTips(const Skeleton& source, double sourceHeight,
-                                          const Skeleton& target, double targetHeight,
+std::vector<std::pair<int, int>> lostTips(const Skeleton& source, const CorrSkeleton& S,
+                                          const Skeleton& target, const CorrSkeleton& D,
                                           const std::vector<BonePair>& pairs);
 
 }  // namespace charmix

@@ -14,8 +14,6 @@ namespace {
 /// At most this many rounds of repairs (each may uncover the next: a limb kept, then
 /// the tip a shifted neck left void).
 constexpr int kRepairRounds = 3;
-/// A limb's first bone lies at least this far off the midline (rest heights).
-constexpr double kLimbSideOffset = 0.03;
 
 double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
   Vec3 ab = b - a;
@@ -122,12 +120,10 @@ std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vect
 namespace {
 
 /// The recursion and Algorithm 1 under `constraints`, on normalised skeletons; no void
-/// run joins the pairs in `fixed` (the user's).
+/// run joins a forced pair.
 SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, const Skeleton& target,
                              const CorrSkeleton& d, const CostSettings& settings,
-                             const MatchConstraints& constraints,
-                             const std::vector<std::pair<int, int>>& fixed,
-                             const CostOverride& override) {
+                             const MatchConstraints& constraints, const CostOverride& override) {
   BoneCosts costs(s, d, settings, override);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
@@ -165,7 +161,7 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.absorbForkRuns = settings.absorbForkRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
-  grouping.fixedPairs = fixed;
+  grouping.fixedPairs = constraints.pairs;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);
@@ -183,7 +179,7 @@ bool movesOtherLimbs(const CorrSkeleton& s, const CorrSkeleton& d,
                      const std::vector<BonePair>& before, const std::vector<BonePair>& after,
                      const std::vector<std::pair<int, int>>& repairs) {
   auto limb = [](const CorrSkeleton& c, int i) {
-    return c.hangsFromFork(i) && std::abs(c.nodes[i].headInSpineFrame.x) >= kLimbSideOffset;
+    return c.hangsFromFork(i) && sideOfMidline(c, i) != 0;
   };
   auto oneToOne = [](const BonePair& p) { return p.source.size() == 1 && p.target.size() == 1; };
   for (const BonePair& p : before) {
@@ -208,8 +204,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
                                            const CostOverride& override) {
   const CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
   const CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
-  SkeletonCorrespondence out =
-      solve(source, s, target, d, settings, constraints, constraints.pairs, override);
+  SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override);
   // Repairs: limbs both characters lose, and tips lost beside a leaf, are forced into the
   // pairs the checks name and the rest re-solved, as a user's edits would be, unless
   // that moves another limb. Bones already forced are left alone. Like a user's pairs, a
@@ -219,9 +214,9 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   for (int round = 0; round < kRepairRounds && out.feasible && !override.pair; ++round) {
     std::vector<std::pair<int, int>> repairs;
     if (settings.repairLostLimbs)
-      repairs = lostLimbs(source, sourceHeight, target, targetHeight, out.pairs);
+      repairs = lostLimbs(source, s, target, d, out.pairs);
     if (settings.repairLostTips)
-      for (auto t : lostTips(source, sourceHeight, target, targetHeight, out.pairs))
+      for (auto t : lostTips(source, s, target, d, out.pairs))
         repairs.push_back(t);
     std::vector<char> usedS(source.size(), 0), usedD(target.size(), 0);
     for (auto [a, b] : current.pairs) usedS[a] = usedD[b] = 1;
@@ -236,8 +231,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
-    SkeletonCorrespondence again =
-        solve(source, s, target, d, settings, more, more.pairs, override);
+    SkeletonCorrespondence again = solve(source, s, target, d, settings, more, override);
     if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
     out = std::move(again);
     current = std::move(more);

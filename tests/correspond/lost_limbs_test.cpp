@@ -57,16 +57,26 @@ Skeleton without(const Skeleton& sk, const std::string& top) {
   return b.build();
 }
 
+/// lostLimbs and lostTips on `a` and `b` normalised by their own extents.
+std::vector<std::pair<int, int>> limbs(const Skeleton& a, const Skeleton& b,
+                                       const std::vector<BonePair>& pairs) {
+  return lostLimbs(a, normaliseSkeleton(a, 0), b, normaliseSkeleton(b, 0), pairs);
+}
+std::vector<std::pair<int, int>> tips(const Skeleton& a, const Skeleton& b,
+                                      const std::vector<BonePair>& pairs) {
+  return lostTips(a, normaliseSkeleton(a, 0), b, normaliseSkeleton(b, 0), pairs);
+}
+
 }  // namespace
 
 TEST(LostLimbs, ReportsALimbVoidOnBothSidesWithTheEditThatPairsIt) {
   const Skeleton a = biped(), b = biped();
   // The left arm (upper arm, forearm, hand) void on both sides.
-  auto lost = lostLimbs(a, 0, b, 0, voiding(a, b, {"arm.L", "hand.L"}));
+  auto lost = limbs(a, b, voiding(a, b, {"arm.L", "hand.L"}));
   ASSERT_EQ(lost.size(), 1u);
   EXPECT_EQ(lost[0], std::make_pair(a.find("upperarm.L"), b.find("upperarm.L")));
   // Both arms: each with the one on its side.
-  lost = lostLimbs(a, 0, b, 0, voiding(a, b, {"arm.L", "hand.L", "arm.R", "hand.R"}));
+  lost = limbs(a, b, voiding(a, b, {"arm.L", "hand.L", "arm.R", "hand.R"}));
   ASSERT_EQ(lost.size(), 2u);
   for (auto [s, d] : lost) EXPECT_EQ(a.bones[s].name, b.bones[d].name);
 }
@@ -76,7 +86,7 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
   // The other character has no left arm: losing it is no loss of the pair's.
   const Skeleton oneArm = without(a, "upperarm.L");
   EXPECT_TRUE(
-      lostLimbs(a, 0, oneArm, 0, pairsByName(a, oneArm, [](const std::string& n) { return n; }))
+      limbs(a, oneArm, pairsByName(a, oneArm, [](const std::string& n) { return n; }))
           .empty());
   // The left arm void on one side, the right on the other (the remaining arms swapped).
   const Skeleton b = biped();
@@ -86,9 +96,9 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
     if (n.back() == 'L') return std::string();
     return n.substr(0, n.size() - 1) + "L";
   });
-  EXPECT_TRUE(lostLimbs(a, 0, b, 0, swapped).empty());
+  EXPECT_TRUE(limbs(a, b, swapped).empty());
   // A hand is a chain's tip, not a limb hanging from a fork.
-  EXPECT_TRUE(lostLimbs(a, 0, b, 0, voiding(a, b, {"hand.L"})).empty());
+  EXPECT_TRUE(limbs(a, b, voiding(a, b, {"hand.L"})).empty());
 }
 
 TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
@@ -99,16 +109,16 @@ TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
   auto pairs = pairsByName(a, b, [](const std::string& n) {
     return n == "head" ? std::string("neck2") : n;
   });
-  auto tips = lostTips(a, 0, b, 0, pairs);
-  ASSERT_EQ(tips.size(), 1u);
-  EXPECT_EQ(tips[0], std::make_pair(a.find("head"), b.find("head")));
+  auto found = tips(a, b, pairs);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], std::make_pair(a.find("head"), b.find("head")));
   // A tip lighter than the bone it hangs below is no head.
   b.bones[b.find("head")].partVertices = 5;
-  EXPECT_TRUE(lostTips(a, 0, b, 0, pairs).empty());
+  EXPECT_TRUE(tips(a, b, pairs).empty());
   // Nor one that is tiny beside the leaf (a pincer beside a head).
   b.bones[b.find("head")].partVertices = 20;
   a.bones[a.find("head")].partVertices = 2000;
-  EXPECT_TRUE(lostTips(a, 0, b, 0, pairs).empty());
+  EXPECT_TRUE(tips(a, b, pairs).empty());
 }
 
 // With the defaults (no repairs, which act on what this reports): the 19 broad-set pairs
@@ -125,7 +135,8 @@ TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
     const RigFile& d = characterRig(set[i].target);
     SkeletonCorrespondence m =
         correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, plain);
-    const auto lost = lostLimbs(s.skeleton, s.height, d.skeleton, d.height, m.pairs);
+    const auto lost = lostLimbs(s.skeleton, normaliseSkeleton(s.skeleton, s.height), d.skeleton,
+                                normaliseSkeleton(d.skeleton, d.height), m.pairs);
     const PairScore& p = score.perPair[i];
     if (!p.lost.empty()) {
       ++lossPairs;
