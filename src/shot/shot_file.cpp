@@ -363,15 +363,18 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
     std::string c = r.string(root["correspondence"], "correspondence");
     if (c != "auto") shot.correspondence = r.inputFile(root["correspondence"], "correspondence");
   }
-  if (root["edits"]) {
+  // Keys that steer charmix-correspond: refused beside a correspondence file of the user's.
+  auto automaticOnly = [&](const char* key, const std::string& what) {
     if (!shot.correspondence.empty())
-      r.fail(root["edits"], "edits", "edits apply to an automatic correspondence; edit the correspondence file instead");
+      r.fail(root[key], key,
+             what + " apply to an automatic correspondence; edit the correspondence file instead");
+  };
+  if (root["edits"]) {
+    automaticOnly("edits", "edits");
     shot.edits = r.inputFile(root["edits"], "edits");
   }
   if (root["repair"]) {
-    if (!shot.correspondence.empty())
-      r.fail(root["repair"], "repair",
-             "repairs apply to an automatic correspondence; edit the correspondence file instead");
+    automaticOnly("repair", "repairs");
     shot.repair = r.boolean(root["repair"], "repair");
   }
   if (root["animation"]) readAnimation(r, root["animation"], &shot);
