@@ -78,12 +78,19 @@ RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double restHeight)
 
 /// Per-axis bounding-box mapping of a world point from one bone box to another (§7.1);
 /// `from` and `to` are anything with a head and a frame (a character's or a unified bone).
+/// With `outsideScale` >= 0, only the point's nearest point in `fromBox` is mapped and the
+/// rest of its offset is carried at that scale, rigidly: a linear map extrapolated past
+/// the box magnifies a far joint by the box's stretch.
 template <class From, class To>
-Vec3 mapThroughBoxes(Vec3 p, const From& from, const Box& fromBox, const To& to, const Box& toBox) {
+Vec3 mapThroughBoxes(Vec3 p, const From& from, const Box& fromBox, const To& to, const Box& toBox,
+                     double outsideScale = -1) {
   Vec3 l = transpose(from.frame) * (p - from.head);
   Vec3 cf = fromBox.center(), ct = toBox.center(), ef = fromBox.extents(), et = toBox.extents();
-  Vec3 m{ct.x + (l.x - cf.x) * et.x / ef.x, ct.y + (l.y - cf.y) * et.y / ef.y,
-         ct.z + (l.z - cf.z) * et.z / ef.z};
+  Vec3 m;
+  for (int a = 0; a < 3; ++a) {
+    const double q = outsideScale < 0 ? l[a] : std::clamp(l[a], fromBox.min[a], fromBox.max[a]);
+    m[a] = ct[a] + (q - cf[a]) * et[a] / ef[a] + (l[a] - q) * std::max(outsideScale, 0.0);
+  }
   return to.head + to.frame * m;
 }
 
@@ -192,26 +199,33 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
 
   // --- 2. parents: chains link in order; a group's first bone hangs from the unified
   // bone that ends at its nearest referenced ancestor (source side first).
-  std::map<int, int> srcEnd, dstEnd;  // bone -> unified bone covering its tail
+  // Per bone of each side, the unified bones that reference it: one when it is whole,
+  // the pieces in order along it when it is split against a chain.
+  std::map<int, std::vector<int>> srcPieces, dstPieces;
   for (size_t i = 0; i < made.size(); ++i) {
     const UnifiedBone& k = made[i];
-    if (!k.source.empty() && k.source.to >= 1) srcEnd[k.source.bone] = static_cast<int>(i);
-    if (!k.target.empty() && k.target.to >= 1) dstEnd[k.target.bone] = static_cast<int>(i);
+    if (!k.source.empty()) srcPieces[k.source.bone].push_back(static_cast<int>(i));
+    if (!k.target.empty()) dstPieces[k.target.bone].push_back(static_cast<int>(i));
   }
-  // The nearest ancestor on one side that a unified bone covers to its tail; whether that
-  // bone is whole there (a chain bone or a 1-to-1 pair) or one piece of a split bone.
-  auto nearest = [](const Skeleton& sk, int bone, const std::map<int, int>& end,
-                    const std::vector<UnifiedBone>& bones, bool sourceSide, bool* whole) {
-    for (int p = sk.bones[bone].parent; p >= 0; p = sk.bones[p].parent) {
-      auto it = end.find(p);
-      if (it == end.end()) continue;
-      const BoneRef& r = sourceSide ? bones[it->second].source : bones[it->second].target;
-      *whole = r.from <= 0 && r.to >= 1;
-      return it->second;
-    }
-    *whole = false;
-    return -1;
+  // The unified bone that a bone's nearest referenced ancestor on one side gives it (of a
+  // split ancestor, the piece at its tail), whether that ancestor is whole there (a chain
+  // bone or a 1-to-1 pair), and the ancestor itself.
+  struct Anchor {
+    int unified = -1, bone = -1;
+    bool whole = false;
   };
+  auto nearest = [](const Skeleton& sk, int bone, const std::map<int, std::vector<int>>& pieces,
+                    const std::vector<UnifiedBone>& bones, bool sourceSide) {
+    for (int p = sk.bones[bone].parent; p >= 0; p = sk.bones[p].parent) {
+      auto it = pieces.find(p);
+      if (it == pieces.end()) continue;
+      const BoneRef& r =
+          sourceSide ? bones[it->second.back()].source : bones[it->second.back()].target;
+      return Anchor{it->second.back(), p, it->second.size() == 1 && r.from <= 0 && r.to >= 1};
+    }
+    return Anchor{};
+  };
+  std::vector<Anchor> anchorOf(made.size());
   for (size_t i = 0; i < made.size(); ++i) {
     UnifiedBone& k = made[i];
     if (groupFirst[i] != static_cast<int>(i)) {
@@ -222,11 +236,44 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     // the target's is whole: only the chain side knows which of its bones a limb hangs
     // from (a llama's Body split against the Quaternius knight's Body, Hips, Abdomen,
     // Torso: the knight's legs hang from Body, not from the Torso piece at its end).
-    bool wholeS = false, wholeD = false;
-    const int fromS = k.source.empty() ? -1 : nearest(S, k.source.bone, srcEnd, made, true, &wholeS);
-    const int fromD = k.target.empty() ? -1 : nearest(D, k.target.bone, dstEnd, made, false, &wholeD);
-    k.parent = k.source.empty() ? fromD : fromS;
-    if (fromS >= 0 && !wholeS && fromD >= 0 && wholeD) k.parent = fromD;
+    const Anchor fromS =
+        k.source.empty() ? Anchor{} : nearest(S, k.source.bone, srcPieces, made, true);
+    const Anchor fromD =
+        k.target.empty() ? Anchor{} : nearest(D, k.target.bone, dstPieces, made, false);
+    anchorOf[i] = k.source.empty() ? fromD : fromS;
+    if (fromS.unified >= 0 && !fromS.whole && fromD.unified >= 0 && fromD.whole)
+      anchorOf[i] = fromD;
+    k.parent = anchorOf[i].unified;
+  }
+  // A virtual bone hanging from a split bone rides with the piece its nearest paired
+  // sibling hangs from, not with the tail piece: the horse's Body, split into the
+  // mannequin's hips, spine and chest, keeps its void rear-body and tail spokes beside
+  // the hind legs on hips (on chest they rode up with it and the hind legs came off at
+  // t = 0.3) and its neck spoke beside the forelegs.
+  for (size_t i = 0; i < made.size(); ++i) {
+    UnifiedBone& k = made[i];
+    if (groupFirst[i] != static_cast<int>(i) || k.type != UnifiedType::Virtual ||
+        anchorOf[i].unified < 0 || anchorOf[i].whole)
+      continue;
+    const bool sourceSide = !k.source.empty();
+    const Skeleton& sk = sourceSide ? S : D;
+    const std::map<int, std::vector<int>>& pieces = sourceSide ? srcPieces : dstPieces;
+    const std::vector<int>& on = pieces.at(anchorOf[i].bone);
+    const Vec3 head = sk.bones[sourceSide ? k.source.bone : k.target.bone].head;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < made.size(); ++j) {
+      const UnifiedBone& m = made[j];
+      const BoneRef& r = sourceSide ? m.source : m.target;
+      if (j == i || groupFirst[j] != static_cast<int>(j) || m.type == UnifiedType::Virtual ||
+          r.empty() || std::find(on.begin(), on.end(), m.parent) == on.end() ||
+          nearest(sk, r.bone, pieces, made, sourceSide).bone != anchorOf[i].bone)
+        continue;
+      const double d = length(sk.bones[r.bone].head - head);
+      if (d < best) {
+        best = d;
+        k.parent = m.parent;
+      }
+    }
   }
 
   // --- 3. order: depth-first from the roots, in pair order
@@ -346,13 +393,17 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
         // its parts stay joined to each other and sink into the anchor. A lerp of world
         // positions between the two characters is right only at the ends: where the anchor
         // turns between them (a horse's level Body onto a man's upright hips) the joint
-        // leaves the anchor's surface and the shrinking part floats free.
+        // leaves the anchor's surface and the shrinking part floats free. Past the anchor's
+        // box the joint keeps its offset from the box at common size: extrapolated, the
+        // box's stretch magnified it (the horse's tail-base and rear-body spokes, 1.4 above
+        // its short Body, rose off the hind legs as the Body stretched toward the
+        // mannequin's torso; fox -> horse: 5 solid pieces at t = 0.6-0.9, now 1).
         const Bone& ab = sideBone(*anchor);
         const Box& from = hasSource ? anchor->sourceBox : anchor->targetBox;
-        const Vec3 mh = mapThroughBoxes(h0, ab, from, *anchor, anchor->box);
+        const Vec3 mh = mapThroughBoxes(h0, ab, from, *anchor, anchor->box, own);
         const Vec3 centre = anchor->head + anchor->frame * anchor->box.center();
         head = centre + (mh - centre) * along;
-        dir = mapThroughBoxes(tl0, ab, from, *anchor, anchor->box) - mh;
+        dir = mapThroughBoxes(tl0, ab, from, *anchor, anchor->box, own) - mh;
       } else {
         const Vec3 mh = characterMap(h0, hasSource) * other, mt = characterMap(tl0, hasSource) * other;
         head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);

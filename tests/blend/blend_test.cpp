@@ -9,6 +9,7 @@
 #include "eval/surface_distance.h"
 #include "eval/surface_measures.h"
 #include "io/character_reader.h"
+#include "io/correspondence_json.h"
 #include "io/ply.h"
 #include "io/rig_json.h"
 #include "pose/pose_stage.h"
@@ -170,6 +171,19 @@ testing::SegmentedPair& horseMannequin() {
   return *p;
 }
 
+/// Solid pieces of the rest-pose blend at t, specks included, and how many of them hold at
+/// least a voxel's volume.
+int solidPieces(testing::SegmentedPair& p, double t, const char* what, int* big) {
+  BlendResult r;
+  PlyMesh m = blendRest(p, t, &r);
+  SurfaceComponents pieces = surfaceComponents(surface(m));
+  *big = 0;
+  for (double v : pieces.volumes) *big += v >= r.voxelSize * r.voxelSize * r.voxelSize;
+  std::printf("[ pieces   ] %s t=%.1f: %d solid pieces, %d of at least a voxel\n", what, t,
+              pieces.solids, *big);
+  return pieces.solids;
+}
+
 // Halfway from a horse to a biped the horse's unmatched parts shrink: its tail, its front
 // legs and the IK foot roots beside its legs. They must shrink into the body, not float:
 // carried by their anchor's box mapping, scaled toward its centre, and a foot root (under
@@ -178,15 +192,42 @@ testing::SegmentedPair& horseMannequin() {
 // at least a voxel at t=0.5; world-lerped virtual heads: 21.
 TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
   for (double t : {0.3, 0.5}) {
-    BlendResult r;
-    PlyMesh m = blendRest(horseMannequin(), t, &r);
-    SurfaceComponents pieces = surfaceComponents(surface(m));
     int big = 0;
-    for (double v : pieces.volumes) big += v >= r.voxelSize * r.voxelSize * r.voxelSize;
-    std::printf("[ pieces   ] horse->mannequin t=%.1f: %d solid pieces, %d of at least a voxel\n", t,
-                pieces.solids, big);
+    EXPECT_EQ(solidPieces(horseMannequin(), t, "horse->mannequin", &big), 1) << t;
     EXPECT_EQ(big, 1) << t;
-    EXPECT_EQ(pieces.solids, 1) << t;
+  }
+}
+
+// With --repair the horse's forelegs pair with the mannequin's arms and its Body with the
+// mannequin's hips, spine and chest, so the void spokes of its Body (tail base, rear body,
+// neck base) hang from a split bone. They ride with the piece their nearest paired
+// sibling hangs from (rear body beside the hind legs on hips), and past the Body's short
+// box they keep their offset instead of being stretched with it toward the mannequin's
+// torso: 3-5 solid pieces at t = 0.2-0.7 before, the hind legs cut off.
+TEST(Blend, RepairedHorseIntoMannequinStaysInOnePiece) {
+  static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
+      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb",
+      "--repair"));
+  int armsOnForelegs = 0;
+  for (const CorrespondencePair& q : readCorrespondenceJson(p->correspondence).pairs)
+    armsOnForelegs += q.source == std::vector<std::string>{"FrontLeg.L"} &&
+                      q.target == std::vector<std::string>{"upperarm.l"};
+  ASSERT_EQ(armsOnForelegs, 1);
+  for (double t : {0.3, 0.5}) {
+    int big = 0;
+    EXPECT_EQ(solidPieces(*p, t, "horse->mannequin --repair", &big), 1) << t;
+  }
+}
+
+// The fox's torso against the horse's Body: the horse's rear-body and tail spokes are
+// void and carried through the Body's box. Extrapolated past it they left the hind legs
+// (5 solid pieces at t = 0.6-0.8); kept at their offset from it, one piece.
+TEST(Blend, FoxIntoHorseKeepsItsHindLegsOn) {
+  static std::unique_ptr<testing::SegmentedPair> p =
+      voxelized(testing::makeSegmentedPair("fox/Fox.glb", "quaternius_horse/Horse.gltf"));
+  for (double t : {0.7, 0.8}) {
+    int big = 0;
+    EXPECT_EQ(solidPieces(*p, t, "fox->horse", &big), 1) << t;
   }
 }
 

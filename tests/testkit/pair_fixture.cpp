@@ -10,7 +10,9 @@
 
 namespace charmix::testing {
 
-std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile) {
+std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile,
+                                                 const std::string& targetFile,
+                                                 const std::string& correspondOptions) {
   auto p = std::make_unique<SegmentedPair>();
   const std::string bin = CHARMIX_BIN_DIR, data = std::string(CHARMIX_TEST_DATA) + "/characters/";
   p->sourceRig = p->dir.file("source/rig.json");
@@ -25,7 +27,8 @@ std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile, 
   };
   run(bin + "/charmix-segment " + data + sourceFile + " -o " + p->dir.file("source") + " --no-preview");
   run(bin + "/charmix-segment " + data + targetFile + " -o " + p->dir.file("target") + " --no-preview");
-  run(bin + "/charmix-correspond " + p->sourceRig + " " + p->targetRig + " -o " + p->correspondence);
+  run(bin + "/charmix-correspond " + p->sourceRig + " " + p->targetRig + " -o " +
+      p->correspondence + (correspondOptions.empty() ? "" : " " + correspondOptions));
   return p;
 }
 

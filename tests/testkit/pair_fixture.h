@@ -18,8 +18,11 @@ struct SegmentedPair {
 };
 
 /// Segments `sourceFile` and `targetFile` (paths under tests/data/characters) and runs
-/// charmix-correspond on them. Aborts the test binary on failure (fixture, not a test).
-std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile, const std::string& targetFile);
+/// charmix-correspond on them, with `correspondOptions` (such as "--repair") if given.
+/// Aborts the test binary on failure (fixture, not a test).
+std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile,
+                                                 const std::string& targetFile,
+                                                 const std::string& correspondOptions = "");
 
 /// Segments `input` into `outDir` (no preview) and voxelizes it to `outDir`/parts.vdb at
 /// the default resolution.

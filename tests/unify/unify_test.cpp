@@ -326,6 +326,62 @@ TEST(UnifyScale, ACharacterAgainstItsScaledCopyKeepsItsShape) {
   }
 }
 
+/// A bone for rigs built in memory: head, tail, its parent, and a part box of half-width
+/// `r` about its whole length, in its own frame (y along the bone).
+Bone memoryBone(const char* name, int parent, Vec3 head, Vec3 tail, double r) {
+  Bone b;
+  b.name = name;
+  b.parent = parent;
+  b.head = head;
+  b.tail = tail;
+  b.length = length(tail - head);
+  const Vec3 y = normalize(tail - head);
+  const Vec3 x = std::abs(y.y) > 0.9 ? Vec3{1, 0, 0} : Vec3{0, -1, 0};
+  b.frame = Mat3::fromCols(x, y, cross(x, y));
+  b.part.extend({-r, 0, -r});
+  b.part.extend({r, b.length, r});
+  b.partVertices = 8;
+  return b;
+}
+
+RigFile memoryRig(const char* name, std::vector<Bone> bones) {
+  RigFile rig;
+  rig.name = name;
+  for (size_t i = 0; i < bones.size(); ++i)
+    if (bones[i].parent >= 0) bones[bones[i].parent].children.push_back(static_cast<int>(i));
+  rig.skeleton.bones = std::move(bones);
+  rig.height = 1;
+  rig.bounds.extend({-0.5, 0, -0.5});
+  rig.bounds.extend({0.5, 1, 0.5});
+  return rig;
+}
+
+// A virtual bone whose head lies outside its anchor's box (a spoke beside a thin body
+// bone) keeps its offset from the box when the anchor's box widens, instead of being
+// magnified with it. Source: a (up, half-width 0.1) with v beside it at x = 0.6; target:
+// a alone, half-width 0.4. At t = 0.5 the unified a is 0.25 wide: v's head maps to the
+// box face (0.25) plus the 0.5 beyond it, then shrinks halfway toward the box centre:
+// x = 0.375 (a linear map would give 0.6 * 2.5 / 2 = 0.75).
+TEST(Unify, VirtualJointsPastTheAnchorBoxKeepTheirOffset) {
+  RigFile src = memoryRig("s", {memoryBone("a", -1, {0, 0, 0}, {0, 1, 0}, 0.1),
+                                memoryBone("v", 0, {0.6, 0.5, 0}, {1.0, 0.5, 0}, 0.1)});
+  RigFile dst = memoryRig("d", {memoryBone("a", -1, {0, 0, 0}, {0, 1, 0}, 0.4)});
+  Correspondence c;
+  c.source = {"s", "s/rig.json", 2};
+  c.target = {"d", "d/rig.json", 1};
+  c.pairs = {{"one_to_one", {"a"}, {"a"}, -1}, {"one_to_void", {"v"}, {}, -1}};
+  for (double t : {0.0, 0.5, 1.0}) {
+    UnifiedSkeleton U = buildUnifiedSkeleton(c, src, dst, t, "corr.json");
+    ASSERT_EQ(U.bones.size(), 2u);
+    const UnifiedBone& v = U.bones[1];
+    EXPECT_EQ(v.type, UnifiedType::Virtual);
+    const double want = t == 0 ? 0.6 : t == 0.5 ? 0.375 : 0.0;
+    EXPECT_NEAR(v.head.x, want, 1e-9) << t;
+    EXPECT_NEAR(v.head.y, 0.5, 1e-9) << t;
+    EXPECT_NEAR(v.length, 0.4 * (1 - t), 1e-9) << t;
+  }
+}
+
 // A part of a few coincident vertices (the fox's thighs: six at the knee) has no box to
 // map through: it counts as without geometry and maps through a thin box on its bone,
 // while a small real part keeps its own box.
