@@ -113,13 +113,18 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
     auto absorb = [&](const CorrSkeleton& sk, std::vector<char>& isVoid, const std::vector<char>& keep,
                       bool sourceSide) {
       std::vector<int> pairOf(sk.bones, -1);
+      std::vector<char> fixedBone(sk.bones, 0);
       for (size_t k = 0; k < out.size(); ++k) {
         const BonePair& q = out[k];
         const bool fixed = q.source.size() == 1 && q.target.size() == 1 &&
                            std::find(options.fixedPairs.begin(), options.fixedPairs.end(),
                                      std::make_pair(q.source[0], q.target[0])) != options.fixedPairs.end();
-        if (fixed) continue;  // a user's pair: nothing joins it
-        for (int b : sourceSide ? q.source : q.target) pairOf[b] = int(k);
+        for (int b : sourceSide ? q.source : q.target) {
+          if (fixed)
+            fixedBone[b] = 1;  // a user's pair: nothing joins it
+          else
+            pairOf[b] = int(k);
+        }
       }
       // The void run from `start` down through single void children (not kept void).
       auto voidRun = [&](int start) {
@@ -145,12 +150,18 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
       };
       for (int v = 0; v < sk.bones && options.absorbInteriorRuns; ++v) {
         int p = sk.nodes[v].parent;
-        if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || pairOf[p] < 0) continue;
+        if (!isVoid[v] || keep[v] || p >= sk.bones || isVoid[p] || (pairOf[p] < 0 && !fixedBone[p]))
+          continue;
+        // A parent paired by the user (or the repair) takes nothing, so a run below it
+        // joins the pair below: the fox's forearm takes the horse's FrontUpLeg above
+        // FrontLowLeg when its upper arm is forced onto FrontLeg (left void, the knee
+        // bridge shrank and the leg came apart at t = 0.8: 5 pieces, now 2).
+        const bool parentFixed = fixedBone[p];
         const std::vector<int> run = voidRun(v);
         const size_t ends = sk.nodes[run.back()].children.size();
         if (ends == 0) continue;  // ends in a leaf
-        if (ends >= 2 && !options.absorbForkRuns) continue;
-        if (ends == 1 && sk.nodes[p].children.size() != 1) {
+        if (ends >= 2 && (!options.absorbForkRuns || parentFixed)) continue;
+        if (ends == 1 && (sk.nodes[p].children.size() != 1 || parentFixed)) {
           // The parent forks (the knight's Body: Hips and both legs): the run cannot join
           // its pair without limbs hanging from the middle of a chain, so it joins the
           // pair below, which then starts one-to-chain at the fork (Hips, Abdomen ->

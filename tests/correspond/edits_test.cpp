@@ -58,6 +58,48 @@ TEST(Edits, ForcedVoidStaysVoid) {
   EXPECT_EQ(partnerOf(m, a.find("tail1")), b.find("tail1"));
 }
 
+/// The bones of the pair holding `source`, as "a,b -> c,d" by name.
+std::string pairOf(const SkeletonCorrespondence& m, const Skeleton& a, const Skeleton& b,
+                   const char* source) {
+  for (const BonePair& p : m.pairs)
+    for (int s : p.source)
+      if (a.bones[s].name == source) {
+        std::string r;
+        for (int x : p.source) r += (r.empty() ? "" : ",") + a.bones[x].name;
+        r += " ->";
+        for (int y : p.target) r += " " + b.bones[y].name;
+        return r;
+      }
+  return "?";
+}
+
+// A two-bone arm against a leg with a short knuckle between its long bones (the fox's
+// arm against a Quaternius foreleg): the arm's top forced onto the leg's, the forearm
+// takes the shin and the knuckle between them, which would otherwise stay void with a
+// forced pair above it (nothing joins a user's pair) and part the leg at t near the leg.
+TEST(Edits, VoidBoneBelowAForcedPairJoinsThePairBelow) {
+  Skeleton a = SkeletonBuilder()
+                   .bone("body", "", {0, 1, 0}, {0, 1.5, 0}, 10, 0.2)
+                   .bone("arm1", "body", {0.2, 1.4, 0}, {0.2, 1.0, 0})
+                   .bone("arm2", "arm1", {0.2, 1.0, 0}, {0.2, 0.6, 0})
+                   .bone("hand", "arm2", {0.2, 0.6, 0}, {0.2, 0.5, 0})
+                   .build();
+  Skeleton b = SkeletonBuilder()
+                   .bone("body", "", {0, 1, 0}, {0, 1.5, 0}, 10, 0.2)
+                   .bone("leg1", "body", {0.2, 1.4, 0}, {0.2, 1.0, 0})
+                   .bone("knuckle", "leg1", {0.2, 1.0, 0}, {0.2, 0.95, 0})
+                   .bone("leg2", "knuckle", {0.2, 0.95, 0}, {0.2, 0.55, 0})
+                   .bone("hoof", "leg2", {0.2, 0.55, 0}, {0.2, 0.45, 0})
+                   .build();
+  SkeletonCorrespondence free = correspondSkeletons(a, 0, b, 0, CostSettings{});
+  EXPECT_EQ(pairOf(free, a, b, "arm1"), "arm1 -> leg1 knuckle");
+  EXPECT_EQ(pairOf(free, a, b, "arm2"), "arm2 -> leg2");
+  MatchConstraints c = resolveEdits(edits({{"arm1", "leg1"}}), a, b);
+  SkeletonCorrespondence m = correspondSkeletons(a, 0, b, 0, CostSettings{}, c);
+  EXPECT_EQ(pairOf(m, a, b, "arm1"), "arm1 -> leg1");
+  EXPECT_EQ(pairOf(m, a, b, "arm2"), "arm2 -> knuckle leg2");
+}
+
 TEST(Edits, UnknownBoneIsRefusedByName) {
   Skeleton a = biped(), b = biped();
   std::string msg = refusal(edits({{"wing.L", "head"}}), a, b);
