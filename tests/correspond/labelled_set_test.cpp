@@ -54,7 +54,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
 }
 
 // With CostSettings::repairLostLimbs and repairLostTips (charmix-correspond --repair):
-// measured 15/21 (97.5%) and 58/110 (93.9%), no part lost on both sides in either set;
+// measured 16/21 (97.7%) and 62/110 (94.0%), no part lost on both sides in either set;
 // the pairs fully right without them stay right.
 TEST(LabelledSet, RepairsKeepEveryPart) {
   CostSettings repair;
@@ -71,7 +71,7 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
       if (plain.perPair[i].fullyRight()) {
         EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
       }
-    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 15 : 58) << folder;
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 16 : 62) << folder;
   }
 }
 
