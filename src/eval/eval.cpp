@@ -72,6 +72,7 @@ nlohmann::ordered_json shapeJson(const ShapeReport& s) {
   j["volume"] = s.volume;
   j["components"] = s.components.total;
   j["solid_components"] = s.components.solids;
+  j["solid_components_of_a_voxel"] = s.solidsOfAVoxel;
   j["inner_pockets"] = s.components.pockets;
   std::vector<double> top(
       s.components.volumes.begin(),
@@ -150,9 +151,17 @@ EvalReport runEval(const EvalSettings& s) {
       r.voxelSizeFrom = "1/128 of the largest extent";
       if (!(r.voxelSize > 0)) throw InputError(s.a, "vertex", "the surfaces have no extent");
     }
+    auto countSolids = [&](ShapeReport& shape) {
+      const double v = r.voxelSize * r.voxelSize * r.voxelSize;
+      shape.solidsOfAVoxel = static_cast<int>(std::count_if(shape.components.volumes.begin(),
+                                                            shape.components.volumes.end(),
+                                                            [v](double x) { return x >= v; }));
+    };
     r.shapeA = measureShape(*a);
+    countSolids(*r.shapeA);
     if (b) {
       r.shapeB = measureShape(*b);
+      countSolids(*r.shapeB);
       if (s.dropPockets)
         r.distance = chamferDistance(withoutPockets(*a, &r.pocketsDroppedA),
                                      withoutPockets(*b, &r.pocketsDroppedB), s.samples);
@@ -250,6 +259,9 @@ std::string evalTable(const EvalReport& r) {
         "components", [](const ShapeReport& s) { return double(s.components.total); }, "%.0f");
     both(
         "  solid", [](const ShapeReport& s) { return double(s.components.solids); }, "%.0f");
+    both(
+        "    of a voxel or more", [](const ShapeReport& s) { return double(s.solidsOfAVoxel); },
+        "%.0f");
     both(
         "  inner pockets", [](const ShapeReport& s) { return double(s.components.pockets); },
         "%.0f");

@@ -47,6 +47,9 @@ struct ShapeReport {
   int vertices = 0, triangles = 0;
   double area = 0, volume = 0;  ///< world units squared / cubed
   SurfaceComponents components;
+  /// Solid pieces enclosing at least a voxel's volume (the report's voxel size): the
+  /// pieces a viewer sees, without the specks that meshing leaves.
+  int solidsOfAVoxel = 0;
 };
 
 struct EvalReport {

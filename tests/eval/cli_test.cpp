@@ -123,6 +123,30 @@ TEST(EvalCli, ScalesBringTwoSizesOfOneShapeTogether) {
   EXPECT_NE(err.find("--scale-a"), std::string::npos) << err;
 }
 
+// A body and a speck beside it: both solid pieces, but only the body encloses a voxel.
+TEST(EvalCli, CountsTheSolidPiecesOfAVoxelOrMore) {
+  testing::TempDir dir;
+  PlyMesh m;
+  testing::icosphere({0, 0, 0}, 1.0, 5, &m.positions, &m.triangles);
+  std::vector<Vec3> speck;
+  std::vector<std::array<int, 3>> tris;
+  testing::icosphere({3, 0, 0}, 0.04, 3, &speck, &tris);  // 2.7e-4 against a voxel's 1e-3
+  const int base = static_cast<int>(m.positions.size());
+  m.positions.insert(m.positions.end(), speck.begin(), speck.end());
+  for (auto t : tris) m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  writePly(dir.file("two.ply"), m, "body and speck");
+  std::string out, err;
+  ASSERT_EQ(testing::runCommand(kEval + " --a " + dir.file("two.ply") + " --voxel-size 0.1 -o " +
+                                    dir.file("r.json"),
+                                &out, &err),
+            0)
+      << err;
+  nlohmann::json j = readJson(dir.file("r.json"));
+  EXPECT_EQ(j["a"]["solid_components"], 2);
+  EXPECT_EQ(j["a"]["solid_components_of_a_voxel"], 1);
+  EXPECT_NE(out.find("of a voxel or more"), std::string::npos) << out;
+}
+
 TEST(EvalCli, LevelSetAgainstMeshUsesTheGridsVoxels) {
   testing::TempDir dir;
   writeSphereLevelSet(dir.file("s.vdb"), 0.8, 0.04);
