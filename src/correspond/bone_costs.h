@@ -343,16 +343,18 @@ struct CostSettings {
   /// and a Quaternius animal's forelegs, which hang from its Body beside the neck base)
   /// are forced into those pairs and the rest re-solved, as the user's edits would be,
   /// unless that moves a limb it did not name. Measured with repairLostTips (issue set |
-  /// broad set): both on 15/21 (97.5%) lost 0 | 58/110 (93.9%) lost 0, against 14/21
-  /// (97.7%) lost 6 | 50/110 (93.9%) lost 35 off; limbs only 14/21 (97.2%) lost 0 | 50/110
+  /// broad set): both on 16/21 (97.7%) lost 0 | 62/110 (94.0%) lost 0 (15/21 | 58/110
+  /// before bulky midline runs stayed void in groupVoidChains), against 14/21 (97.7%)
+  /// lost 6 | 50/110 (93.9%) lost 35 off; limbs only 14/21 (97.2%) lost 0 | 50/110
   /// (93.4%) lost 0 (the neck then takes the Quaternius Shoulders and their head goes
   /// void, which the tip repair undoes). Off by default all the same: the labels' answer
   /// voids the Quaternius torso spokes (Shoulders, Back, Hips-Torso, 0.47 of the horse's
-  /// part volume), and the horse's forelegs, paired with the mannequin's arms, lose the
-  /// chest they hang from: the in-between falls apart (Blend.HorseIntoMannequinStaysInOnePiece:
-  /// 3 and 4 pieces of at least a voxel at t = 0.3 and 0.5, the forelegs apart; limbs only
-  /// the same; 1 off). The rig is better (posing the in-between's arms moves the horse's
-  /// forelegs); the blend is not.
+  /// part volume), and the blend pays for it. The horse -> mannequin in-between, which
+  /// fell apart at the forelegs (3 and 4 pieces at t = 0.3 and 0.5), now holds (the
+  /// virtual-bone rules of buildUnifiedSkeleton), but over 11 steps of t on the 13 pairs of
+  /// scripts/pieces-report the rest blends hold 300 solid pieces of a voxel with it
+  /// against 278 without. The rig is better (posing the in-between's arms moves the
+  /// horse's forelegs).
   /// `charmix-correspond --repair` turns both on.
   bool repairLostLimbs = false;
   /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the

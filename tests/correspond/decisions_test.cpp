@@ -120,7 +120,8 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"skipped bones free of the volume term",
        [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
-      // Off by default for the blend: the repaired horse -> mannequin falls apart.
+      // Off by default for the blend: with them the 13 rest blends of
+      // scripts/pieces-report come apart more (see CostSettings::repairLostLimbs).
       {"repair lost limbs and tips",
        [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
       {"repair lost limbs", [](CostSettings& c) { c.repairLostLimbs = true; }, false},
