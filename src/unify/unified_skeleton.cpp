@@ -25,6 +25,14 @@ Box mappingBox(const Bone& b, double restHeight) {
     box.min = {0, 0, 0};
     box.max = {0, b.length, 0};
   }
+  // The box starts at the bone's head, the joint the part hangs from, so that the mapping
+  // takes joint to joint. The vertex box can start well below it: a low-poly shin's long
+  // triangles reach the knee from vertices 0.56 of the way down the llama's lower leg,
+  // and mapped from there onto the robot's lower arm (whose part starts at its elbow) the
+  // in-between's knee opened (llama -> robot: 57 solid pieces over 11 steps of t, now 47;
+  // 13 pairs of scripts/pieces-report: 278, now 260). Reaching the tail as well gained
+  // on the fox -> horse (21 -> 13) but split the horse <-> mannequin ones (11 -> 12 each).
+  if (hasPartGeometry(b, restHeight)) box.min.y = std::min(box.min.y, 0.0);
   for (int a = 0; a < 3; ++a) {
     double e = box.max[a] - box.min[a];
     if (e < minExtent) {

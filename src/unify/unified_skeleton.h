@@ -22,9 +22,10 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
                                      const RigFile& target, double t,
                                      const std::string& correspondenceFile);
 
-/// A character's bone box used for mapping: parts without geometry (hasPartGeometry)
-/// become a thin box about the bone axis, and every extent is at least 1e-3 of the rest
-/// height (bounding-box mapping divides by it).
+/// A character's bone box used for mapping: the part's vertex box, reaching back along y
+/// to the bone's head; parts without geometry (hasPartGeometry) become a thin box about
+/// the bone axis, and every extent is at least 1e-3 of the rest height (bounding-box
+/// mapping divides by it).
 Box mappingBox(const Bone& bone, double restHeight);
 
 }  // namespace charmix

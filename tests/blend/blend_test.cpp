@@ -231,6 +231,20 @@ TEST(Blend, FoxIntoHorseKeepsItsHindLegsOn) {
   }
 }
 
+// The KayKit knight's legs against the llama's forelegs, whose lower-leg part has its
+// vertices only from 0.56 of the way down the bone (the shin's long triangles reach the
+// knee). Mapped from its vertex box, that part started far below the in-between's knee
+// and the feet came off (3 solid pieces at t = 0.4-0.8); from a box that reaches back to
+// the knee, one.
+TEST(Blend, KnightIntoLlamaKeepsItsFeetOn) {
+  static std::unique_ptr<testing::SegmentedPair> p = voxelized(
+      testing::makeSegmentedPair("kaykit_knight/Knight.glb", "quaternius_llama/Llama.gltf"));
+  for (double t : {0.5, 0.7}) {
+    int big = 0;
+    EXPECT_EQ(solidPieces(*p, t, "kaykit_knight->llama", &big), 1) << t;
+  }
+}
+
 /// Mean of the vertex-to-surface distances both ways (world units).
 double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
   EvalSurface sa = surface(a), sb = surface(b);

@@ -400,7 +400,8 @@ TEST(MappingBox, PointPartsMapThroughTheBoneAxis) {
   EXPECT_TRUE(hasPartGeometry(b, 10.0));
   m = mappingBox(b, 10.0);
   EXPECT_NEAR(m.center().x, 0.3, 1e-12);
-  EXPECT_NEAR(m.min.y, 1.9, 1e-12);
+  EXPECT_NEAR(m.min.y, 0.0, 1e-12);  // reaches back to the joint it hangs from
+  EXPECT_NEAR(m.max.y, 1.95, 1e-12);
   b.partVertices = 0;
   EXPECT_FALSE(hasPartGeometry(b, 10.0));
 }
