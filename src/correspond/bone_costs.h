@@ -352,8 +352,8 @@ struct CostSettings {
   /// part volume), and the blend pays for it. The horse -> mannequin in-between, which
   /// fell apart at the forelegs (3 and 4 pieces at t = 0.3 and 0.5), now holds (the
   /// virtual-bone rules of buildUnifiedSkeleton), but over 11 steps of t on the 13 pairs of
-  /// scripts/pieces-report the rest blends hold 300 solid pieces of a voxel with it
-  /// against 278 without. The rig is better (posing the in-between's arms moves the
+  /// scripts/pieces-report the rest blends hold 296 solid pieces of a voxel with it
+  /// against 260 without. The rig is better (posing the in-between's arms moves the
   /// horse's forelegs).
   /// `charmix-correspond --repair` turns both on.
   bool repairLostLimbs = false;
