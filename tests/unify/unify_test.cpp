@@ -382,6 +382,34 @@ TEST(Unify, VirtualJointsPastTheAnchorBoxKeepTheirOffset) {
   }
 }
 
+// A single bone split against a chain (a hub's body against hips, spine, chest): its void
+// spoke hangs from the piece its paired sibling hangs from (the leg, on hips), not from
+// the tail piece, where it would ride up with the chest away from the leg.
+TEST(Unify, VoidSpokeOfASplitBoneHangsWhereItsSiblingDoes) {
+  RigFile src = memoryRig("s", {memoryBone("body", -1, {0, 1, 0}, {0, 1.5, 0}, 0.2),
+                                memoryBone("leg", 0, {0.2, 1, 0}, {0.2, 0, 0}, 0.05),
+                                memoryBone("spoke", 0, {0, 1.1, -0.3}, {0, 1.1, -0.8}, 0.1)});
+  RigFile dst = memoryRig("d", {memoryBone("hips", -1, {0, 1, 0}, {0, 1.2, 0}, 0.2),
+                                memoryBone("spine", 0, {0, 1.2, 0}, {0, 1.4, 0}, 0.2),
+                                memoryBone("chest", 1, {0, 1.4, 0}, {0, 1.6, 0}, 0.2),
+                                memoryBone("thigh", 0, {0.2, 1, 0}, {0.2, 0, 0}, 0.05)});
+  Correspondence c;
+  c.source = {"s", "s/rig.json", 3};
+  c.target = {"d", "d/rig.json", 4};
+  c.pairs = {{"one_to_many", {"body"}, {"hips", "spine", "chest"}, -1},
+             {"one_to_one", {"leg"}, {"thigh"}, -1},
+             {"one_to_void", {"spoke"}, {}, -1}};
+  UnifiedSkeleton U = buildUnifiedSkeleton(c, src, dst, 0.5, "corr.json");
+  auto parentOf = [&](const std::string& name) -> std::string {
+    for (const UnifiedBone& k : U.bones)
+      if (k.name == name) return k.parent >= 0 ? U.bones[k.parent].name : "";
+    return "?";
+  };
+  EXPECT_EQ(parentOf("leg"), "hips");
+  EXPECT_EQ(parentOf("spoke"), "hips");
+  EXPECT_EQ(parentOf("chest"), "spine");
+}
+
 // A part of a few coincident vertices (the fox's thighs: six at the knee) has no box to
 // map through: it counts as without geometry and maps through a thin box on its bone,
 // while a small real part keeps its own box.
