@@ -86,18 +86,18 @@ RefGeometry refGeometry(const Skeleton& sk, const BoneRef& r, double restHeight)
 
 /// Per-axis bounding-box mapping of a world point from one bone box to another (§7.1);
 /// `from` and `to` are anything with a head and a frame (a character's or a unified bone).
-/// With `outsideScale` >= 0, only the point's nearest point in `fromBox` is mapped and the
-/// rest of its offset is carried at that scale, rigidly: a linear map extrapolated past
-/// the box magnifies a far joint by the box's stretch.
+/// Only the point's nearest point in `fromBox` is mapped; the rest of its offset is
+/// carried rigidly at `outsideScale`: a linear map extrapolated past the box magnifies a
+/// far joint by the box's stretch.
 template <class From, class To>
 Vec3 mapThroughBoxes(Vec3 p, const From& from, const Box& fromBox, const To& to, const Box& toBox,
-                     double outsideScale = -1) {
+                     double outsideScale) {
   Vec3 l = transpose(from.frame) * (p - from.head);
   Vec3 cf = fromBox.center(), ct = toBox.center(), ef = fromBox.extents(), et = toBox.extents();
   Vec3 m;
   for (int a = 0; a < 3; ++a) {
-    const double q = outsideScale < 0 ? l[a] : std::clamp(l[a], fromBox.min[a], fromBox.max[a]);
-    m[a] = ct[a] + (q - cf[a]) * et[a] / ef[a] + (l[a] - q) * std::max(outsideScale, 0.0);
+    const double q = std::clamp(l[a], fromBox.min[a], fromBox.max[a]);
+    m[a] = ct[a] + (q - cf[a]) * et[a] / ef[a] + (l[a] - q) * outsideScale;
   }
   return to.head + to.frame * m;
 }
@@ -233,7 +233,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     }
     return Anchor{};
   };
-  std::vector<Anchor> anchorOf(made.size());
+  std::vector<Anchor> anchorS(made.size()), anchorD(made.size());  // first bones of groups
   for (size_t i = 0; i < made.size(); ++i) {
     UnifiedBone& k = made[i];
     if (groupFirst[i] != static_cast<int>(i)) {
@@ -244,14 +244,12 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     // the target's is whole: only the chain side knows which of its bones a limb hangs
     // from (a llama's Body split against the Quaternius knight's Body, Hips, Abdomen,
     // Torso: the knight's legs hang from Body, not from the Torso piece at its end).
-    const Anchor fromS =
-        k.source.empty() ? Anchor{} : nearest(S, k.source.bone, srcPieces, made, true);
-    const Anchor fromD =
-        k.target.empty() ? Anchor{} : nearest(D, k.target.bone, dstPieces, made, false);
-    anchorOf[i] = k.source.empty() ? fromD : fromS;
+    if (!k.source.empty()) anchorS[i] = nearest(S, k.source.bone, srcPieces, made, true);
+    if (!k.target.empty()) anchorD[i] = nearest(D, k.target.bone, dstPieces, made, false);
+    const Anchor &fromS = anchorS[i], &fromD = anchorD[i];
+    k.parent = k.source.empty() ? fromD.unified : fromS.unified;
     if (fromS.unified >= 0 && !fromS.whole && fromD.unified >= 0 && fromD.whole)
-      anchorOf[i] = fromD;
-    k.parent = anchorOf[i].unified;
+      k.parent = fromD.unified;
   }
   // A virtual bone hanging from a split bone rides with the piece its nearest paired
   // sibling hangs from, not with the tail piece: the horse's Body, split into the
@@ -260,21 +258,20 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
   // t = 0.3) and its neck spoke beside the forelegs.
   for (size_t i = 0; i < made.size(); ++i) {
     UnifiedBone& k = made[i];
-    if (groupFirst[i] != static_cast<int>(i) || k.type != UnifiedType::Virtual ||
-        anchorOf[i].unified < 0 || anchorOf[i].whole)
-      continue;
+    if (groupFirst[i] != static_cast<int>(i) || k.type != UnifiedType::Virtual) continue;
     const bool sourceSide = !k.source.empty();
+    const std::vector<Anchor>& anchors = sourceSide ? anchorS : anchorD;
+    if (anchors[i].unified < 0 || anchors[i].whole) continue;
     const Skeleton& sk = sourceSide ? S : D;
-    const std::map<int, std::vector<int>>& pieces = sourceSide ? srcPieces : dstPieces;
-    const std::vector<int>& on = pieces.at(anchorOf[i].bone);
+    const std::vector<int>& on = (sourceSide ? srcPieces : dstPieces).at(anchors[i].bone);
     const Vec3 head = sk.bones[sourceSide ? k.source.bone : k.target.bone].head;
     double best = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < made.size(); ++j) {
       const UnifiedBone& m = made[j];
       const BoneRef& r = sourceSide ? m.source : m.target;
       if (j == i || groupFirst[j] != static_cast<int>(j) || m.type == UnifiedType::Virtual ||
-          r.empty() || std::find(on.begin(), on.end(), m.parent) == on.end() ||
-          nearest(sk, r.bone, pieces, made, sourceSide).bone != anchorOf[i].bone)
+          r.empty() || anchors[j].bone != anchors[i].bone ||
+          std::find(on.begin(), on.end(), m.parent) == on.end())
         continue;
       const double d = length(sk.bones[r.bone].head - head);
       if (d < best) {

@@ -4,6 +4,7 @@
 
 #include "core/errors.h"
 #include "correspond/edit_constraints.h"
+#include "correspond/labelled_set.h"
 #include "correspond/skeleton_correspondence.h"
 #include "correspond/test_skeletons.h"
 #include "io/correspondence_edits.h"
@@ -59,17 +60,10 @@ TEST(Edits, ForcedVoidStaysVoid) {
 }
 
 /// The bones of the pair holding `source`, as "a,b -> c,d" by name.
-std::string pairOf(const SkeletonCorrespondence& m, const Skeleton& a, const Skeleton& b,
-                   const char* source) {
+std::string pairOf(const SkeletonCorrespondence& m, const Skeleton& a, const Skeleton& b, const char* source) {
   for (const BonePair& p : m.pairs)
     for (int s : p.source)
-      if (a.bones[s].name == source) {
-        std::string r;
-        for (int x : p.source) r += (r.empty() ? "" : ",") + a.bones[x].name;
-        r += " ->";
-        for (int y : p.target) r += " " + b.bones[y].name;
-        return r;
-      }
+      if (a.bones[s].name == source) return boneNames(a, p.source) + " -> " + boneNames(b, p.target);
   return "?";
 }
 
@@ -92,12 +86,12 @@ TEST(Edits, VoidBoneBelowAForcedPairJoinsThePairBelow) {
                    .bone("hoof", "leg2", {0.2, 0.55, 0}, {0.2, 0.45, 0})
                    .build();
   SkeletonCorrespondence free = correspondSkeletons(a, 0, b, 0, CostSettings{});
-  EXPECT_EQ(pairOf(free, a, b, "arm1"), "arm1 -> leg1 knuckle");
+  EXPECT_EQ(pairOf(free, a, b, "arm1"), "arm1 -> leg1,knuckle");
   EXPECT_EQ(pairOf(free, a, b, "arm2"), "arm2 -> leg2");
   MatchConstraints c = resolveEdits(edits({{"arm1", "leg1"}}), a, b);
   SkeletonCorrespondence m = correspondSkeletons(a, 0, b, 0, CostSettings{}, c);
   EXPECT_EQ(pairOf(m, a, b, "arm1"), "arm1 -> leg1");
-  EXPECT_EQ(pairOf(m, a, b, "arm2"), "arm2 -> knuckle leg2");
+  EXPECT_EQ(pairOf(m, a, b, "arm2"), "arm2 -> knuckle,leg2");
 }
 
 TEST(Edits, UnknownBoneIsRefusedByName) {
