@@ -1,5 +1,7 @@
 #include "correspond/bone_costs.h"
 
+#include "correspond/lost_limbs.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -76,6 +78,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     Vec3 dir = normalize(b.tail - b.head);
     Mat3 parentFrame = b.parent >= 0 ? sk.bones[b.parent].frame : Mat3{};
     n.direction = transpose(parentFrame) * dir;
+    n.worldDirection = dir;
   }
   // The spine frame: X stays left-right; Y runs along the body.
   Vec3 top{0, 1, 0};
@@ -253,6 +256,9 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   }
   if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
   const bool limbRoot = s_.directionSkipsLimbRoots && limbTop;
+  if (limbTop && s_.midlineSpokeDirectionWeight > 0 && (terms & kDirectionTerm) &&
+      isSpoke(src_, s) && isSpoke(dst_, d))
+    c += s_.midlineSpokeDirectionWeight * (1 - dot(a.worldDirection, b.worldDirection));
   if (s_.parentDirection && (terms & kDirectionTerm) && !limbRoot) {
     double la = length(a.direction), lb = length(b.direction);
     if (la > 0 && lb > 0) c += 1 - dot(a.direction, b.direction) / (la * lb);

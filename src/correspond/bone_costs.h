@@ -31,6 +31,7 @@ struct CorrSkeleton {
     Vec3 headInSpineFrame;
     double length = 0;          ///< normalised length (length / height)
     Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
+    Vec3 worldDirection;        ///< unit head→tail in world axes (0 if none)
     /// Where the bone's middle lies along the bones from the body root's head to the far
     /// end of its longest path down (0 at the body root's head, 1 at that leaf's tail);
     /// 0 for bones not under the body root.
@@ -312,6 +313,31 @@ struct CostSettings {
   /// whole term off 13/21 (97.1%) | 44/110 (94.7%) lost 28, and it regroups the demo's
   /// fox legs. Before forks were flattened: 14/21 (94.5%), 43/110 (89.4%).
   bool directionSkipsLimbRoots = true;
+  /// A limb's first bone on the midline (a spoke: a neck, a tail, a Quaternius Back or
+  /// Hips-Torso stub) pays this times 1 − cos of the two bones' world directions when
+  /// it pairs with another, except at the body roots (a biped's pelvis bone points up, the
+  /// Quaternius knight's Body down). The parent-direction term skips limb roots, and in
+  /// world axes a tail (back and down) and a Quaternius Back (up, into the rump) point
+  /// apart (cos −0.55 for the fox's tail), where the fox's tail and the horse's Tail1 agree
+  /// (0.71). World axes, not the spine frame: that turns a quadruped's body axis onto a
+  /// biped's up, and a biped's neck then pairs with the Quaternius Hips-Torso (forward)
+  /// rather than the neck base (up and forward): 16/21 with repairs, the Quaternius
+  /// knight -> llama lost. Measured (issue set | broad set; with both repairs, then
+  /// without): 1.75 18/21 (99.0%) | 66/110 (94.7%) lost 0 | 0, and 14/21 (98.3%) lost 4 |
+  /// 50/110 (94.1%) lost 31; 0 16/21 (98.0%) | 62/110 (94.0%), and 14/21 (97.7%) lost 6 |
+  /// 50/110 (93.9%) lost 35; 1 16/21 | 62/110; 1.25 17/21 | 64/110; 1.5 and 2 18/21 |
+  /// 66/110 (99.0%, 98.0% of bones); 2.5 16/21 | 64/110; 3 15/21 | 58/110. A narrow
+  /// plateau: 1.75 is its middle.
+  double midlineSpokeDirectionWeight = 1.75;
+  /// Two midline spokes that point apart (world directions, cosine < 0) do not pair
+  /// through Algorithm 1's chain assignment, which otherwise pairs every void chain under
+  /// a pair with one of the other side (the fox's tail with the llama's tail-less Back, a
+  /// rump bone pointing up), nor are they reported as a lost limb pair (the fox's tail
+  /// and the llama's Hips-Torso, pointing forward). Such a chain stays void. Measured
+  /// with both repairs: on 18/21 | 66/110, off 17/21 (98.6%) | 64/110 (94.5%) (the fox's
+  /// tail takes the llama's Back); without repairs the same pairs are right either way
+  /// (98.3% | 94.1% of bones on, 98.0% | 94.0% off).
+  bool opposedSpokesStayApart = true;
   /// Not pairing a bone (voiding it, or skipping it while its children are matched) also
   /// costs this times its part's share of all parts' box volume (Node::volumeShare): a
   /// head or a torso is dear to lose, a helper bone without geometry free. Without it,
@@ -361,6 +387,17 @@ struct CostSettings {
   /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:
   /// 14/21 (97.7%) lost 6 | 54/110 (94.1%) lost 35.
   bool repairLostTips = false;
+  /// With repairLostLimbs: a forced limb pair (a, b) needs a's parent paired at or above
+  /// b's parent. A bone that was paired with a's parent and hangs from b's parent, beside
+  /// the limb (the horse's Shoulders, paired with the fox's Spine02 above its arms, which
+  /// are now forced onto forelegs hanging from Body), loses its partner's role: it is kept
+  /// void in the re-solve instead of moving down onto the fox's neck (and the same the
+  /// other way round). The labels keep the Quaternius Shoulders with the torso. Measured
+  /// with both repairs and the other defaults: on 18/21 | 66/110, off 16/21 (98.6%) |
+  /// 62/110 (94.4%); voiding every such partner, not only the limb's siblings (at spoke
+  /// direction weight 2), 18/21 | 64/110: CesiumMan <-> llama then void the llama's Neck,
+  /// paired with the chest above the arms.
+  bool repairVoidsDisplacedPartners = true;
   /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
   /// targets beside the body under a floor bone, the spider's detached leg IK roots)
   /// pair only with satellites of the other skeleton whose limb corresponds: each is

@@ -89,6 +89,10 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
     }
     for (size_t i = 0; i < sc.size(); ++i) {
       if (match[i] < 0 || m.at(int(i), match[i]) >= kForbidden) continue;
+      // Pairs are chosen as Algorithm 1 chooses them, then opposed spokes are left void
+      // (forbidding them up front would hand the fox's tail a hind leg instead).
+      if (options.opposedSpokesStayVoid && opposedSpokes(src, sc[i][0], dst, dc[match[i]][0]))
+        continue;
       std::vector<int> a = sc[i], b = dc[match[i]];
       for (int x : a) freeS[x] = voidS[x] = 0;
       for (int y : b) freeD[y] = voidD[y] = 0;

@@ -36,6 +36,9 @@ struct ChainGroupingOptions {
   /// void (a chain pair only where its cost is below both chains' void costs, given by
   /// `chainVoidCost(top, fromSource)`) instead of Algorithm 1's plain assignment.
   std::function<double(int, bool)> chainVoidCost;
+  /// Chains whose tops are spokes pointing apart (opposedSpokes) stay void instead of
+  /// pairing (CostSettings::opposedSpokesStayApart).
+  bool opposedSpokesStayVoid = false;
   /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
   std::vector<std::pair<int, int>> fixedPairs;
 };

@@ -79,9 +79,19 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
 
 int sideOfMidline(const CorrSkeleton& c, int i) { return side(c.nodes[i].headInSpineFrame.x); }
 
+bool isSpoke(const CorrSkeleton& c, int i) {
+  return i < c.bones && c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
+         sideOfMidline(c, i) == 0;
+}
+
+bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d) {
+  return isSpoke(S, s) && isSpoke(D, d) &&
+         dot(S.nodes[s].worldDirection, D.nodes[d].worldDirection) < 0;
+}
+
 std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSkeleton& S,
                                            const Skeleton& target, const CorrSkeleton& D,
-                                           const std::vector<BonePair>& pairs) {
+                                           const std::vector<BonePair>& pairs, bool opposedApart) {
   const std::vector<int> pairOfS = pairOfBones(source.size(), pairs, true);
   const std::vector<int> pairOfD = pairOfBones(target.size(), pairs, false);
   const std::vector<Limb> a = voidLimbs(source, S, voidBones(source.size(), pairs, true));
@@ -103,7 +113,8 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSke
           std::max(a[i].length, b[j].length) / std::max(1e-9, std::min(a[i].length, b[j].length));
       const bool ok = ps >= 0 && pd >= 0 && side(x.x) == side(y.x) && side(x.y) == side(y.y) &&
                       length(x - y) <= kFarthest && ratio <= kLengthRatio &&
-                      (pairAbove(ps, pd) || pairAbove(pd, ps));
+                      (pairAbove(ps, pd) || pairAbove(pd, ps)) &&
+                      !(opposedApart && opposedSpokes(S, a[i].top, D, b[j].top));
       m.at(int(i), int(j)) = ok ? length(x - y) : kForbidden;
     }
   const VoidAssignment r = solveWithVoid(m, std::vector<double>(a.size(), kFarthest),

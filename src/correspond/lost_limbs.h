@@ -18,6 +18,14 @@ namespace charmix {
 /// 0.038 or more off it).
 int sideOfMidline(const CorrSkeleton& c, int i);
 
+/// Whether bone `i` is a spoke: on the midline, under the body root and not the body root
+/// itself (a neck, a tail, a spine; see CostSettings::midlineSpokeDirectionWeight).
+bool isSpoke(const CorrSkeleton& c, int i);
+
+/// Whether source bone `s` and target bone `d` are spokes that point apart: world
+/// directions at more than 90° (a tail and a bone pointing up into the rump, or forward).
+bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d);
+
 /// Pairs (source limb top, target limb top), one per limb both characters lose. A limb
 /// top is a bone under the body root (not an IK satellite beside it) hanging from a fork
 /// (not the tip of a chain the other side is shorter by), void with its whole subtree,
@@ -27,9 +35,11 @@ int sideOfMidline(const CorrSkeleton& c, int i);
 /// of each other (`S`, `D`: the skeletons normalised by normaliseSkeleton), their chain
 /// lengths differ by at most 2.5 times, and the pairs holding their parents lie on one
 /// path in both hierarchies, so that the edit `source top -> target top` can be honoured.
+/// With `opposedApart`, spokes that point apart (opposedSpokes) are not reported.
 std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSkeleton& S,
                                            const Skeleton& target, const CorrSkeleton& D,
-                                           const std::vector<BonePair>& pairs);
+                                           const std::vector<BonePair>& pairs,
+                                           bool opposedApart = true);
 
 /// Pairs (source bone, target bone) that would keep a lost tip: a leaf on the midline,
 /// paired one-to-one with a midline bone of the other side whose whole subtree is void

@@ -55,6 +55,16 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
   return out;
 }
 
+/// The bones paired with `bone` (of the source side when `fromSource`), or none.
+std::vector<int> partnersOf(const std::vector<BonePair>& pairs, int bone, bool fromSource) {
+  for (const BonePair& q : pairs) {
+    const std::vector<int>& mine = fromSource ? q.source : q.target;
+    if (std::find(mine.begin(), mine.end(), bone) != mine.end())
+      return fromSource ? q.target : q.source;
+  }
+  return {};
+}
+
 bool onOnePath(const Skeleton& sk, int a, int b) {
   return a == b || sk.isAncestor(a, b) || sk.isAncestor(b, a);
 }
@@ -162,6 +172,7 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.absorbForkRuns = settings.absorbForkRuns;
   grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;
+  grouping.opposedSpokesStayVoid = settings.opposedSpokesStayApart;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);
@@ -214,7 +225,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   for (int round = 0; round < kRepairRounds && out.feasible && !override.pair; ++round) {
     std::vector<std::pair<int, int>> repairs;
     if (settings.repairLostLimbs)
-      repairs = lostLimbs(source, s, target, d, out.pairs);
+      repairs = lostLimbs(source, s, target, d, out.pairs, settings.opposedSpokesStayApart);
     if (settings.repairLostTips)
       for (auto t : lostTips(source, s, target, d, out.pairs))
         repairs.push_back(t);
@@ -231,6 +242,15 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
+    if (settings.repairVoidsDisplacedPartners)
+      for (auto [a, b] : fresh) {
+        const int pa = source.bones[a].parent, pb = target.bones[b].parent;
+        if (pa < 0 || pb < 0) continue;
+        for (int x : partnersOf(out.pairs, pa, true))
+          if (target.bones[x].parent == pb && !usedD[x]) more.targetVoid.push_back(x), usedD[x] = 1;
+        for (int x : partnersOf(out.pairs, pb, false))
+          if (source.bones[x].parent == pa && !usedS[x]) more.sourceVoid.push_back(x), usedS[x] = 1;
+      }
     SkeletonCorrespondence again = solve(source, s, target, d, settings, more, override);
     if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
     out = std::move(again);

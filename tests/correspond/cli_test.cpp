@@ -20,8 +20,9 @@ class CorrespondCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir;
-    for (auto [name, file] : {std::pair{"horse", "quaternius_horse/Horse.gltf"},
-                              std::pair{"fox", "fox/Fox.glb"}}) {
+    for (auto [name, file] :
+         {std::pair{"horse", "quaternius_horse/Horse.gltf"},
+          std::pair{"llama", "quaternius_llama/Llama.gltf"}, std::pair{"fox", "fox/Fox.glb"}}) {
       std::string err;
       int rc = runCommand(kBin + "/charmix-segment " + kData + "/characters/" + file + " -o " +
                               dir_->file(name) + " --no-preview --quiet",
@@ -106,7 +107,7 @@ TEST_F(CorrespondCli, DoesNotOverwriteAFileItDidNotWrite) {
   EXPECT_NO_THROW(readCorrespondenceJson(out));
 }
 
-/// How many of the fox's upper arms pair one-to-one with the horse's forelegs in `file`.
+/// How many of the fox's upper arms pair one-to-one with the Quaternius forelegs in `file`.
 int forelegPairs(const std::string& file) {
   int n = 0;
   for (const CorrespondencePair& p : readCorrespondenceJson(file).pairs)
@@ -118,9 +119,9 @@ int forelegPairs(const std::string& file) {
 }
 
 TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
-  // The fox's forelegs hang from its spine, the horse's from its body: by default both
+  // The fox's forelegs hang from its spine, the llama's from its body: by default both
   // pairs go to void.
-  const std::string rigs = dir_->file("fox/rig.json") + " " + dir_->file("horse/rig.json");
+  const std::string rigs = dir_->file("fox/rig.json") + " " + dir_->file("llama/rig.json");
   std::string out = dir_->file("lost.json"), edits = dir_->file("suggested.json");
   int rc;
   std::string err = run(rigs + " -o " + out + " --suggest-edits " + edits, &rc);

@@ -120,12 +120,22 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"skipped bones free of the volume term",
        [](CostSettings& c) { c.skipPaysGeometry = false; }},
       {"Algorithm 1 chains may stay void", [](CostSettings& c) { c.chainsMayStayVoid = true; }},
+      {"spoke direction term off", [](CostSettings& c) { c.midlineSpokeDirectionWeight = 0; }},
+      {"spoke direction term at weight 1",
+       [](CostSettings& c) { c.midlineSpokeDirectionWeight = 1; }},
+      {"opposed spokes may pair", [](CostSettings& c) { c.opposedSpokesStayApart = false; }},
       // Off by default for the blend: with them the 13 rest blends of
       // scripts/pieces-report come apart more (see CostSettings::repairLostLimbs).
       {"repair lost limbs and tips",
        [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
       {"repair lost limbs", [](CostSettings& c) { c.repairLostLimbs = true; }, false},
       {"repair lost tips", [](CostSettings& c) { c.repairLostTips = true; }, false},
+      {"repairs, displaced partners may move",
+       [](CostSettings& c) {
+         c.repairLostLimbs = c.repairLostTips = true;
+         c.repairVoidsDisplacedPartners = false;
+       },
+       false},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

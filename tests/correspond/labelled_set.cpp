@@ -116,6 +116,9 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"latw", [](CostSettings& c, double x) { c.lateralWeight = x; }},
       {"skipGeomF", [](CostSettings& c, double x) { c.skipGeometryFactor = x; }},
       {"repairLimbs", [](CostSettings& c, double x) { c.repairLostLimbs = x != 0; }},
+      {"spokeDir", [](CostSettings& c, double x) { c.midlineSpokeDirectionWeight = x; }},
+      {"spokesApart", [](CostSettings& c, double x) { c.opposedSpokesStayApart = x != 0; }},
+      {"displaced", [](CostSettings& c, double x) { c.repairVoidsDisplacedPartners = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

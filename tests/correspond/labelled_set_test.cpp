@@ -26,7 +26,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
   EXPECT_GE(set.size(), 12u);
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
-  // Regression floor at the measured level (14/21, 1152/1179 bones = 97.7%, 6 parts lost
+  // Regression floor at the measured level (14/21, 1159/1179 bones = 98.3%, 4 parts lost
   // on both sides, all of them arms or forelegs against the Quaternius forelegs). The issue's
   // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
   // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso bone must
@@ -37,25 +37,25 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // In luanti_spider -> kaykit_mannequin_medium the abdomen must pair with a mannequin
   // torso bone, all of which are ancestors of the head, so the head's partner would have
   // to lie below the abdomen, not in the spider's head. So 19/21 is the most the set
-  // allows. Of the other five: fox -> horse, fox -> llama and mannequin -> horse lose the
-  // arms and forelegs on both sides, and the fox's tail base takes the horse's Back
-  // (labelled torso) or the tail-less llama's Hips-Torso stub, the mannequin's chest the
-  // horse's Neck; in quaternius_knight -> llama the knight's neck takes the llama's
-  // Shoulders (its head the llama's neck, the llama's head void); in spider -> horse a
-  // spare leg takes the Hips-Torso stub. LabelledSet.RepairsKeepEveryPart scores the
-  // repairs (off by default); tests/data/edits holds the few edits that make each of the
-  // five fully right.
+  // allows. Of the other five: fox -> llama and mannequin -> horse lose the arms and
+  // forelegs on both sides (and the mannequin's chest takes the horse's Neck); in fox ->
+  // horse and quaternius_knight -> llama the neck takes the Quaternius Shoulders (labelled
+  // torso) and the Quaternius head goes void; in spider -> horse the spider's NeckBase
+  // takes the Shoulders. LabelledSet.RepairsKeepEveryPart scores the repairs (off by
+  // default), which leave only spider -> horse; tests/data/edits holds the few edits that
+  // make each of the five fully right.
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
   EXPECT_GE(score.pairsRight, 14);
-  EXPECT_GE(score.boneAccuracy(), 0.977);
-  EXPECT_LE(lost, 6u);
+  EXPECT_GE(score.boneAccuracy(), 0.983);
+  EXPECT_LE(lost, 4u);
 }
 
 // With CostSettings::repairLostLimbs and repairLostTips (charmix-correspond --repair):
-// measured 16/21 (97.7%) and 62/110 (94.0%), no part lost on both sides in either set;
-// the pairs fully right without them stay right.
+// measured 18/21 (99.0%) and 66/110 (94.7%), no part lost on both sides in either set;
+// the pairs fully right without them stay right. Only spider -> horse of the five pairs
+// that can be right stays wrong: the spider's NeckBase takes the horse's Shoulders.
 TEST(LabelledSet, RepairsKeepEveryPart) {
   CostSettings repair;
   repair.repairLostLimbs = repair.repairLostTips = true;
@@ -71,7 +71,7 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
       if (plain.perPair[i].fullyRight()) {
         EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
       }
-    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 16 : 62) << folder;
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 18 : 66) << folder;
   }
 }
 
@@ -219,7 +219,8 @@ namespace charmix::testing {
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the set), a check
 // that choices made on 21 pairs hold on the other 89. The cost model of bone_costs.h
-// with flattened forks: 50/110 pairs, 93.9% of bones, 35 parts lost on both sides; the
+// with the spoke direction term: 50/110 pairs, 94.1% of bones, 31 parts lost on both
+// sides; with flattened forks before it 50/110, 93.9%, 35 lost; the
 // one before it 32/110, 91.0%, 128 lost (scored with lost parts; without that rule it
 // had 37/110). Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
@@ -261,8 +262,8 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
   EXPECT_GE(score.pairsRight, 50);
-  EXPECT_GE(score.boneAccuracy(), 0.938);
-  EXPECT_LE(lost, 35u);
+  EXPECT_GE(score.boneAccuracy(), 0.94);
+  EXPECT_LE(lost, 31u);
 }
 
 }  // namespace charmix::testing

@@ -101,6 +101,27 @@ TEST(LostLimbs, IgnoresALimbOnlyOneSideLosesLimbsOnOppositeSidesAndChainTips) {
   EXPECT_TRUE(limbs(a, b, voiding(a, b, {"hand.L"})).empty());
 }
 
+TEST(LostLimbs, ATailIsNoLossBesideAStubPointingForward) {
+  // A tail (back and down from the pelvis) void against a void midline stub running
+  // forward from the same place (the Quaternius Hips-Torso): they point apart, so losing
+  // both loses no limb the other side could have kept.
+  const Skeleton a = quadruped(true);
+  SkeletonBuilder sb;
+  const Skeleton q = quadruped(false);
+  for (const Bone& bone : q.bones)
+    sb.bone(bone.name, bone.parent >= 0 ? q.bones[bone.parent].name : "", bone.head, bone.tail,
+            bone.partVertices);
+  sb.bone("stub", "pelvis", {0, 1.1, -0.52}, {0, 1.1, -0.1}, 10, 0.1);
+  const Skeleton b = sb.build();
+  const auto pairs = voiding(a, b, {"tail1", "tail2", "tail3", "stub"});
+  const CorrSkeleton s = normaliseSkeleton(a, 0), d = normaliseSkeleton(b, 0);
+  EXPECT_TRUE(lostLimbs(a, s, b, d, pairs).empty());
+  const auto together = lostLimbs(a, s, b, d, pairs, false);
+
+  ASSERT_EQ(together.size(), 1u);
+  EXPECT_EQ(together[0], std::make_pair(a.find("tail1"), b.find("stub")));
+}
+
 TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
   // A one-bone neck against a two-bone neck, the head paired with the second neck bone
   // and the other head void: the edit is head -> head.
@@ -121,7 +142,30 @@ TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
   EXPECT_TRUE(tips(a, b, pairs).empty());
 }
 
-// With the defaults (no repairs, which act on what this reports): the 19 broad-set pairs
+TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
+  // Fox -> horse: by default the fox's Spine02, which holds its arms, pairs with the
+  // horse's Shoulders (the neck base on the hub Body, beside the forelegs). The repair
+  // forces the arms onto the forelegs, so Spine02 joins Body's pair; the Shoulders, its
+  // old partner, stays void instead of moving down onto the fox's neck.
+  const RigFile& fox = characterRig("fox");
+  const RigFile& horse = characterRig("quaternius_horse");
+  auto partnersOfNeck = [&](const CostSettings& c) {
+    SkeletonCorrespondence m =
+        correspondSkeletons(fox.skeleton, fox.height, horse.skeleton, horse.height, c);
+    for (const BonePair& p : m.pairs)
+      if (p.source.size() == 1 && fox.skeleton.bones[p.source[0]].name == "b_Neck_04")
+        return boneNames(horse.skeleton, p.target);
+    return std::string("(none)");
+  };
+  CostSettings repair;
+  repair.repairLostLimbs = repair.repairLostTips = true;
+  EXPECT_EQ(partnersOfNeck(repair), "Neck");
+  CostSettings moved = repair;
+  moved.repairVoidsDisplacedPartners = false;
+  EXPECT_EQ(partnersOfNeck(moved), "Shoulders,Neck");
+}
+
+// With the defaults (no repairs, which act on what this reports): the 17 broad-set pairs
 // whose labels lose a part on both sides are all reported, one more is, and none of the
 // 50 fully right pairs.
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
@@ -154,7 +198,7 @@ TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   }
   std::printf("pairs with labelled losses %d, reported %d; reported without one %d\n", lossPairs,
               reported, extra);
-  EXPECT_EQ(lossPairs, 19);
+  EXPECT_EQ(lossPairs, 17);
   EXPECT_EQ(score.pairsRight, 50);
 }
 

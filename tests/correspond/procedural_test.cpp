@@ -253,3 +253,64 @@ TEST(LabelledSet, SameTopologyPairsAreTheIdentity) {
 
 }  // namespace
 }  // namespace charmix::testing
+
+namespace charmix::testing {
+namespace {
+
+/// quadruped(false) with a bulky rump bone on the pelvis pointing up, where
+/// quadruped(true) has its tail (back and down): a midline spoke each, pointing apart.
+Skeleton quadrupedWithRump(double radius) {
+  Skeleton q = quadruped(false);
+  SkeletonBuilder s;
+  for (const Bone& b : q.bones)
+    s.bone(b.name, b.parent >= 0 ? q.bones[b.parent].name : "", b.head, b.tail, b.partVertices,
+           b.part.empty() ? 0.02 : b.part.max.x);
+  s.bone("rump", "pelvis", {0, 1.05, -0.55}, {0, 1.35, -0.6}, 10, radius);
+  return s.build();
+}
+
+}  // namespace
+
+TEST(Spokes, ATailAndARumpBonePointingUpStayVoid) {
+  // The tail runs back and down from the pelvis, the rump bone up from the same place:
+  // by head, length and octant they are a fair pair, by direction none.
+  const Skeleton a = quadruped(true), b = quadrupedWithRump(0.1);
+  const std::set<std::string> apart = {"tail1 ->", "tail2 ->", "tail3 ->", " -> rump"};
+  auto tailPairs = [&](const CostSettings& c) {
+    std::set<std::string> out;
+    for (const std::string& p : describe(match(a, b, c), a, b))
+      if (p.find("tail") != std::string::npos || p.find("rump") != std::string::npos) out.insert(p);
+    return out;
+  };
+  EXPECT_EQ(tailPairs(CostSettings{}), apart);
+  // Without the direction term the recursion pairs them.
+  CostSettings noTerm;
+  noTerm.midlineSpokeDirectionWeight = 0;
+  EXPECT_EQ(tailPairs(noTerm), (std::set<std::string>{"tail1 -> rump", "tail2 ->", "tail3 ->"}));
+  // The recursion leaves both void either way, but Algorithm 1 pairs every void chain
+  // under a pair unless opposed spokes stay apart.
+  CostSettings together;
+  together.opposedSpokesStayApart = false;
+  EXPECT_EQ(tailPairs(together), (std::set<std::string>{"tail1,tail2,tail3 -> rump"}));
+}
+
+TEST(Spokes, TheDirectionTermIsOneMinusTheCosineOfTheWorldDirections) {
+  const Skeleton a = quadruped(true), b = quadrupedWithRump(0.1);
+  const CorrSkeleton s = normaliseSkeleton(a, 0), d = normaliseSkeleton(b, 0);
+  CostSettings on, off;
+  off.midlineSpokeDirectionWeight = 0;
+  const int tail = a.find("tail1"), rump = b.find("rump");
+  const double cosine = dot(normalize(Vec3{0, -0.1, -0.25}), normalize(Vec3{0, 0.3, -0.05}));
+  EXPECT_NEAR(BoneCosts(s, d, on).branchToBranch(tail, rump) -
+                  BoneCosts(s, d, off).branchToBranch(tail, rump),
+              1.75 * (1 - cosine), 1e-9);
+  // Not on the body roots (pelvis bones point any way), nor off the midline.
+  const int pelvisA = a.find("pelvis"), pelvisB = b.find("pelvis");
+  EXPECT_DOUBLE_EQ(BoneCosts(s, d, on).leafToLeaf(pelvisA, pelvisB),
+                   BoneCosts(s, d, off).leafToLeaf(pelvisA, pelvisB));
+  const int legA = a.find("backleg.L"), legB = b.find("backleg.L");
+  EXPECT_DOUBLE_EQ(BoneCosts(s, d, on).leafToLeaf(legA, legB),
+                   BoneCosts(s, d, off).leafToLeaf(legA, legB));
+}
+
+}  // namespace charmix::testing
