@@ -329,6 +329,33 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     return b;
   };
   const double noLength = 1e-9 * std::max(src.height, dst.height);  // a bone without direction
+  // The head at t of a bone paired on both sides (a lerp of the two sides' joints).
+  auto pairedHead = [&](const UnifiedBone& k) {
+    const RefGeometry gs = refGeometry(S, k.source, src.height);
+    const RefGeometry gd = refGeometry(D, k.target, dst.height);
+    return lerp(gs.head * toS, gd.head * toD, t);
+  };
+  // Of a virtual bone, the paired bone it leads to on its own side (one standing for a
+  // child of its own bone from that child's head, nearest its tail), or -1. The paired bone
+  // may hang elsewhere in the unified skeleton (the neck from the body, where the fox has
+  // it).
+  auto bridgedChild = [&](size_t i) {
+    const UnifiedBone& k = U.bones[i];
+    const bool sourceSide = !k.source.empty();
+    const Skeleton& sk = sourceSide ? S : D;
+    const int ownBone = sourceSide ? k.source.bone : k.target.bone;
+    int best = -1;
+    double bestDistance = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < U.bones.size(); ++j) {
+      const UnifiedBone& c = U.bones[j];
+      if (c.source.empty() || c.target.empty()) continue;
+      const BoneRef& r = sourceSide ? c.source : c.target;
+      if (r.from > 0 || sk.bones[r.bone].parent != ownBone) continue;
+      const double d = length(sk.bones[r.bone].head - sk.bones[ownBone].tail);
+      if (d < bestDistance) bestDistance = d, best = static_cast<int>(j);
+    }
+    return best;
+  };
   for (size_t i = 0; i < U.bones.size(); ++i) {
     UnifiedBone& k = U.bones[i];
     const UnifiedBone* parent = k.parent >= 0 ? &U.bones[k.parent] : nullptr;
@@ -414,13 +441,31 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
         head = hasSource ? lerp(h, mh, t) : lerp(mh, h, t);
         dir = hasSource ? lerp(tl - h, mt - mh, t) : lerp(mt - mh, tl - h, t);
       }
-      double len = length(tl - h) * along;
+      const double ownLength = length(tl - h);
+      double len = ownLength * along;
       k.head = head;
       k.tail = head + normalize(dir) * len;
       frameDir = dir;
       const Box& ownBox = hasSource ? ownS : ownD;
       k.box.min = ownBox.min * along;
       k.box.max = ownBox.max * along;
+      // A bridge: a virtual bone between paired bones (the horse's Shoulders between its
+      // Body and the Neck that pairs with the fox's neck) reaches the head of the paired
+      // bone it leads to, its part stretched along it and thinned by `along` across, so
+      // the pair beyond stays joined to the body. Shrunk whole, it left a gap where the
+      // paired neck's head (a lerp of both characters' joints) parts from its tail (fox ->
+      // horse with --repair: 36 solid pieces over 11 steps of t, now 23). On its own side
+      // (along 1) it is that character's bone as it is.
+      if (const int c = bridgedChild(i); c >= 0 && along < 1 && ownLength > noLength) {
+        const Vec3 reach = pairedHead(U.bones[c]) - head;
+        const double span = length(reach);
+        if (span > noLength) {
+          k.tail = head + reach;
+          frameDir = reach;
+          k.box.min.y = ownBox.min.y * span / ownLength;
+          k.box.max.y = ownBox.max.y * span / ownLength;
+        }
+      }
     }
     k.length = length(k.tail - k.head);
     Mat3 base = parent ? parent->frame : Mat3{};

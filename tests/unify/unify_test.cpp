@@ -410,6 +410,39 @@ TEST(Unify, VoidSpokeOfASplitBoneHangsWhereItsSiblingDoes) {
   EXPECT_EQ(parentOf("chest"), "spine");
 }
 
+// A void bone between paired bones (the horse's Shoulders between its Body and the Neck
+// paired with the fox's neck, which hangs from the fox's body) bridges them: at t = 0.5
+// it runs from its head, drawn halfway to the body box's centre, to the paired neck's
+// head, a lerp of both necks' heads; its box spans that length and is half as thick.
+// Shrunk whole, its tail stopped short of the neck and the head came off the body.
+TEST(Unify, AVoidBoneBridgesToThePairedBoneItLeadsTo) {
+  RigFile src = memoryRig("s", {memoryBone("body", -1, {0, 0, 0}, {0, 1, 0}, 0.2),
+                                memoryBone("neck", 0, {0, 1, 0}, {0, 1.5, 0}, 0.05)});
+  RigFile dst = memoryRig("d", {memoryBone("body", -1, {0, 0, 0}, {0, 1, 0}, 0.2),
+                                memoryBone("shoulders", 0, {0, 1, 0}, {0, 1.5, 0.5}, 0.1),
+                                memoryBone("neck", 1, {0, 1.5, 0.5}, {0, 2, 0.5}, 0.05)});
+  Correspondence c;
+  c.source = {"s", "s/rig.json", 2};
+  c.target = {"d", "d/rig.json", 3};
+  c.pairs = {{"one_to_one", {"body"}, {"body"}, -1},
+             {"one_to_one", {"neck"}, {"neck"}, -1},
+             {"one_to_void", {}, {"shoulders"}, -1}};
+  UnifiedSkeleton U = buildUnifiedSkeleton(c, src, dst, 0.5, "corr.json");
+  const UnifiedBone& shoulders = U.bones[U.find("shoulders")];
+  const UnifiedBone& neck = U.bones[U.find("neck")];
+  ASSERT_EQ(shoulders.type, UnifiedType::Virtual);
+  EXPECT_NEAR(length(neck.head - Vec3{0, 1.25, 0.25}), 0, 1e-9);
+  EXPECT_NEAR(length(shoulders.head - Vec3{0, 0.75, 0}), 0, 1e-9);
+  EXPECT_NEAR(length(shoulders.tail - neck.head), 0, 1e-9);
+  EXPECT_NEAR(shoulders.box.max.y, length(Vec3{0, 0.5, 0.25}), 1e-9);
+  EXPECT_NEAR(shoulders.box.max.x, 0.05, 1e-9);
+  // On its own side it is the target's bone as it is.
+  UnifiedSkeleton T = buildUnifiedSkeleton(c, src, dst, 1, "corr.json");
+  const UnifiedBone& own = T.bones[T.find("shoulders")];
+  EXPECT_NEAR(length(own.head - Vec3{0, 1, 0}), 0, 1e-9);
+  EXPECT_NEAR(length(own.tail - Vec3{0, 1.5, 0.5}), 0, 1e-9);
+}
+
 // A part of a few coincident vertices (the fox's thighs: six at the knee) has no box to
 // map through: it counts as without geometry and maps through a thin box on its bone,
 // while a small real part keeps its own box.
