@@ -20,8 +20,10 @@ int main(int argc, char** argv) {
          {"image-size", "N", "512", "pixels per character panel, 64-4096"},
          {"suggest-edits", "EDITS.json", "",
           "write the edits that would pair limbs both characters lose"},
-         {"repair", "", "",
-          "force limbs both characters lose, and heads lost beside a leaf, into pairs"},
+         {"no-repair", "", "",
+          "leave limbs both characters lose, and heads lost beside a leaf, void (repairs "
+          "force them into pairs by default)"},
+         {"repair", "", "", "force those into pairs (the default; for scripts)"},
          {"force", "", "", "replace files charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -34,7 +36,9 @@ int main(int argc, char** argv) {
     s.suggestEdits = cli.value("suggest-edits");
     s.imageSize = cli.integer("image-size", 64, 4096);
     s.force = cli.flag("force");
-    if (cli.flag("repair")) s.costs.repairLostLimbs = s.costs.repairLostTips = true;
+    if (cli.flag("repair") && cli.flag("no-repair"))
+      throw ConfigError("--repair and --no-repair contradict each other");
+    if (cli.flag("no-repair")) s.costs.repairLostLimbs = s.costs.repairLostTips = false;
     if (s.output.empty()) throw ConfigError("-o FILE is required");
     CorrespondResult r = runCorrespond(s);
     // A warning, not a report: printed with --quiet too.
@@ -46,7 +50,8 @@ int main(int argc, char** argv) {
                    r.lostLimbs.pairs.size() == 1 ? "it vanishes" : "they vanish");
       for (const CorrespondenceEdit& e : r.lostLimbs.pairs)
         std::fprintf(stderr, " %s (source) / %s (target);", e.source.c_str(), e.target.c_str());
-      std::fprintf(stderr, " to pair them, pass --repair, or --edit with %s\n",
+      std::fprintf(stderr, " to pair them, %spass --edit with %s\n",
+                   s.costs.repairLostLimbs ? "" : "drop --no-repair, or ",
                    s.suggestEdits.empty() ? "these pairs (--suggest-edits writes the file)"
                                           : s.suggestEdits.c_str());
     }

@@ -128,9 +128,10 @@ enum class VoidRule {
 
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
-/// at a time from the defaults, which reach 14/21 pairs fully right, 96.9% of bones, and
-/// 37/110, 90.4%, on the broad set of every ordered pair, tests/data/labels_all; the
-/// defaults before the three below: 32/110, 89.4%).
+/// at a time from the defaults, which reach 18/21 pairs fully right, 99.0% of bones, and
+/// 66/110, 94.7%, on the broad set of every ordered pair, tests/data/labels_all; without
+/// the repairs, on by default last, 14/21, 98.3%, and 50/110, 94.1%; the defaults before
+/// the three below: 32/110, 89.4%). The cost terms' numbers were measured without repairs.
 /// Three defaults were decided together, as one cost model: every paired bone pays Eq. 1
 /// (branchPairsPayEqOne), the hierarchy term is charged per skipped bone (LevelRule::
 /// Skips), and not pairing a bone costs its part's share of the volume
@@ -368,25 +369,24 @@ struct CostSettings {
   /// Repair: limbs both characters lose where they could pair (lostLimbs: a biped's arms
   /// and a Quaternius animal's forelegs, which hang from its Body beside the neck base)
   /// are forced into those pairs and the rest re-solved, as the user's edits would be,
-  /// unless that moves a limb it did not name. Measured with repairLostTips (issue set |
-  /// broad set): both on 16/21 (97.7%) lost 0 | 62/110 (94.0%) lost 0 (15/21 | 58/110
-  /// before bulky midline runs stayed void in groupVoidChains), against 14/21 (97.7%)
-  /// lost 6 | 50/110 (93.9%) lost 35 off; limbs only 14/21 (97.2%) lost 0 | 50/110
-  /// (93.4%) lost 0 (the neck then takes the Quaternius Shoulders and their head goes
-  /// void, which the tip repair undoes). Off by default all the same: the labels' answer
-  /// voids the Quaternius torso spokes (Shoulders, Back, Hips-Torso, 0.47 of the horse's
-  /// part volume), and the blend pays for it. The horse -> mannequin in-between, which
-  /// fell apart at the forelegs (3 and 4 pieces at t = 0.3 and 0.5), now holds (the
-  /// virtual-bone rules of buildUnifiedSkeleton), but over 11 steps of t on the 13 pairs of
-  /// scripts/pieces-report the rest blends hold 296 solid pieces of a voxel with it
-  /// against 260 without. The rig is better (posing the in-between's arms moves the
-  /// horse's forelegs).
-  /// `charmix-correspond --repair` turns both on.
-  bool repairLostLimbs = false;
+  /// unless that moves a limb it did not name. Measured with repairLostTips and the
+  /// spoke rules (issue set | broad set): both on 18/21 (99.0%) lost 0 | 66/110 (94.7%)
+  /// lost 0, against 14/21 (98.3%) lost 4 | 50/110 (94.1%) lost 31 off; limbs only 15/21
+  /// (98.3%) lost 0 | 52/110 (94.2%) lost 0 (the neck then takes the Quaternius Shoulders
+  /// and their head goes void, which the tip repair undoes). On by default since the
+  /// spoke rules and the bridging void bones of buildUnifiedSkeleton: a lost limb is
+  /// gone from every in-between (fox -> llama without forelegs halfway), where the
+  /// repaired blends come apart a little more: over 11 steps of t on the 13 pairs of
+  /// scripts/pieces-report 279 solid pieces of a voxel with repairs against 263 without
+  /// (296 against 260 before those rules; 143 would be one each), most of the difference
+  /// in fox -> llama (hind feet, the void tail) and KayKit's toy character -> llama (its
+  /// big head sheds bits at t = 0.1-0.2). The rig is better too: posing the in-between's
+  /// arms moves the horse's forelegs. `charmix-correspond --no-repair` turns both off.
+  bool repairLostLimbs = true;
   /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the
   /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:
-  /// 14/21 (97.7%) lost 6 | 54/110 (94.1%) lost 35.
-  bool repairLostTips = false;
+  /// 15/21 (98.8%) lost 6 | 56/110 (94.4%) lost 35.
+  bool repairLostTips = true;
   /// With repairLostLimbs: a forced limb pair (a, b) needs a's parent paired at or above
   /// b's parent. A bone that was paired with a's parent and hangs from b's parent, beside
   /// the limb (the horse's Shoulders, paired with the fox's Spine02 above its arms, which

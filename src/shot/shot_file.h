@@ -48,7 +48,7 @@ struct Shot {
   std::string source, target;  ///< character files, absolute
   std::string correspondence;  ///< absolute path of a correspondence.json; empty: auto
   std::string edits;           ///< absolute path of an edits file; empty: none
-  bool repair = false;         ///< charmix-correspond --repair (automatic correspondence only)
+  bool repair = true;  ///< false: charmix-correspond --no-repair (automatic correspondence only)
   // animation
   std::string clip;        ///< stage spec (source:NAME|#N, target:..., rig:/abs/FILE.glb[:NAME]); empty: rest pose
   std::string clipFile;    ///< the rig: clip's file (absolute), an input of every pose edge

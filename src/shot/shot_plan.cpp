@@ -192,7 +192,7 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
         c.argv.insert(c.argv.end(), {"--edit", shot.edits});
         c.inputs.push_back(shot.edits);
       }
-      if (shot.repair) c.argv.push_back("--repair");
+      if (!shot.repair) c.argv.push_back("--no-repair");
     }
     // The unified rig's topology is the same for every t; blend re-places it at each frame's t.
     add(StepKind::PerPair, "unify", "unify", {unified, B + "/unified_rig.glb"},

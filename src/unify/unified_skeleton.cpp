@@ -281,6 +281,31 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     }
   }
 
+  // A paired bone whose nearest ancestors on the two sides differ, one of them a void bone
+  // of the other character that hangs (through void bones of that character) from the
+  // first, hangs from that void bone: both hierarchies then hold (the llama's Neck below
+  // its void Shoulders, the Quaternius knight's Neck below its Torso through it), where
+  // hanging from the Torso piece beside the Shoulders broke the llama's.
+  auto throughVoids = [&](int from, int to, bool sourceOnly) {
+    for (int v = from; v >= 0; v = made[v].parent) {
+      if (v == to) return true;
+      const UnifiedBone& m = made[v];
+      if (m.type != UnifiedType::Virtual || (sourceOnly ? m.source.empty() : m.target.empty()))
+        return false;
+    }
+    return false;
+  };
+  for (size_t i = 0; i < made.size(); ++i) {
+    UnifiedBone& k = made[i];
+    if (groupFirst[i] != static_cast<int>(i) || k.source.empty() || k.target.empty()) continue;
+    const int s = anchorS[i].unified, d = anchorD[i].unified;
+    if (s < 0 || d < 0 || s == d) continue;
+    if (k.parent == s && throughVoids(d, s, false))
+      k.parent = d;
+    else if (k.parent == d && throughVoids(s, d, true))
+      k.parent = s;
+  }
+
   // --- 3. order: depth-first from the roots, in pair order
   std::vector<std::vector<int>> kids(made.size());
   std::vector<int> roots;

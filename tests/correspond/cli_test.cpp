@@ -119,12 +119,12 @@ int forelegPairs(const std::string& file) {
 }
 
 TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
-  // The fox's forelegs hang from its spine, the llama's from its body: by default both
-  // pairs go to void.
+  // The fox's forelegs hang from its spine, the llama's from its body: without repairs
+  // both pairs go to void.
   const std::string rigs = dir_->file("fox/rig.json") + " " + dir_->file("llama/rig.json");
   std::string out = dir_->file("lost.json"), edits = dir_->file("suggested.json");
   int rc;
-  std::string err = run(rigs + " -o " + out + " --suggest-edits " + edits, &rc);
+  std::string err = run(rigs + " -o " + out + " --no-repair --suggest-edits " + edits, &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_NE(err.find("warning: 2 limbs void on both characters"), std::string::npos) << err;
   EXPECT_NE(err.find("b_LeftUpperArm_09 (source) / FrontLeg.L (target)"), std::string::npos) << err;
@@ -132,19 +132,25 @@ TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   ASSERT_EQ(e.pairs.size(), 2u);
   // Re-solved with them, the forelegs pair and nothing is lost.
   std::string fixed = dir_->file("kept.json");
-  err = run(
-      rigs + " -o " + fixed + " --edit " + edits + " --suggest-edits " + dir_->file("none.json"),
-      &rc);
+  err = run(rigs + " -o " + fixed + " --no-repair --edit " + edits + " --suggest-edits " +
+                dir_->file("none.json"),
+            &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_EQ(err.find("warning"), std::string::npos) << err;
   EXPECT_TRUE(readCorrespondenceEdits(dir_->file("none.json")).pairs.empty());
   EXPECT_EQ(forelegPairs(fixed), 2);
-  // --repair does the same unasked.
-  std::string repaired = dir_->file("repaired.json");
-  err = run(rigs + " -o " + repaired + " --repair", &rc);
-  ASSERT_EQ(rc, 0) << err;
-  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
-  EXPECT_EQ(forelegPairs(repaired), 2);
+  // The repairs, on by default, do the same unasked (--repair says so explicitly).
+  for (const char* flags : {"", " --repair"}) {
+    std::string repaired = dir_->file("repaired.json");
+    err = run(rigs + " -o " + repaired + " --force" + flags, &rc);
+    ASSERT_EQ(rc, 0) << err;
+    EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+    EXPECT_EQ(forelegPairs(repaired), 2) << flags;
+  }
+  err = run(rigs + " -o " + dir_->file("both.json") + " --repair --no-repair", &rc);
+  EXPECT_NE(rc, 0);
+  EXPECT_NE(err.find("--repair and --no-repair"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir_->file("both.json")));
   // The suggestions file is not replaced unasked, and then nothing is written.
   const std::string before = readText(edits);
   std::string again = dir_->file("again.json");

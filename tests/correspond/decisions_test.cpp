@@ -124,18 +124,11 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"spoke direction term at weight 1",
        [](CostSettings& c) { c.midlineSpokeDirectionWeight = 1; }},
       {"opposed spokes may pair", [](CostSettings& c) { c.opposedSpokesStayApart = false; }},
-      // Off by default for the blend: with them the 13 rest blends of
-      // scripts/pieces-report come apart more (see CostSettings::repairLostLimbs).
-      {"repair lost limbs and tips",
-       [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = true; }, false},
-      {"repair lost limbs", [](CostSettings& c) { c.repairLostLimbs = true; }, false},
-      {"repair lost tips", [](CostSettings& c) { c.repairLostTips = true; }, false},
-      {"repairs, displaced partners may move",
-       [](CostSettings& c) {
-         c.repairLostLimbs = c.repairLostTips = true;
-         c.repairVoidsDisplacedPartners = false;
-       },
-       false},
+      {"repairs off", [](CostSettings& c) { c.repairLostLimbs = c.repairLostTips = false; }},
+      {"lost limbs repaired only", [](CostSettings& c) { c.repairLostTips = false; }},
+      {"lost tips repaired only", [](CostSettings& c) { c.repairLostLimbs = false; }},
+      {"repairs move displaced partners",
+       [](CostSettings& c) { c.repairVoidsDisplacedPartners = false; }},
   };
   std::printf("%-48s %8s %10s\n", "variant", "pairs", "bones");
   SetScore defaults;

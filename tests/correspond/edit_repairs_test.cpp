@@ -1,7 +1,8 @@
 // User edits as the remedy where the costs fail (paper Fig. 5): for every pair of the
-// issue's labelled set that the defaults get wrong and that a hierarchical
-// correspondence can get right, tests/data/edits holds a few forced pairs, in the
-// --edit format, that make the re-solved correspondence fully right.
+// issue's labelled set that the stage without its repairs (--no-repair) gets wrong and that
+// a hierarchical correspondence can get right, tests/data/edits holds a few forced pairs,
+// in the --edit format, that make the re-solved correspondence fully right. With the
+// repairs (the defaults) only one of those pairs still needs its edits.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -30,7 +31,9 @@ const std::set<std::string> kUnsatisfiable = {"cesium_man__luanti_spider.json",
 
 TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
   auto set = loadLabelledSet();
-  SetScore automatic = scoreSet(set, CostSettings{});
+  CostSettings plain;
+  plain.repairLostLimbs = plain.repairLostTips = false;
+  SetScore automatic = scoreSet(set, plain), repaired0 = scoreSet(set, CostSettings{});
   int repaired = 0, edited = 0;
   size_t edits = 0;
   for (size_t i = 0; i < set.size(); ++i) {
@@ -50,9 +53,9 @@ TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
     const CorrespondenceEdits e = readCorrespondenceEdits(editsPath(p));
     edits += e.pairs.size();
     EXPECT_LE(e.pairs.size(), 4u) << p.file << ": an edit file is a hint, not the answer";
+    const MatchConstraints forced = resolveEdits(e, s.skeleton, d.skeleton);
     SkeletonCorrespondence m =
-        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{},
-                            resolveEdits(e, s.skeleton, d.skeleton));
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, plain, forced);
     ASSERT_TRUE(m.feasible) << p.file;
     const PairScore score = scorePair(p, m);
     std::printf("%-50s %zu edits: %d/%d bones -> %d/%d%s\n", p.file.c_str(), e.pairs.size(),
@@ -62,6 +65,15 @@ TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
     for (const std::string& w : score.lost) std::printf("      lost %s\n", w.c_str());
     EXPECT_TRUE(score.fullyRight()) << p.file;
     repaired += score.fullyRight();
+    // With the repairs: right on its own, except spider -> horse, which its edits fix.
+    if (p.file == "luanti_spider__quaternius_horse.json") {
+      EXPECT_FALSE(repaired0.perPair[i].fullyRight()) << p.file;
+      SkeletonCorrespondence r =
+          correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{}, forced);
+      EXPECT_TRUE(scorePair(p, r).fullyRight()) << p.file << " with repairs and its edits";
+    } else {
+      EXPECT_TRUE(repaired0.perPair[i].fullyRight()) << p.file << " with repairs";
+    }
   }
   std::printf("automatic %d/%zu; with %zu edits over %d pairs %d/%zu fully right\n",
               automatic.pairsRight, set.size(), edits, edited, automatic.pairsRight + repaired,

@@ -26,8 +26,8 @@ TEST(LabelledSet, PrintsPerPairTable) {
   EXPECT_GE(set.size(), 12u);
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
-  // Regression floor at the measured level (14/21, 1159/1179 bones = 98.3%, 4 parts lost
-  // on both sides, all of them arms or forelegs against the Quaternius forelegs). The issue's
+  // Regression floor at the measured level (18/21, 1167/1179 bones = 98.98%, no part lost
+  // on both sides; without the repairs 14/21, 98.3%, 4 lost). The issue's
   // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
   // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso bone must
   // pair with the spider's Body or abdomen (Body.001, Body.002; the groups are 3 against 3, so none
@@ -37,31 +37,32 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // In luanti_spider -> kaykit_mannequin_medium the abdomen must pair with a mannequin
   // torso bone, all of which are ancestors of the head, so the head's partner would have
   // to lie below the abdomen, not in the spider's head. So 19/21 is the most the set
-  // allows. Of the other five: fox -> llama and mannequin -> horse lose the arms and
-  // forelegs on both sides (and the mannequin's chest takes the horse's Neck); in fox ->
-  // horse and quaternius_knight -> llama the neck takes the Quaternius Shoulders (labelled
-  // torso) and the Quaternius head goes void; in spider -> horse the spider's NeckBase
-  // takes the Shoulders. LabelledSet.RepairsKeepEveryPart scores the repairs (off by
-  // default), which leave only spider -> horse; tests/data/edits holds the few edits that
-  // make each of the five fully right.
+  // allows. The third wrong pair is spider -> horse: the spider's NeckBase takes the
+  // horse's Shoulders (labelled torso). Without the repairs (LabelledSet.RepairsKeepEveryPart
+  // scores both ways) four more fail: fox -> llama and mannequin -> horse lose the arms
+  // and forelegs on both sides (and the mannequin's chest takes the horse's Neck); in fox
+  // -> horse and quaternius_knight -> llama the neck takes the Quaternius Shoulders and
+  // the Quaternius head goes void. tests/data/edits holds the few edits that make each of
+  // the five fully right without repairs.
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
-  EXPECT_GE(score.pairsRight, 14);
-  EXPECT_GE(score.boneAccuracy(), 0.983);
-  EXPECT_LE(lost, 4u);
+  EXPECT_GE(score.pairsRight, 18);
+  EXPECT_GE(score.boneAccuracy(), 0.989);
+  EXPECT_EQ(lost, 0u);
 }
 
-// With CostSettings::repairLostLimbs and repairLostTips (charmix-correspond --repair):
-// measured 18/21 (99.0%) and 66/110 (94.7%), no part lost on both sides in either set;
-// the pairs fully right without them stay right. Only spider -> horse of the five pairs
-// that can be right stays wrong: the spider's NeckBase takes the horse's Shoulders.
+// With CostSettings::repairLostLimbs and repairLostTips (the defaults; charmix-correspond
+// --no-repair turns them off): measured 18/21 (99.0%) and 66/110 (94.7%), no part lost on
+// both sides in either set, against 14/21 (98.3%) and 50/110 (94.1%) without; the pairs
+// fully right without them stay right. Only spider -> horse of the five pairs that can be
+// right stays wrong: the spider's NeckBase takes the horse's Shoulders.
 TEST(LabelledSet, RepairsKeepEveryPart) {
-  CostSettings repair;
-  repair.repairLostLimbs = repair.repairLostTips = true;
+  CostSettings repair, none;
+  none.repairLostLimbs = none.repairLostTips = false;
   for (const char* folder : {"labels", "labels_all"}) {
     auto set = loadLabelledSet(folder);
-    SetScore plain = scoreSet(set, CostSettings{}), repaired = scoreSet(set, repair);
+    SetScore plain = scoreSet(set, none), repaired = scoreSet(set, repair);
     std::printf("%-10s repairs: %d/%zu pairs, %.1f%% bones, %zu lost (without: %d, %.1f%%, %zu)\n",
                 folder, repaired.pairsRight, set.size(), 100 * repaired.boneAccuracy(),
                 repaired.partsLost(), plain.pairsRight, 100 * plain.boneAccuracy(),
@@ -218,9 +219,10 @@ namespace charmix::testing {
 
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the set), a check
-// that choices made on 21 pairs hold on the other 89. The cost model of bone_costs.h
-// with the spoke direction term: 50/110 pairs, 94.1% of bones, 31 parts lost on both
-// sides; with flattened forks before it 50/110, 93.9%, 35 lost; the
+// that choices made on 21 pairs hold on the other 89. The defaults of bone_costs.h, with
+// the repairs: 66/110 pairs, 94.7% of bones, no part lost on both sides; without them
+// 50/110, 94.1%, 31 lost; with flattened forks before the spoke rules 50/110, 93.9%, 35
+// lost; the
 // one before it 32/110, 91.0%, 128 lost (scored with lost parts; without that rule it
 // had 37/110). Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
@@ -242,7 +244,8 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   // By rig family: characters whose torso is a chain of spine bones with the limbs, neck
   // and tail hanging along it (the bipeds and the fox), the Quaternius animals, whose
   // Body is a hub holding all four legs and a chain each for neck, tail and back, and the
-  // spider. Within a family every pair is right; across families the costs fail.
+  // spider. Within a family every pair is right; across families most fail (chain <-> hub
+  // 16/42 with the repairs, 0/42 without).
   auto family = [](const std::string& c) {
     if (c == "luanti_spider") return std::string("spider");
     if (c == "quaternius_horse" || c == "quaternius_cow" || c == "quaternius_llama")
@@ -261,9 +264,9 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
   EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
-  EXPECT_GE(score.pairsRight, 50);
-  EXPECT_GE(score.boneAccuracy(), 0.94);
-  EXPECT_LE(lost, 31u);
+  EXPECT_GE(score.pairsRight, 66);
+  EXPECT_GE(score.boneAccuracy(), 0.946);
+  EXPECT_EQ(lost, 0u);
 }
 
 }  // namespace charmix::testing

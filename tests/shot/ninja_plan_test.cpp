@@ -73,11 +73,12 @@ TEST_F(NinjaPlan, PutsEachFramesTOnItsBlendCommand) {
 }
 
 TEST_F(NinjaPlan, RepairReachesTheCorrespondCommandOnly) {
-  EXPECT_EQ(edgeFor(plan().ninja, "build/p/correspondence.json").find("--repair"),
+  // Repairs are the stage's default: only turning them off shows in the command.
+  EXPECT_EQ(edgeFor(plan().ninja, "build/p/correspondence.json").find("repair"), std::string::npos);
+  Plan p = plan({"repair=false"});
+  EXPECT_NE(edgeFor(p.ninja, "build/p/correspondence.json").find(" --no-repair"),
             std::string::npos);
-  Plan p = plan({"repair=true"});
-  EXPECT_NE(edgeFor(p.ninja, "build/p/correspondence.json").find(" --repair"), std::string::npos);
-  EXPECT_EQ(edgeFor(p.ninja, "build/p/unified.json").find("--repair"), std::string::npos);
+  EXPECT_EQ(edgeFor(p.ninja, "build/p/unified.json").find("repair"), std::string::npos);
 }
 
 TEST_F(NinjaPlan, ACameraChangeLeavesEveryBlendEdgeAlone) {

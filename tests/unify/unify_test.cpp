@@ -63,7 +63,9 @@ std::string sideHierarchyBreak(const UnifiedSkeleton& U, const Skeleton& sk, boo
 // Both characters' hierarchies hold in the unified skeleton, also where a limb hangs from
 // the middle of a chain against a single bone: the llama's Body against the Quaternius
 // knight's Body, Hips, Abdomen, Torso, whose legs hang from Body (they once hung from the
-// Torso piece, the end of the llama's split Body, and swung with the spine).
+// Torso piece, the end of the llama's split Body, and swung with the spine). With the
+// repairs the llama's Shoulders are void between its Body and the Neck paired with the
+// knight's: the Neck hangs from them, not beside them from the Torso piece.
 TEST(UnifiedSkeleton, BothHierarchiesHoldInTheUnifiedSkeleton) {
   const std::pair<const char*, const char*> pairs[] = {
       {"quaternius_llama/Llama.gltf", "quaternius_knight/KnightCharacter.gltf"},
