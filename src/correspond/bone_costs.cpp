@@ -109,6 +109,10 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
   for (int i = 0; i < c.bones; ++i) {
     Vec3 h = c.nodes[i].head;
     c.nodes[i].headInSpineFrame = {h.x, dot(h, up), dot(h, forward)};
+    if (up.z < 0) {  // a quadruped facing -Z: turned about Y to face +Z like the others
+      const Vec3 w = c.nodes[i].worldDirection;
+      c.nodes[i].worldDirection = {-w.x, w.y, -w.z};
+    }
   }
   {
     Box box;
@@ -257,7 +261,8 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   if (s_.arcWeight > 0) c += s_.arcWeight * std::abs(a.arc - b.arc);
   const bool limbRoot = s_.directionSkipsLimbRoots && limbTop;
   if (limbTop && s_.midlineSpokeDirectionWeight > 0 && (terms & kDirectionTerm) &&
-      isSpoke(src_, s) && isSpoke(dst_, d))
+      isSpoke(src_, s) && isSpoke(dst_, d) && length(a.worldDirection) > 0 &&
+      length(b.worldDirection) > 0)
     c += s_.midlineSpokeDirectionWeight * (1 - dot(a.worldDirection, b.worldDirection));
   if (s_.parentDirection && (terms & kDirectionTerm) && !limbRoot) {
     double la = length(a.direction), lb = length(b.direction);

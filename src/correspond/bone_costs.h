@@ -31,7 +31,9 @@ struct CorrSkeleton {
     Vec3 headInSpineFrame;
     double length = 0;          ///< normalised length (length / height)
     Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
-    Vec3 worldDirection;        ///< unit head→tail in world axes (0 if none)
+    /// Unit head→tail in world axes (0 if none); a quadruped facing −Z is turned about Y
+    /// to face +Z (the spine frame's choice), so two animals facing apart still agree.
+    Vec3 worldDirection;
     /// Where the bone's middle lies along the bones from the body root's head to the far
     /// end of its longest path down (0 at the body root's head, 1 at that leaf's tail);
     /// 0 for bones not under the body root.

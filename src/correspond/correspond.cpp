@@ -62,7 +62,8 @@ CorrespondResult runCorrespond(const CorrespondSettings& s) {
   r.lostLimbs.file = s.suggestEdits;
   const CorrSkeleton S = normaliseSkeleton(src.skeleton, src.height, s.costs.normalise);
   const CorrSkeleton D = normaliseSkeleton(dst.skeleton, dst.height, s.costs.normalise);
-  for (auto [a, b] : lostLimbs(src.skeleton, S, dst.skeleton, D, r.match.pairs))
+  for (auto [a, b] :
+       lostLimbs(src.skeleton, S, dst.skeleton, D, r.match.pairs, s.costs.opposedSpokesStayApart))
     r.lostLimbs.pairs.push_back({src.skeleton.bones[a].name, dst.skeleton.bones[b].name,
                                  "pairs[" + std::to_string(r.lostLimbs.pairs.size()) + "]"});
 

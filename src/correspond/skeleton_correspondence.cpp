@@ -226,24 +226,28 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     std::vector<std::pair<int, int>> repairs;
     if (settings.repairLostLimbs)
       repairs = lostLimbs(source, s, target, d, out.pairs, settings.opposedSpokesStayApart);
-    if (settings.repairLostTips)
-      for (auto t : lostTips(source, s, target, d, out.pairs))
-        repairs.push_back(t);
     std::vector<char> usedS(source.size(), 0), usedD(target.size(), 0);
     for (auto [a, b] : current.pairs) usedS[a] = usedD[b] = 1;
     for (int a : current.sourceVoid) usedS[a] = 1;
     for (int b : current.targetVoid) usedD[b] = 1;
+    const size_t limbRepairs = settings.repairLostLimbs ? repairs.size() : 0;
+    if (settings.repairLostTips)
+      for (auto t : lostTips(source, s, target, d, out.pairs)) repairs.push_back(t);
     std::vector<std::pair<int, int>> fresh;
-    for (auto [a, b] : repairs)
-      if (!usedS[a] && !usedD[b]) {
+    std::vector<char> freshLimb;  // per fresh repair: a limb's (not a tip's)
+    for (size_t r = 0; r < repairs.size(); ++r)
+      if (auto [a, b] = repairs[r]; !usedS[a] && !usedD[b]) {
         fresh.push_back({a, b});
+        freshLimb.push_back(r < limbRepairs);
         usedS[a] = usedD[b] = 1;
       }
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
     if (settings.repairVoidsDisplacedPartners)
-      for (auto [a, b] : fresh) {
+      for (size_t r = 0; r < fresh.size(); ++r) {
+        if (!freshLimb[r]) continue;  // a tip's parent keeps its partner
+        const auto [a, b] = fresh[r];
         const int pa = source.bones[a].parent, pb = target.bones[b].parent;
         if (pa < 0 || pb < 0) continue;
         for (int x : partnersOf(out.pairs, pa, true))

@@ -285,7 +285,11 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
   // of the other character that hangs (through void bones of that character) from the
   // first, hangs from that void bone: both hierarchies then hold (the llama's Neck below
   // its void Shoulders, the Quaternius knight's Neck below its Torso through it), where
-  // hanging from the Torso piece beside the Shoulders broke the llama's.
+  // hanging from the Torso piece beside the Shoulders broke the llama's. Its frame is
+  // still tracked from the bone it hung from, so that at the first side's end it is that
+  // character's frame (tracked through the void bone's direction, its roll would turn).
+  std::vector<int> frameFrom(made.size());
+  for (size_t i = 0; i < made.size(); ++i) frameFrom[i] = made[i].parent;
   auto throughVoids = [&](int from, int to, bool sourceOnly) {
     for (int v = from; v >= 0; v = made[v].parent) {
       if (v == to) return true;
@@ -322,10 +326,12 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     throw InputError(file, "pairs", "the pairs do not form a hierarchy (a parent cycle)");
 
   UnifiedSkeleton U;
+  std::vector<int> frameParent;  // per unified bone: the bone its frame is tracked from
   U.t = t;
   for (int i : order) {
     UnifiedBone k = made[i];
     k.parent = k.parent >= 0 ? newIndex[k.parent] : -1;
+    frameParent.push_back(frameFrom[i] >= 0 ? newIndex[frameFrom[i]] : -1);
     U.bones.push_back(k);
   }
 
@@ -361,14 +367,16 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     return lerp(gs.head * toS, gd.head * toD, t);
   };
   // Of a virtual bone, the paired bone it leads to on its own side (one standing for a
-  // child of its own bone from that child's head, nearest its tail), or -1. The paired bone
-  // may hang elsewhere in the unified skeleton (the neck from the body, where the fox has
-  // it).
+  // child of its own bone from that child's head, which lies at its tail), or -1. The
+  // paired bone may hang elsewhere in the unified skeleton (the neck from the body, where
+  // the fox has it).
   auto bridgedChild = [&](size_t i) {
     const UnifiedBone& k = U.bones[i];
     const bool sourceSide = !k.source.empty();
     const Skeleton& sk = sourceSide ? S : D;
     const int ownBone = sourceSide ? k.source.bone : k.target.bone;
+    const double ownHeight = sourceSide ? src.height : dst.height;
+    constexpr double kJointTolerance = 1e-3;  // of the rest height: the child starts at the tail
     int best = -1;
     double bestDistance = std::numeric_limits<double>::infinity();
     for (size_t j = 0; j < U.bones.size(); ++j) {
@@ -377,7 +385,8 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       const BoneRef& r = sourceSide ? c.source : c.target;
       if (r.from > 0 || sk.bones[r.bone].parent != ownBone) continue;
       const double d = length(sk.bones[r.bone].head - sk.bones[ownBone].tail);
-      if (d < bestDistance) bestDistance = d, best = static_cast<int>(j);
+      if (d <= kJointTolerance * ownHeight && d < bestDistance)
+        bestDistance = d, best = static_cast<int>(j);
     }
     return best;
   };
@@ -495,6 +504,21 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     k.length = length(k.tail - k.head);
     Mat3 base = parent ? parent->frame : Mat3{};
     k.frame = length(frameDir) > noLength ? dampedTrack(base, normalize(frameDir)) : base;
+    if (frameParent[i] != k.parent && frameParent[i] >= 0 && length(frameDir) > noLength) {
+      // Hung from a void bone of one character: tracked through it, the frame is that
+      // character's at its end; tracked from the bone it hung from, the other's at the
+      // other end. The two differ only in roll about the bone; it turns from one to the
+      // other as the void bone grows.
+      const Mat3 direct = dampedTrack(U.bones[frameParent[i]].frame, normalize(frameDir));
+      const Vec3 y = k.frame.col(1);
+      const double roll = std::atan2(dot(cross(direct.col(0), k.frame.col(0)), y),
+                                     dot(direct.col(0), k.frame.col(0)));
+      const double grown = parent->source.empty() ? t : 1 - t;
+      const double half = 0.5 * roll * grown;
+      const Quat q{y.x * std::sin(half), y.y * std::sin(half), y.z * std::sin(half),
+                   std::cos(half)};
+      k.frame = toMat3(q) * direct;
+    }
   }
   return U;
 }

@@ -165,9 +165,9 @@ TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   EXPECT_EQ(partnersOfNeck(moved), "Shoulders,Neck");
 }
 
-// With the defaults (no repairs, which act on what this reports): the 17 broad-set pairs
-// whose labels lose a part on both sides are all reported, one more is, and none of the
-// 50 fully right pairs.
+// Without the repairs (which act on what this reports): the 17 broad-set pairs whose
+// labels lose a part on both sides are all reported, one more is, and none of the 50
+// fully right pairs.
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   auto set = loadLabelledSet("labels_all");
   CostSettings plain;
@@ -199,6 +199,8 @@ TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   std::printf("pairs with labelled losses %d, reported %d; reported without one %d\n", lossPairs,
               reported, extra);
   EXPECT_EQ(lossPairs, 17);
+  EXPECT_EQ(reported, 17);
+  EXPECT_EQ(extra, 1);
   EXPECT_EQ(score.pairsRight, 50);
 }
 

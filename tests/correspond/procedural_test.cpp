@@ -271,6 +271,35 @@ Skeleton quadrupedWithRump(double radius) {
 
 }  // namespace
 
+TEST(Spokes, TheBodyRootsPayNoDirectionTerm) {
+  // A quadruped's pelvis (along the body) and a biped's hips (up), each the body root
+  // under a floor bone that also holds an IK root, so both hang from a fork on the
+  // midline: pelvis bones point any way, and the term leaves them alone.
+  auto onFloor = [](const Skeleton& sk) {
+    SkeletonBuilder s;
+    s.bone("floor", "", {0, 0, 0}, {0, 0.05, 0}, 0)
+        .bone("ik", "floor", {0.3, 0, 0}, {0.3, 0, 0.1}, 0);
+    for (const Bone& b : sk.bones)
+      s.bone(b.name, b.parent >= 0 ? sk.bones[b.parent].name : "floor", b.head, b.tail,
+             b.partVertices, b.part.empty() ? 0.02 : b.part.max.x);
+    return s.build();
+  };
+  const Skeleton a = onFloor(quadruped(true)), b = onFloor(biped());
+  const CorrSkeleton s = normaliseSkeleton(a, 0), d = normaliseSkeleton(b, 0);
+  ASSERT_EQ(s.bodyRoot, a.find("pelvis"));
+  ASSERT_EQ(d.bodyRoot, b.find("hips"));
+  ASSERT_TRUE(s.hangsFromFork(s.bodyRoot) && d.hangsFromFork(d.bodyRoot));
+  CostSettings on, off;
+  off.midlineSpokeDirectionWeight = 0;
+  EXPECT_DOUBLE_EQ(BoneCosts(s, d, on).branchToBranch(s.bodyRoot, d.bodyRoot),
+                   BoneCosts(s, d, off).branchToBranch(s.bodyRoot, d.bodyRoot));
+  // Their first spine bones are spokes and pay it (the spine runs forward, the biped's up).
+  const int spineA = a.find("spine"), spineB = b.find("spine");
+  EXPECT_GT(BoneCosts(s, d, on).branchToBranch(spineA, spineB) -
+                BoneCosts(s, d, off).branchToBranch(spineA, spineB),
+            0.5);
+}
+
 TEST(Spokes, ATailAndARumpBonePointingUpStayVoid) {
   // The tail runs back and down from the pelvis, the rump bone up from the same place:
   // by head, length and octant they are a fair pair, by direction none.
@@ -304,10 +333,7 @@ TEST(Spokes, TheDirectionTermIsOneMinusTheCosineOfTheWorldDirections) {
   EXPECT_NEAR(BoneCosts(s, d, on).branchToBranch(tail, rump) -
                   BoneCosts(s, d, off).branchToBranch(tail, rump),
               1.75 * (1 - cosine), 1e-9);
-  // Not on the body roots (pelvis bones point any way), nor off the midline.
-  const int pelvisA = a.find("pelvis"), pelvisB = b.find("pelvis");
-  EXPECT_DOUBLE_EQ(BoneCosts(s, d, on).leafToLeaf(pelvisA, pelvisB),
-                   BoneCosts(s, d, off).leafToLeaf(pelvisA, pelvisB));
+  // Not off the midline.
   const int legA = a.find("backleg.L"), legB = b.find("backleg.L");
   EXPECT_DOUBLE_EQ(BoneCosts(s, d, on).leafToLeaf(legA, legB),
                    BoneCosts(s, d, off).leafToLeaf(legA, legB));

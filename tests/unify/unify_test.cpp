@@ -487,3 +487,38 @@ TEST(MappingBox, FoxThighsCountAsEmptyAndSpanTheirBone) {
 
 }  // namespace
 }  // namespace charmix
+
+namespace charmix {
+
+// At t = 0 every unified bone standing for a whole source bone has that bone's frame, and
+// at t = 1 the target's, also where a paired bone hangs from a void bone of one character
+// (the llama's Neck below its void Shoulders, the horse's Tail1 below its void Back): its
+// roll turns from the one chain's to the other's as the void bone grows. Tracked through
+// the void bone only, the fox's tail was rolled at t = 0; from the bone it hung from only,
+// the horse's at t = 1 (up to 0.033 on a frame axis).
+TEST(Unify, FramesAtTheEndsAreTheCharacters) {
+  const std::pair<const char*, const char*> pairs[] = {
+      {"quaternius_knight/KnightCharacter.gltf", "quaternius_llama/Llama.gltf"},
+      {"fox/Fox.glb", "quaternius_horse/Horse.gltf"},
+      {"fox/Fox.glb", "cesium_man/CesiumMan.glb"}};
+  for (auto [a, b] : pairs) {
+    std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(a, b);
+    RigFile src = readRigJson(p->sourceRig), dst = readRigJson(p->targetRig);
+    for (double t : {0.0, 1.0}) {
+      UnifiedFile u = unifyAt(*p, t);
+      int checked = 0;
+      for (const UnifiedBone& k : u.skeleton.bones) {
+        const BoneRef& r = t == 0 ? k.source : k.target;
+        if (k.type == UnifiedType::Virtual || r.empty() || r.from > 0 || r.to < 1) continue;
+        const Bone& bone = (t == 0 ? src : dst).skeleton.bones[r.bone];
+        for (int c = 0; c < 3; ++c)
+          EXPECT_LT(length(k.frame.col(c) - bone.frame.col(c)), 1e-6)
+              << a << " -> " << b << " t " << t << " " << k.name << " axis " << c;
+        ++checked;
+      }
+      EXPECT_GT(checked, 5) << a << " -> " << b;
+    }
+  }
+}
+
+}  // namespace charmix
