@@ -170,8 +170,9 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
           // Except a run on the midline with more volume than the bone below it: that is
           // body, not the top of what hangs below (the Quaternius Shoulders, the neck
           // base above a thin Neck, which the labels keep with the torso). It stays void
-          // (with --repair: 15/21 | 58/110 -> 16/21 | 62/110; the defaults pair every
-          // bone as before on the 90 pairs of the ten characters other than the spider).
+          // (with the repairs, then off by default: 15/21 | 58/110 -> 16/21 | 62/110; the others
+          // paired every bone as before on the 90 pairs of the ten characters other than the
+          // spider).
           if (sk.nodes[p].children.size() != 1 && sideOfMidline(sk, run[0]) == 0) {
             double bulk = 0;
             for (int b : run) bulk += sk.nodes[b].volumeShare;

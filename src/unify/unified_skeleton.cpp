@@ -488,7 +488,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       // bone it leads to, its part stretched along it and thinned by `along` across, so
       // the pair beyond stays joined to the body. Shrunk whole, it left a gap where the
       // paired neck's head (a lerp of both characters' joints) parts from its tail (fox ->
-      // horse with --repair: 36 solid pieces over 11 steps of t, now 23). On its own side
+      // horse with the repairs: 36 solid pieces over 11 steps of t, now 23). On its own side
       // (along 1) it is that character's bone as it is.
       if (const int c = bridgedChild(i); c >= 0 && along < 1 && ownLength > noLength) {
         const Vec3 reach = pairedHead(U.bones[c]) - head;

@@ -170,9 +170,11 @@ TEST(Blend, FoxHelperSliversLeaveNoShells) {
   }
 }
 
+/// Horse -> mannequin without the correspondence's repairs: the forelegs and arms void.
 testing::SegmentedPair& horseMannequin() {
   static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
-      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
+      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb",
+      "--no-repair"));
   return *p;
 }
 
@@ -189,12 +191,12 @@ int solidPieces(testing::SegmentedPair& p, double t, const char* what, int* big)
   return pieces.solids;
 }
 
-// Halfway from a horse to a biped the horse's unmatched parts shrink: its tail, its front
-// legs and the IK foot roots beside its legs. They must shrink into the body, not float:
-// carried by their anchor's box mapping, scaled toward its centre, and a foot root (under
-// the part-less floor bone) by its leg. Every solid piece counts, specks included (the
-// blend removes those thinner than a voxel); feet carried by the floor bone: 3 pieces of
-// at least a voxel at t=0.5; world-lerped virtual heads: 21.
+// Halfway from a horse to a biped (without repairs) the horse's unmatched parts shrink:
+// its tail, its front legs and the IK foot roots beside its legs. They must shrink into the body,
+// not float: carried by their anchor's box mapping, scaled toward its centre, and a foot root
+// (under the part-less floor bone) by its leg. Every solid piece counts, specks included (the blend
+// removes those thinner than a voxel); feet carried by the floor bone: 3 pieces of at least a voxel
+// at t=0.5; world-lerped virtual heads: 21.
 TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
   for (double t : {0.3, 0.5}) {
     int big = 0;
@@ -203,16 +205,15 @@ TEST(Blend, HorseIntoMannequinStaysInOnePiece) {
   }
 }
 
-// With --repair the horse's forelegs pair with the mannequin's arms and its Body with the
-// mannequin's hips, spine and chest, so the void spokes of its Body (tail base, rear body,
+// With the repairs (the defaults) the horse's forelegs pair with the mannequin's arms and its Body
+// with the mannequin's hips, spine and chest, so the void spokes of its Body (tail base, rear body,
 // neck base) hang from a split bone. They ride with the piece their nearest paired
 // sibling hangs from (rear body beside the hind legs on hips), and past the Body's short
 // box they keep their offset instead of being stretched with it toward the mannequin's
 // torso: 3-5 solid pieces at t = 0.2-0.7 before, the hind legs cut off.
 TEST(Blend, RepairedHorseIntoMannequinStaysInOnePiece) {
   static std::unique_ptr<testing::SegmentedPair> p = voxelized(testing::makeSegmentedPair(
-      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb",
-      "--repair"));
+      "quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb"));
   int armsOnForelegs = 0;
   for (const CorrespondencePair& q : readCorrespondenceJson(p->correspondence).pairs)
     armsOnForelegs += q.source == std::vector<std::string>{"FrontLeg.L"} &&
@@ -220,7 +221,7 @@ TEST(Blend, RepairedHorseIntoMannequinStaysInOnePiece) {
   ASSERT_EQ(armsOnForelegs, 1);
   for (double t : {0.3, 0.5}) {
     int big = 0;
-    EXPECT_EQ(solidPieces(*p, t, "horse->mannequin --repair", &big), 1) << t;
+    EXPECT_EQ(solidPieces(*p, t, "horse->mannequin, repaired", &big), 1) << t;
   }
 }
 

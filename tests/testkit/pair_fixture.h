@@ -18,7 +18,7 @@ struct SegmentedPair {
 };
 
 /// Segments `sourceFile` and `targetFile` (paths under tests/data/characters) and runs
-/// charmix-correspond on them, with `correspondOptions` (such as "--repair") if given.
+/// charmix-correspond on them, with `correspondOptions` (such as "--no-repair") if given.
 /// Aborts the test binary on failure (fixture, not a test).
 std::unique_ptr<SegmentedPair> makeSegmentedPair(const std::string& sourceFile,
                                                  const std::string& targetFile,
