@@ -494,8 +494,9 @@ namespace charmix {
 // at t = 1 the target's, also where a paired bone hangs from a void bone of one character
 // (the llama's Neck below its void Shoulders, the horse's Tail1 below its void Back): its
 // roll turns from the one chain's to the other's as the void bone grows. Tracked through
-// the void bone only, the fox's tail was rolled at t = 0; from the bone it hung from only,
-// the horse's at t = 1 (up to 0.033 on a frame axis).
+// the void bone only, the Quaternius knight's neck was rolled at t = 0 (0.0002 on a frame
+// axis: its bones nearly lie in one plane); from the bone it hung from only, the horse's
+// tail at t = 1 (0.033).
 TEST(Unify, FramesAtTheEndsAreTheCharacters) {
   const std::pair<const char*, const char*> pairs[] = {
       {"quaternius_knight/KnightCharacter.gltf", "quaternius_llama/Llama.gltf"},
