@@ -1,13 +1,32 @@
 #include "correspond/bone_costs.h"
 
-#include "correspond/lost_limbs.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <utility>
 
 namespace charmix {
+
+namespace {
+
+/// Limbs this close to the midline (rest heights, spine frame X) are on neither side.
+constexpr double kMidline = 0.03;
+
+}  // namespace
+
+int sideOfZone(double x) { return x > kMidline ? 1 : x < -kMidline ? -1 : 0; }
+
+int sideOfMidline(const CorrSkeleton& c, int i) { return sideOfZone(c.nodes[i].headInSpineFrame.x); }
+
+bool isSpoke(const CorrSkeleton& c, int i) {
+  return i < c.bones && c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
+         sideOfMidline(c, i) == 0;
+}
+
+bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d) {
+  return isSpoke(S, s) && isSpoke(D, d) &&
+         dot(S.nodes[s].worldDirection, D.nodes[d].worldDirection) < 0;
+}
 
 CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
                                const NormaliseSettings& ns) {

@@ -62,6 +62,23 @@ struct CorrSkeleton {
   }
 };
 
+/// Which side of the midline zone a normalised coordinate lies on: -1, 1, or 0 within
+/// 0.03 rest heights of 0.
+int sideOfZone(double x);
+
+/// Which side of the midline bone `i`'s head lies on (spine frame X): -1, 1, or 0 within
+/// 0.03 rest heights of it (every shared rig's midline bones lie within 0.011, its limbs
+/// 0.038 or more off it).
+int sideOfMidline(const CorrSkeleton& c, int i);
+
+/// Whether bone `i` is a spoke: on the midline, under the body root and not the body root
+/// itself (a neck, a tail, a spine; see CostSettings::midlineSpokeDirectionWeight).
+bool isSpoke(const CorrSkeleton& c, int i);
+
+/// Whether source bone `s` and target bone `d` are spokes that point apart: world
+/// directions at more than 90° (a tail and a bone pointing up into the rump, or forward).
+bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d);
+
 /// How the centre (the "root head" of supplement §1.2) and level origin are chosen.
 struct NormaliseSettings {
   /// Descend from the largest tree's root through bones with no part geometry (floor

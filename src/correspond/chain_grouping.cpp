@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "correspond/assignment.h"
-#include "correspond/lost_limbs.h"
 
 namespace charmix {
 namespace {

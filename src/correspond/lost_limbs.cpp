@@ -8,8 +8,6 @@
 namespace charmix {
 namespace {
 
-/// Limbs this close to the midline (rest heights, spine frame X) are on neither side.
-constexpr double kMidline = 0.03;
 /// Limbs with heads further apart than this (rest heights) are not reported together.
 constexpr double kFarthest = 0.6;
 /// Nor limbs whose longest chains differ by more than this factor.
@@ -19,10 +17,6 @@ constexpr double kLengthRatio = 2.5;
 /// for the fox's head. Measured (issue set | broad set, with both repairs): 0.15 15/21 |
 /// 57/110, 0.2 and 0.25 15/21 | 58/110 (93.9%), 0.35 15/21 | 56/110, 0.5 15/21 | 54/110.
 constexpr double kTipShare = 0.25;
-
-int side(double x) {
-  return x > kMidline ? 1 : x < -kMidline ? -1 : 0;
-}
 
 /// Per bone of one side: whether `pairs` send it to void.
 std::vector<char> voidBones(int bones, const std::vector<BonePair>& pairs, bool sourceSide) {
@@ -77,18 +71,6 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
 
 }  // namespace
 
-int sideOfMidline(const CorrSkeleton& c, int i) { return side(c.nodes[i].headInSpineFrame.x); }
-
-bool isSpoke(const CorrSkeleton& c, int i) {
-  return i < c.bones && c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
-         sideOfMidline(c, i) == 0;
-}
-
-bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d) {
-  return isSpoke(S, s) && isSpoke(D, d) &&
-         dot(S.nodes[s].worldDirection, D.nodes[d].worldDirection) < 0;
-}
-
 std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSkeleton& S,
                                            const Skeleton& target, const CorrSkeleton& D,
                                            const std::vector<BonePair>& pairs, bool opposedApart) {
@@ -111,7 +93,7 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSke
       const int pd = pairOfD[target.bones[b[j].top].parent];
       const double ratio =
           std::max(a[i].length, b[j].length) / std::max(1e-9, std::min(a[i].length, b[j].length));
-      const bool ok = ps >= 0 && pd >= 0 && side(x.x) == side(y.x) && side(x.y) == side(y.y) &&
+      const bool ok = ps >= 0 && pd >= 0 && sideOfZone(x.x) == sideOfZone(y.x) && sideOfZone(x.y) == sideOfZone(y.y) &&
                       length(x - y) <= kFarthest && ratio <= kLengthRatio &&
                       (pairAbove(ps, pd) || pairAbove(pd, ps)) &&
                       !(opposedApart && opposedSpokes(S, a[i].top, D, b[j].top));

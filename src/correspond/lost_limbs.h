@@ -13,19 +13,6 @@
 
 namespace charmix {
 
-/// Which side of the midline bone `i`'s head lies on (spine frame X): -1, 1, or 0 within
-/// 0.03 rest heights of it (every shared rig's midline bones lie within 0.011, its limbs
-/// 0.038 or more off it).
-int sideOfMidline(const CorrSkeleton& c, int i);
-
-/// Whether bone `i` is a spoke: on the midline, under the body root and not the body root
-/// itself (a neck, a tail, a spine; see CostSettings::midlineSpokeDirectionWeight).
-bool isSpoke(const CorrSkeleton& c, int i);
-
-/// Whether source bone `s` and target bone `d` are spokes that point apart: world
-/// directions at more than 90° (a tail and a bone pointing up into the rump, or forward).
-bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d);
-
 /// Pairs (source limb top, target limb top), one per limb both characters lose. A limb
 /// top is a bone under the body root (not an IK satellite beside it) hanging from a fork
 /// (not the tip of a chain the other side is shorter by), void with its whole subtree,
