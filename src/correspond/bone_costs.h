@@ -148,8 +148,8 @@ enum class VoidRule {
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
 /// at a time from the defaults, which reach 18/21 pairs fully right, 99.0% of bones, and
-/// 66/110, 94.7%, on the broad set of every ordered pair, tests/data/labels_all; without
-/// the repairs, on by default last, 14/21, 98.3%, and 50/110, 94.1%; the defaults before
+/// 69/110, 95.1%, on the broad set of every ordered pair, tests/data/labels_all; without
+/// the repairs, on by default, 14/21, 98.3%, and 50/110, 94.4%; the defaults before
 /// the three below: 32/110, 89.4%). The cost terms' numbers were measured without repairs.
 /// Three defaults were decided together, as one cost model: every paired bone pays Eq. 1
 /// (branchPairsPayEqOne), the hierarchy term is charged per skipped bone (LevelRule::
@@ -426,6 +426,16 @@ struct CostSettings {
   /// right foot pair with the llama's front feet (nearest in world space). Measured: on
   /// 13/21 (93.9%), off 13/21 (93.6%); now off 13/21 (96.6%).
   bool detachedRootsFollowLimbs = true;
+  /// Satellites pair only when both or neither hold part geometry: a pole target or a
+  /// bare IK control (the robot's PoleTarget.L, in front of its knee but nearest its
+  /// hand) does not take a hoof (the horse's FrontFoot.L), whose part would then shrink
+  /// to nothing beside the leg it belongs to; either may still go to void. The robot's
+  /// pole targets otherwise pair with the Quaternius animals' front feet, their rest
+  /// attachment being the forward-hanging hand. Measured (issue set | broad set, both
+  /// repairs): on 18/21 (99.0%) | 69/110 (95.1%) lost 0 | 0, off 18/21 (99.0%) | 66/110
+  /// (94.7%): robot -> horse, horse -> robot and robot -> cow become right, none wrong;
+  /// without repairs 14/21 | 50/110 either way, bones 94.4% on, 94.1% off.
+  bool satellitesPairByGeometry = true;
   /// Alternatives measured and not kept; each is off (1 or 0) by default, except
   /// flattenSkipFactor (kept at 0.6 with flattenForks). The first numbers are against the
   /// defaults before the three above (13/21, 93.9%).

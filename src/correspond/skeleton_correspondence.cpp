@@ -29,6 +29,7 @@ double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
 struct Satellites {
   std::vector<int> above;                  ///< the body root and its ancestors
   std::vector<std::pair<int, int>> tops;   ///< (satellite top, attachment bone)
+  std::vector<char> solid;                 ///< per top: its subtree holds part vertices
 };
 
 Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
@@ -39,6 +40,11 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
   for (int p = c.bodyRoot; p >= 0; p = sk.bones[p].parent) above[p] = 1, out.above.push_back(p);
   for (int i = 0; i < n; ++i)
     under[i] = i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]);
+  std::vector<int> vertices(n, 0);  // part vertices in each subtree; parents precede children
+  for (int i = n - 1; i >= 0; --i) {
+    vertices[i] += sk.bones[i].partVertices;
+    if (sk.bones[i].parent >= 0) vertices[sk.bones[i].parent] += vertices[i];
+  }
   for (int i = 0; i < n; ++i) {
     if (under[i] || above[i]) continue;
     const int p = sk.bones[i].parent;
@@ -51,6 +57,7 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
       if (d < bestDistance) bestDistance = d, best = j;
     }
     out.tops.push_back({i, best});
+    out.solid.push_back(vertices[i] > 0);
   }
   return out;
 }
@@ -78,11 +85,14 @@ int partnerAbove(const Skeleton& sk, const std::vector<int>& partner, int bone) 
 
 /// Pairs the first pass's limbs rule out: a satellite pairs only with a satellite whose
 /// attachment lies on one path with the partner of its own attachment, both ways, and
-/// never with the other body root or the bones above it.
+/// never with the other body root or the bones above it; with `geometryApart`, only with
+/// a satellite that holds part geometry when it does (CostSettings::
+/// satellitesPairByGeometry).
 std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const CorrSkeleton& cs,
-                                                   const Skeleton& D, const CorrSkeleton& cd,
-                                                   const HierarchyMatch& first,
-                                                   const MatchConstraints& user) {
+                                                    const Skeleton& D, const CorrSkeleton& cd,
+                                                    const HierarchyMatch& first,
+                                                    const MatchConstraints& user,
+                                                    bool geometryApart) {
   Satellites ss = satellites(S, cs), sd = satellites(D, cd);
   std::vector<std::pair<int, int>> out;
   if (ss.tops.empty() && sd.tops.empty()) return out;
@@ -92,14 +102,16 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
     if (std::find(user.pairs.begin(), user.pairs.end(), std::make_pair(s, d)) == user.pairs.end())
       out.push_back({s, d});
   };
-  for (auto [r, attach] : ss.tops) {
+  for (size_t i = 0; i < ss.tops.size(); ++i) {
+    const auto [r, attach] = ss.tops[i];
     for (int a : sd.above) add(r, a);
     const int mine = partnerAbove(S, partnerS, attach);
-    for (auto [q, other] : sd.tops) {
+    for (size_t j = 0; j < sd.tops.size(); ++j) {
+      const auto [q, other] = sd.tops[j];
       const int theirs = partnerAbove(D, partnerD, other);
       const bool fits = mine >= 0 && theirs >= 0 && onOnePath(D, mine, other) &&
                         onOnePath(S, theirs, attach);
-      if (!fits) add(r, q);
+      if (!fits || (geometryApart && ss.solid[i] != sd.solid[j])) add(r, q);
     }
   }
   for (auto [q, attach] : sd.tops)
@@ -141,8 +153,8 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   first.emplace(s, d, costs, constraints);
   HierarchyMatch initial = first->solve();
   if (settings.detachedRootsFollowLimbs && initial.feasible) {
-    std::vector<std::pair<int, int>> conflicts =
-        satelliteConflicts(source, s, target, d, initial, constraints);
+    std::vector<std::pair<int, int>> conflicts = satelliteConflicts(
+        source, s, target, d, initial, constraints, settings.satellitesPairByGeometry);
     if (!conflicts.empty()) {
       MatchConstraints refined = constraints;
       refined.forbidden.insert(refined.forbidden.end(), conflicts.begin(), conflicts.end());

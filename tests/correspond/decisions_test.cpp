@@ -93,6 +93,8 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"scale: largest extent", [](CostSettings& c) { c.normalise.scaleByLargestExtent = true; }},
       {"satellites follow their limbs off",
        [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
+      {"satellites pair regardless of geometry",
+       [](CostSettings& c) { c.satellitesPairByGeometry = false; }},
       {"flatten forks, skipped bones free",
        [](CostSettings& c) {
          c.flattenForks = true;

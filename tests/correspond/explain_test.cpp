@@ -30,21 +30,25 @@ void printTree(const char* title, const Skeleton& sk, const CorrSkeleton& c) {
 }
 
 /// The terms of supplement Eq. 1 for (s, d), each alone.
-std::string terms(const CorrSkeleton& S, const CorrSkeleton& D, int s, int d) {
+std::string terms(const CorrSkeleton& S, const CorrSkeleton& D, int s, int d,
+                  const CostSettings& settings) {
   auto only = [&](auto set) {
-    CostSettings c;
+    CostSettings c = settings;
     c.length = c.position = c.level = c.octant = c.parentDirection = false;
+    c.midlineSpokeDirectionWeight = 0;
     set(c);
     return BoneCosts(S, D, c).leafToLeaf(s, d);
   };
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "len %.2f pos %.2f lev %.0f oct %.0f dir %.2f br %.2f",
-                only([](CostSettings& c) { c.length = true; }),
-                only([](CostSettings& c) { c.position = true; }),
-                only([](CostSettings& c) { c.level = true; }),
-                only([](CostSettings& c) { c.octant = true; }),
-                only([](CostSettings& c) { c.parentDirection = true; }),
-                BoneCosts(S, D, CostSettings{}).branchTerm(s, d));
+  char buf[200];
+  std::snprintf(
+      buf, sizeof buf, "eq1 %.2f: len %.2f pos %.2f lev %.0f oct %.2f dir %.2f spoke %.2f br %.2f",
+      BoneCosts(S, D, settings).leafToLeaf(s, d), only([](CostSettings& c) { c.length = true; }),
+      only([](CostSettings& c) { c.position = true; }),
+      only([](CostSettings& c) { c.level = true; }), only([](CostSettings& c) { c.octant = true; }),
+      only([](CostSettings& c) { c.parentDirection = true; }), only([&](CostSettings& c) {
+        c.midlineSpokeDirectionWeight = settings.midlineSpokeDirectionWeight;
+      }),
+      BoneCosts(S, D, settings).branchTerm(s, d));
   return buf;
 }
 
@@ -89,7 +93,7 @@ TEST(Explain, DISABLED_LabelledPairs) {
     for (const BonePair& bp : m.pairs) {
       const std::string a = boneNames(s.skeleton, bp.source), b = boneNames(d.skeleton, bp.target);
       std::string t = bp.source.size() == 1 && bp.target.size() == 1
-                          ? terms(S, D, bp.source[0], bp.target[0])
+                          ? terms(S, D, bp.source[0], bp.target[0], settings)
                           : "";
       std::printf("   %-34s -> %-34s %7.3f  %s\n", a.c_str(), b.c_str(), bp.cost, t.c_str());
     }

@@ -137,6 +137,42 @@ TEST(Procedural, SatellitesPairOnlyAlongTheirLimbs) {
   EXPECT_TRUE(loose.count("footIK.L -> frontIK.L") || loose.count("footIK.R -> frontIK.R"));
 }
 
+TEST(Procedural, BareSatellitesDoNotTakeSolidOnes) {
+  // The biped's pole targets (no part of their own) sit in front of its knees; the
+  // quadruped's hooves are satellites with parts, below its hind legs, the limbs the
+  // biped's legs pair with. A pole target may pair with a bare control or go to void,
+  // never with a hoof, whose part would shrink to nothing beside its leg.
+  SkeletonBuilder bb;
+  Skeleton bip = biped(1);
+  for (const Bone& bone : bip.bones)
+    bb.bone(bone.name, bone.parent >= 0 ? bip.bones[bone.parent].name : "", bone.head, bone.tail,
+            bone.partVertices);
+  for (int side : {1, -1})
+    bb.bone(std::string("pole") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0.1, 0.2},
+            {0.1 * side, 0.1, 0.3}, 0);
+  Skeleton a = bb.build();
+  SkeletonBuilder qb;
+  Skeleton quad = quadruped(false);
+  for (const Bone& bone : quad.bones)
+    qb.bone(bone.name, bone.parent >= 0 ? quad.bones[bone.parent].name : "", bone.head, bone.tail,
+            bone.partVertices);
+  for (int side : {1, -1})
+    qb.bone(std::string("hoof") + (side > 0 ? ".L" : ".R"), "", {0.15 * side, 0, -0.5},
+            {0.15 * side, 0, -0.4}, 10, 0.05);
+  Skeleton b = qb.build();
+  auto m = describe(match(a, b), a, b);
+  for (const char* p : {"thigh.L -> backleg.L", "thigh.R -> backleg.R"})
+    EXPECT_TRUE(m.count(p)) << p;
+  for (const char* p :
+       {"pole.L -> hoof.L", "pole.R -> hoof.R", "pole.L -> hoof.R", "pole.R -> hoof.L"})
+    EXPECT_FALSE(m.count(p)) << p;
+  // Without the rule they pair: the test above can fail.
+  CostSettings off;
+  off.satellitesPairByGeometry = false;
+  auto loose = describe(match(a, b, off), a, b);
+  EXPECT_TRUE(loose.count("pole.L -> hoof.L") && loose.count("pole.R -> hoof.R"));
+}
+
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
   // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
   // give (3, 2) and ([4, 5, 6], 8).
