@@ -486,6 +486,29 @@ struct CostSettings {
   //   0 | 0 with 12/21 | 40/110, but the fox's hands against CesiumMan's then go void and
   //   where a biped's arms meet the Quaternius forelegs its neck takes their Shoulders,
   //   leaving their head void. repairLostLimbs keeps those limbs without that trade.
+  // Measured and removed with both repairs and the spoke rules (issue set | broad set,
+  // against 18/21 (99.0%) | 66/110 (94.7%)), each aimed at spider -> horse, where the
+  // spider's part-less NeckBase takes the horse's Shoulders (labelled torso): the labelled
+  // answer costs 1.84 more (130.55 against 128.71), and no change below made it cheaper.
+  // - A bone with a part paired with one without pays w times the part's volume share,
+  //   as if voided: w 2 18/21 (98.0%), 4 and 8 17/21, 12 to 25 16/21; at 16 the spider's
+  //   leg bases take Shoulders, Neck and Head instead.
+  // - Subtree volume shares compared, w * |a - b|: 1 15/21, 2 14/21, 4 to 16 13/21; their
+  //   square roots: 1 15/21, 4 14/21, 16 12/21.
+  // - Eq. 2 in the spine frame: everywhere 14/21 | 53/110; only in Algorithm 1's chain
+  //   costs 17/21 | 62/110 (CesiumMan -> cow gets its legs onto the hind legs, KayKit <->
+  //   horse lose theirs: a biped's leg heads lie above its hips' head).
+  // - The void factor capped: at 2 17/21 | 62/110 with 22 | 85 parts lost; 3 16/21 |
+  //   62/110; 4 and 4.5 17/21 | 64/110.
+  // - A limb's first bone placed along the body axis from the middle of all limb tops (a
+  //   biped's arms above, legs below; forelegs and hind legs either side) in the octant
+  //   term: 15/21 | 63/110, 96.7% of broad-set bones (KayKit <-> llama and CesiumMan <->
+  //   cow get their legs right, the fox and the KayKit bipeds against the horse give
+  //   their necks Shoulders); every head from that middle: 14/21 | 55/110.
+  // - A random local search over 15 settings (the weights of Eq. 1's terms, the void,
+  //   skip, lateral, direction and spoke weights, the flattened-fork skip, the arc term,
+  //   the part-pair term, a void-factor cap and Eq. 2's frame; one to four changed at a
+  //   time, 2134 settings): none above 18/21, and none of those at 18/21 above 66/110.
   NormaliseSettings normalise;
 };
 
