@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <utility>
 
 namespace charmix {
@@ -132,6 +133,20 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       const Vec3 w = c.nodes[i].worldDirection;
       c.nodes[i].worldDirection = {-w.x, w.y, -w.z};
     }
+  }
+  if (ref >= 0) {
+    std::vector<char> under(c.bones, 0);  // parents precede children
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i = 0; i < c.bones; ++i) {
+      const int p = sk.bones[i].parent;
+      under[i] = i == ref || (p >= 0 && under[p]);
+      if (!under[i] || i == ref || sk.bones[p].children.size() < 2) continue;
+      const Vec3 h = c.nodes[i].headInSpineFrame;
+      if (sideOfZone(h.x) == 0) continue;
+      lo = std::min(lo, h.y);
+      hi = std::max(hi, h.y);
+    }
+    if (lo <= hi) c.limbCentre = 0.5 * (lo + hi);
   }
   {
     Box box;
@@ -272,8 +287,13 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
   if (s_.octant && (terms & kOctantTerm)) {
     using F = CostSettings::OctantFrame;
     const double lw = limbTop ? s_.lateralWeight : 1;
+    Vec3 sa = a.headInSpineFrame, sb = b.headInSpineFrame;
+    if (limbTop && s_.limbTopsFromLimbCentre && sideOfZone(sa.x) != 0 && sideOfZone(sb.x) != 0) {
+      sa.y -= src_.limbCentre;
+      sb.y -= dst_.limbCentre;
+    }
     double o = s_.octantFrame == F::RootBone ? octantTerm(a.headInRootFrame, b.headInRootFrame, lw)
-               : s_.octantFrame == F::Spine  ? octantTerm(a.headInSpineFrame, b.headInSpineFrame, lw)
+               : s_.octantFrame == F::Spine  ? octantTerm(sa, sb, lw)
                                              : octantTerm(a.head, b.head, lw);
     c += s_.octantWeight * o;
   }

@@ -42,6 +42,11 @@ struct CorrSkeleton {
     double volumeShare = 0;
   };
   std::vector<Node> nodes;  ///< bones + 1
+  /// The middle, along the spine frame's Y (the body axis), of the heads of the limbs'
+  /// first bones: bones under the body root that hang from a fork, off the midline. A
+  /// biped's arms lie above it and its legs below, a quadruped's forelegs in front and
+  /// hind legs behind, wherever the rig puts its body root. 0 without such limbs.
+  double limbCentre = 0;
   /// Extent of all heads and tails along world X, Y, Z, normalised (height units).
   Vec3 extent{1, 1, 1};
   /// Extent of all heads along the spine frame's axes (Node::headInSpineFrame), normalised.
@@ -148,8 +153,8 @@ enum class VoidRule {
 /// Every default below was decided by measurement on the labelled set (tests/data/labels,
 /// 21 pairs; tests/correspond/decisions_test.cpp prints the table, changing one setting
 /// at a time from the defaults, which reach 18/21 pairs fully right, 99.0% of bones, and
-/// 69/110, 95.1%, on the broad set of every ordered pair, tests/data/labels_all; without
-/// the repairs, on by default, 14/21, 98.3%, and 50/110, 94.4%; the defaults before
+/// 73/110, 97.4%, on the broad set of every ordered pair, tests/data/labels_all; without
+/// the repairs, on by default, 14/21, 98.3%, and 50/110, 96.5%; the defaults before
 /// the three below: 32/110, 89.4%). The cost terms' numbers were measured without repairs.
 /// Three defaults were decided together, as one cost model: every paired bone pays Eq. 1
 /// (branchPairsPayEqOne), the hierarchy term is charged per skipped bone (LevelRule::
@@ -349,6 +354,23 @@ struct CostSettings {
   /// 66/110 (99.0%, 98.0% of bones); 2.5 16/21 | 64/110; 3 15/21 | 58/110. A narrow
   /// plateau: 1.75 is its middle.
   double midlineSpokeDirectionWeight = 1.75;
+  /// In the octant term, a limb's first bone against another, both off the midline,
+  /// lies along the body axis (spine frame Y) from its skeleton's limb centre
+  /// (CorrSkeleton::limbCentre) rather than from the body root's head. A biped's pelvis
+  /// joint sits level with its hip joints (the KayKit hips' head lies 0.05 below the
+  /// thighs'), so from the root the legs are on neither side while a quadruped's hind
+  /// legs lie behind it; from the limb centre the legs lie below the arms as hind legs
+  /// lie behind forelegs. Measured (issue set | broad set, with both repairs): on 18/21
+  /// (99.0%) | 73/110 (97.4%) lost 0 | 0, off 18/21 (99.0%) | 69/110 (95.1%): the KayKit
+  /// knight and mannequin <-> llama (their legs took the forelegs) and the Quaternius
+  /// knight <-> cow become right, CesiumMan <-> llama wrong (its legs take the llama's
+  /// hind IK feet and the spine bone above them goes void). For every limb-top pair, the
+  /// neck and tail included: 15/21 | 63/110 (the fox's neck takes the horse's Shoulders);
+  /// every bone's head from the limb centre: 14/21 | 55/110. Without repairs 14/21 |
+  /// 50/110 either way, 96.5% of broad-set bones against 94.4% but 45 parts lost on both
+  /// sides against 31 (the legs now meet the hind legs, and more arms and forelegs are
+  /// left void for the repairs to pair).
+  bool limbTopsFromLimbCentre = true;
   /// Two midline spokes that point apart (world directions, cosine < 0) do not pair
   /// through Algorithm 1's chain assignment, which otherwise pairs every void chain under
   /// a pair with one of the other side (the fox's tail with the llama's tail-less Back, a

@@ -95,6 +95,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        [](CostSettings& c) { c.detachedRootsFollowLimbs = false; }},
       {"satellites pair regardless of geometry",
        [](CostSettings& c) { c.satellitesPairByGeometry = false; }},
+      {"limb tops from the body root", [](CostSettings& c) { c.limbTopsFromLimbCentre = false; }},
       {"flatten forks, skipped bones free",
        [](CostSettings& c) {
          c.flattenForks = true;

@@ -120,6 +120,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"spokesApart", [](CostSettings& c, double x) { c.opposedSpokesStayApart = x != 0; }},
       {"displaced", [](CostSettings& c, double x) { c.repairVoidsDisplacedPartners = x != 0; }},
       {"satGeom", [](CostSettings& c, double x) { c.satellitesPairByGeometry = x != 0; }},
+      {"limbCentre", [](CostSettings& c, double x) { c.limbTopsFromLimbCentre = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

@@ -165,9 +165,11 @@ TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   EXPECT_EQ(partnersOfNeck(moved), "Shoulders,Neck");
 }
 
-// Without the repairs (which act on what this reports): the 17 broad-set pairs whose
+// Without the repairs (which act on what this reports): the 25 broad-set pairs whose
 // labels lose a part on both sides are all reported, one more is, and none of the 50
-// fully right pairs.
+// fully right pairs. (17 before limb tops were placed from the limb centre: with it the
+// biped's legs meet the hind legs, and more of the arms and forelegs are left void,
+// which the repairs pair.)
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   auto set = loadLabelledSet("labels_all");
   CostSettings plain;
@@ -198,8 +200,8 @@ TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   }
   std::printf("pairs with labelled losses %d, reported %d; reported without one %d\n", lossPairs,
               reported, extra);
-  EXPECT_EQ(lossPairs, 17);
-  EXPECT_EQ(reported, 17);
+  EXPECT_EQ(lossPairs, 25);
+  EXPECT_EQ(reported, 25);
   EXPECT_EQ(extra, 1);
   EXPECT_EQ(score.pairsRight, 50);
 }

@@ -173,6 +173,55 @@ TEST(Procedural, BareSatellitesDoNotTakeSolidOnes) {
   EXPECT_TRUE(loose.count("pole.L -> hoof.L") && loose.count("pole.R -> hoof.R"));
 }
 
+TEST(Procedural, LegsMeetHindLegsWhereverTheBodyRootSits) {
+  // A hub quadruped (the Quaternius animals): every leg hangs from one body bone whose
+  // head lies midway between forelegs and hind legs. A biped whose pelvis joint sits
+  // level with its hip joints: from the body root its legs lie on neither side along
+  // the body, its arms above. From the middle of the limb tops the legs lie below the
+  // arms as hind legs lie behind forelegs.
+  SkeletonBuilder q;
+  q.bone("body", "", {0, 1.0, 0}, {0, 1.05, 0.1}, 10, 0.3)
+      .bone("shoulders", "body", {0, 1.1, 0.3}, {0, 1.2, 0.5}, 10, 0.2)
+      .bone("neck", "shoulders", {0, 1.2, 0.5}, {0, 1.45, 0.7}, 10, 0.07)
+      .bone("head", "neck", {0, 1.45, 0.7}, {0, 1.55, 0.95}, 10, 0.1);
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = 0.15 * side;
+    for (auto [name, z] : {std::pair<std::string, double>{"front", 0.45}, {"back", -0.45}})
+      q.bone(name + "leg" + k, "body", {x, 1.0, z}, {x, 0.55, z})
+          .bone(name + "shin" + k, name + "leg" + k, {x, 0.55, z}, {x, 0.1, z})
+          .bone(name + "foot" + k, name + "shin" + k, {x, 0.1, z}, {x, 0.0, z + 0.1});
+  }
+  Skeleton b = q.build();
+  SkeletonBuilder p;
+  p.bone("hips", "", {0, 0.98, 0}, {0, 1.1, 0}, 10, 0.15)
+      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0}, 10, 0.15)
+      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0}, 10, 0.15)
+      .bone("neck", "chest", {0, 1.5, 0}, {0, 1.6, 0}, 10, 0.05)
+      .bone("head", "neck", {0, 1.6, 0}, {0, 1.85, 0}, 10, 0.1);
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = side;
+    p.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.2 * x, 1.0, 0})
+        .bone("forearm" + k, "upperarm" + k, {0.2 * x, 1.0, 0}, {0.2 * x, 0.7, 0.05})
+        .bone("hand" + k, "forearm" + k, {0.2 * x, 0.7, 0.05}, {0.2 * x, 0.6, 0.05})
+        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
+        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
+        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
+  }
+  Skeleton a = p.build();
+  auto m = describe(match(a, b), a, b);
+  for (const char* pair : {"thigh.L -> backleg.L", "thigh.R -> backleg.R",
+                           "upperarm.L -> frontleg.L", "upperarm.R -> frontleg.R"})
+    EXPECT_TRUE(m.count(pair)) << pair;
+  CostSettings off;
+  off.limbTopsFromLimbCentre = false;
+  auto root = describe(match(a, b, off), a, b);
+  // Measured from the body root both characters' legs go to void (as measured: the
+  // thighs and the hind legs void, the shins with them).
+  EXPECT_FALSE(root.count("thigh.L -> backleg.L") || root.count("thigh.R -> backleg.R"));
+}
+
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
   // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
   // give (3, 2) and ([4, 5, 6], 8).
