@@ -275,6 +275,17 @@ struct CostSettings {
   /// vanish from the in-between. Measured: on 14/21 (97.7%) lost 6 | 50/110 (93.9%) lost
   /// 35; off 14/21 (97.5%) | 50/110 (94.4%) lost 41.
   bool absorbForkRuns = true;
+  /// Post-processing: a void run on the midline that hangs from the body root above a
+  /// plain chain down to a leaf stays void rather than joining the pair below
+  /// (ChainGroupingOptions::bodySpokesStayVoid): the cow's Shoulders, thinner than its
+  /// Neck, is a spoke of the hub body (the labels keep it with the torso), not the top of
+  /// the neck. A run above a fork (the Quaternius knight's Hips above Abdomen, Torso and
+  /// the arms) is spine and still joins the pair below. Measured (issue set | broad set,
+  /// with both repairs): on 18/21 (99.0%) | 75/110 (97.5%) lost 0 | 0, off 18/21 |
+  /// 73/110 (97.4%): CesiumMan <-> cow become right, no pair wrong; for every midline
+  /// run under a fork (not only from the body root above a chain) 18/21 | 71/110: the
+  /// fox against the Quaternius knight and the robot lose the knight's Hips.
+  bool bodySpokesStayVoid = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
   /// 14/21 (97.7%) | 50/110 (93.9%), off 14/21 (97.5%) | 46/110 (93.8%); when first

@@ -130,6 +130,12 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
             pairOf[b] = int(k);
         }
       }
+      // Whether the bones below `w` form one chain down to a leaf.
+      auto plainChainBelow = [&](int w) {
+        for (; !sk.nodes[w].children.empty(); w = sk.nodes[w].children[0])
+          if (sk.nodes[w].children.size() > 1) return false;
+        return true;
+      };
       // The void run from `start` down through single void children (not kept void).
       auto voidRun = [&](int start) {
         std::vector<int> run{start};
@@ -176,6 +182,12 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
             double bulk = 0;
             for (int b : run) bulk += sk.nodes[b].volumeShare;
             if (bulk > sk.nodes[sk.nodes[run.back()].children[0]].volumeShare) continue;
+            // Nor does a run hanging from the body root above a plain chain (the cow's
+            // Shoulders above Neck and Head, thinner than its Neck): a spoke of a hub
+            // body, not a neck. A run above a fork (the Quaternius knight's Hips above
+            // Abdomen, Torso and the arms) is spine and joins the pair below.
+            if (options.bodySpokesStayVoid && p == sk.bodyRoot && plainChainBelow(run.back()))
+              continue;
           }
           // The parent forks (the knight's Body: Hips and both legs): the run cannot join
           // its pair without limbs hanging from the middle of a chain, so it joins the

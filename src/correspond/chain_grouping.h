@@ -39,6 +39,10 @@ struct ChainGroupingOptions {
   /// Chains whose tops are spokes pointing apart (opposedSpokes) stay void instead of
   /// pairing (CostSettings::opposedSpokesStayApart).
   bool opposedSpokesStayVoid = false;
+  /// With absorbInteriorRuns, a void run on the midline hanging from the body root above
+  /// a plain chain (no fork below it) stays void instead of joining the pair below
+  /// (CostSettings::bodySpokesStayVoid).
+  bool bodySpokesStayVoid = false;
   /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
   std::vector<std::pair<int, int>> fixedPairs;
 };

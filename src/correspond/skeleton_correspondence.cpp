@@ -185,6 +185,7 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;
   grouping.opposedSpokesStayVoid = settings.opposedSpokesStayApart;
+  grouping.bodySpokesStayVoid = settings.bodySpokesStayVoid;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);

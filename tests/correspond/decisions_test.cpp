@@ -96,6 +96,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"satellites pair regardless of geometry",
        [](CostSettings& c) { c.satellitesPairByGeometry = false; }},
       {"limb tops from the body root", [](CostSettings& c) { c.limbTopsFromLimbCentre = false; }},
+      {"body spokes join the pair below", [](CostSettings& c) { c.bodySpokesStayVoid = false; }},
       {"flatten forks, skipped bones free",
        [](CostSettings& c) {
          c.flattenForks = true;

@@ -121,6 +121,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"displaced", [](CostSettings& c, double x) { c.repairVoidsDisplacedPartners = x != 0; }},
       {"satGeom", [](CostSettings& c, double x) { c.satellitesPairByGeometry = x != 0; }},
       {"limbCentre", [](CostSettings& c, double x) { c.limbTopsFromLimbCentre = x != 0; }},
+      {"bodySpokes", [](CostSettings& c, double x) { c.bodySpokesStayVoid = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

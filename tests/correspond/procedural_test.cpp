@@ -179,37 +179,7 @@ TEST(Procedural, LegsMeetHindLegsWhereverTheBodyRootSits) {
   // level with its hip joints: from the body root its legs lie on neither side along
   // the body, its arms above. From the middle of the limb tops the legs lie below the
   // arms as hind legs lie behind forelegs.
-  SkeletonBuilder q;
-  q.bone("body", "", {0, 1.0, 0}, {0, 1.05, 0.1}, 10, 0.3)
-      .bone("shoulders", "body", {0, 1.1, 0.3}, {0, 1.2, 0.5}, 10, 0.2)
-      .bone("neck", "shoulders", {0, 1.2, 0.5}, {0, 1.45, 0.7}, 10, 0.07)
-      .bone("head", "neck", {0, 1.45, 0.7}, {0, 1.55, 0.95}, 10, 0.1);
-  for (int side : {1, -1}) {
-    std::string k = side > 0 ? ".L" : ".R";
-    double x = 0.15 * side;
-    for (auto [name, z] : {std::pair<std::string, double>{"front", 0.45}, {"back", -0.45}})
-      q.bone(name + "leg" + k, "body", {x, 1.0, z}, {x, 0.55, z})
-          .bone(name + "shin" + k, name + "leg" + k, {x, 0.55, z}, {x, 0.1, z})
-          .bone(name + "foot" + k, name + "shin" + k, {x, 0.1, z}, {x, 0.0, z + 0.1});
-  }
-  Skeleton b = q.build();
-  SkeletonBuilder p;
-  p.bone("hips", "", {0, 0.98, 0}, {0, 1.1, 0}, 10, 0.15)
-      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0}, 10, 0.15)
-      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0}, 10, 0.15)
-      .bone("neck", "chest", {0, 1.5, 0}, {0, 1.6, 0}, 10, 0.05)
-      .bone("head", "neck", {0, 1.6, 0}, {0, 1.85, 0}, 10, 0.1);
-  for (int side : {1, -1}) {
-    std::string k = side > 0 ? ".L" : ".R";
-    double x = side;
-    p.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.2 * x, 1.0, 0})
-        .bone("forearm" + k, "upperarm" + k, {0.2 * x, 1.0, 0}, {0.2 * x, 0.7, 0.05})
-        .bone("hand" + k, "forearm" + k, {0.2 * x, 0.7, 0.05}, {0.2 * x, 0.6, 0.05})
-        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
-        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
-        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
-  }
-  Skeleton a = p.build();
+  Skeleton b = hubQuadruped(), a = lowPelvisBiped();
   auto m = describe(match(a, b), a, b);
   for (const char* pair : {"thigh.L -> backleg.L", "thigh.R -> backleg.R",
                            "upperarm.L -> frontleg.L", "upperarm.R -> frontleg.R"})
@@ -220,6 +190,26 @@ TEST(Procedural, LegsMeetHindLegsWhereverTheBodyRootSits) {
   // Measured from the body root both characters' legs go to void (as measured: the
   // thighs and the hind legs void, the shins with them).
   EXPECT_FALSE(root.count("thigh.L -> backleg.L") || root.count("thigh.R -> backleg.R"));
+}
+
+TEST(Procedural, AThinHubSpokeStaysWithTheBodyNotTheNeck) {
+  // The hub's shoulders spoke (body -> shoulders -> neck -> head) is long and thinner
+  // than its neck, as the cow's is. Against a biped with a short one-bone neck the
+  // recursion skips it (neck with neck, head with head); it then stays void (part of
+  // the body, which the labels call torso) rather than topping the neck's pair.
+  Skeleton a = lowPelvisBiped(0.06), b = hubQuadruped(0.04, 0.1, 0.3);
+  auto partnersOf = [&](const SkeletonCorrespondence& m, const std::string& bone) {
+    const int i = b.find(bone);
+    for (const BonePair& p : m.pairs)
+      if (std::find(p.target.begin(), p.target.end(), i) != p.target.end())
+        return boneNames(a, p.source);
+    return std::string("?");
+  };
+  EXPECT_EQ(partnersOf(match(a, b), "shoulders"), "");
+  EXPECT_EQ(partnersOf(match(a, b), "neck"), "neck");
+  CostSettings off;
+  off.bodySpokesStayVoid = false;
+  EXPECT_EQ(partnersOf(match(a, b, off), "shoulders"), "neck");  // the test can fail
 }
 
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {

@@ -82,6 +82,45 @@ Skeleton quadruped(bool tail) {
   return s.build();
 }
 
+Skeleton hubQuadruped(double shouldersRadius, double neckRadius, double shouldersLength) {
+  SkeletonBuilder s;
+  const Vec3 base{0, 1.1, 0.3}, top = base + normalize(Vec3{0, 0.1, 0.2}) * shouldersLength;
+  s.bone("body", "", {0, 1.0, 0}, {0, 1.05, 0.1}, 10, 0.3)
+      .bone("shoulders", "body", base, top, 10, shouldersRadius)
+      .bone("neck", "shoulders", top, {0, 1.45, 0.7}, 10, neckRadius)
+      .bone("head", "neck", {0, 1.45, 0.7}, {0, 1.55, 0.95}, 10, 0.1);
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = 0.15 * side;
+    for (auto [name, z] : {std::pair<std::string, double>{"front", 0.45}, {"back", -0.45}})
+      s.bone(name + "leg" + k, "body", {x, 1.0, z}, {x, 0.55, z})
+          .bone(name + "shin" + k, name + "leg" + k, {x, 0.55, z}, {x, 0.1, z})
+          .bone(name + "foot" + k, name + "shin" + k, {x, 0.1, z}, {x, 0.0, z + 0.1});
+  }
+  return s.build();
+}
+
+Skeleton lowPelvisBiped(double neckLength) {
+  SkeletonBuilder s;
+  const Vec3 chin{0, 1.5 + neckLength, 0};
+  s.bone("hips", "", {0, 0.98, 0}, {0, 1.1, 0}, 10, 0.15)
+      .bone("spine", "hips", {0, 1.1, 0}, {0, 1.3, 0}, 10, 0.15)
+      .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0}, 10, 0.15)
+      .bone("neck", "chest", {0, 1.5, 0}, chin, 10, 0.05)
+      .bone("head", "neck", chin, {0, 1.85, 0}, 10, 0.1);
+  for (int side : {1, -1}) {
+    std::string k = side > 0 ? ".L" : ".R";
+    double x = side;
+    s.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.2 * x, 1.0, 0})
+        .bone("forearm" + k, "upperarm" + k, {0.2 * x, 1.0, 0}, {0.2 * x, 0.7, 0.05})
+        .bone("hand" + k, "forearm" + k, {0.2 * x, 0.7, 0.05}, {0.2 * x, 0.6, 0.05})
+        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
+        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
+        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
+  }
+  return s.build();
+}
+
 Skeleton scaled(const Skeleton& sk, double s) {
   Skeleton r = sk;
   for (Bone& b : r.bones) {

@@ -30,6 +30,15 @@ Skeleton biped(int neckBones = 1, bool ikFeet = false);
 /// A quadruped about 1.5 tall facing +Z: pelvis, spine, neck, head, four 3-bone legs
 /// and, with `tail`, a 3-bone tail.
 Skeleton quadruped(bool tail);
+/// A hub quadruped (the Quaternius animals): every leg hangs from one body bone whose
+/// head lies midway between forelegs and hind legs, beside a shoulders -> neck -> head
+/// spoke whose parts are `shouldersRadius` and `neckRadius` thick, the shoulders
+/// `shouldersLength` long.
+Skeleton hubQuadruped(double shouldersRadius = 0.2, double neckRadius = 0.07,
+                      double shouldersLength = 0.2236);
+/// A biped whose pelvis joint sits level with its hip joints (0.02 below them), arms
+/// hanging, the neck `neckLength` long below a head reaching 1.85.
+Skeleton lowPelvisBiped(double neckLength = 0.1);
 
 /// Every head, tail and length times `s` (part boxes too).
 Skeleton scaled(const Skeleton& sk, double s);
