@@ -525,7 +525,11 @@ struct CostSettings {
   // answer costs 1.84 more (130.55 against 128.71), and no change below made it cheaper.
   // - A bone with a part paired with one without pays w times the part's volume share,
   //   as if voided: w 2 18/21 (98.0%), 4 and 8 17/21, 12 to 25 16/21; at 16 the spider's
-  //   leg bases take Shoulders, Neck and Head instead.
+  //   leg bases take Shoulders, Neck and Head instead. Only between midline spokes (the
+  //   spider's NeckBase against Shoulders, JawBase against Head): w 5 and 8 18/21
+  //   (98.0%), 11 and 14 17/21. Four of the spider's eight legs have no counterpart and
+  //   voiding one costs about 9 (α·L with α = 5, legs 1.9 heights long), so once the
+  //   head chain pays more for the neck, a surplus leg takes it.
   // - Subtree volume shares compared, w * |a - b|: 1 15/21, 2 14/21, 4 to 16 13/21; their
   //   square roots: 1 15/21, 4 14/21, 16 12/21.
   // - Eq. 2 in the spine frame: everywhere 14/21 | 53/110; only in Algorithm 1's chain
