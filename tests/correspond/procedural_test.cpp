@@ -105,20 +105,12 @@ TEST(Procedural, SatellitesPairOnlyAlongTheirLimbs) {
   // to the quadruped's front-foot controls than to its back-foot ones. The biped's legs
   // pair with the hind legs, so its foot controls may pair with back-foot controls or
   // go to void, never with front-foot ones.
-  SkeletonBuilder bb;
-  Skeleton bip = biped(1);
-  for (const Bone& bone : bip.bones)
-    bb.bone(bone.name, bone.parent >= 0 ? bip.bones[bone.parent].name : "", bone.head, bone.tail,
-            bone.partVertices);
+  SkeletonBuilder bb = builderFrom(biped(1));
   for (int side : {1, -1})
     bb.bone(std::string("footIK") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0, 1.0},
             {0.1 * side, 0, 1.1}, 0);
   Skeleton a = bb.build();
-  SkeletonBuilder qb;
-  Skeleton quad = quadruped(false);
-  for (const Bone& bone : quad.bones)
-    qb.bone(bone.name, bone.parent >= 0 ? quad.bones[bone.parent].name : "", bone.head,
-            bone.tail, bone.partVertices);
+  SkeletonBuilder qb = builderFrom(quadruped(false));
   for (int side : {1, -1}) {
     std::string k = side > 0 ? ".L" : ".R";
     qb.bone("frontIK" + k, "", {0.15 * side, 0, 0.6}, {0.15 * side, 0, 0.7}, 0)
@@ -142,20 +134,12 @@ TEST(Procedural, BareSatellitesDoNotTakeSolidOnes) {
   // quadruped's hooves are satellites with parts, below its hind legs, the limbs the
   // biped's legs pair with. A pole target may pair with a bare control or go to void,
   // never with a hoof, whose part would shrink to nothing beside its leg.
-  SkeletonBuilder bb;
-  Skeleton bip = biped(1);
-  for (const Bone& bone : bip.bones)
-    bb.bone(bone.name, bone.parent >= 0 ? bip.bones[bone.parent].name : "", bone.head, bone.tail,
-            bone.partVertices);
+  SkeletonBuilder bb = builderFrom(biped(1));
   for (int side : {1, -1})
     bb.bone(std::string("pole") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0.1, 0.2},
             {0.1 * side, 0.1, 0.3}, 0);
   Skeleton a = bb.build();
-  SkeletonBuilder qb;
-  Skeleton quad = quadruped(false);
-  for (const Bone& bone : quad.bones)
-    qb.bone(bone.name, bone.parent >= 0 ? quad.bones[bone.parent].name : "", bone.head, bone.tail,
-            bone.partVertices);
+  SkeletonBuilder qb = builderFrom(quadruped(false));
   for (int side : {1, -1})
     qb.bone(std::string("hoof") + (side > 0 ? ".L" : ".R"), "", {0.15 * side, 0, -0.5},
             {0.15 * side, 0, -0.4}, 10, 0.05);

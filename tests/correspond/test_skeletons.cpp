@@ -29,6 +29,41 @@ SkeletonBuilder& SkeletonBuilder::bone(const std::string& name, const std::strin
   return *this;
 }
 
+SkeletonBuilder builderFrom(const Skeleton& sk) {
+  SkeletonBuilder b;
+  for (const Bone& bone : sk.bones)
+    b.bone(bone.name, bone.parent >= 0 ? sk.bones[bone.parent].name : "", bone.head, bone.tail,
+           bone.partVertices);
+  return b;
+}
+
+namespace {
+
+/// Two 3-bone legs from the hips (hip joints 1.0 high, 0.1 to each side) to the floor.
+void addLegs(SkeletonBuilder& s) {
+  for (int side : {1, -1}) {
+    const std::string k = side > 0 ? ".L" : ".R";
+    const double x = 0.1 * side;
+    s.bone("thigh" + k, "hips", {x, 1.0, 0}, {x, 0.55, 0})
+        .bone("shin" + k, "thigh" + k, {x, 0.55, 0}, {x, 0.1, 0})
+        .bone("foot" + k, "shin" + k, {x, 0.1, 0}, {x, 0.0, 0.15});
+  }
+}
+
+/// Two 3-bone arms from the chest (shoulder joints 1.45 high, 0.15 to each side) through
+/// `elbow`, `wrist` to `fingertip`, given for the left arm and mirrored for the right.
+void addArms(SkeletonBuilder& s, Vec3 elbow, Vec3 wrist, Vec3 fingertip) {
+  for (int side : {1, -1}) {
+    const std::string k = side > 0 ? ".L" : ".R";
+    auto m = [side](Vec3 p) { return Vec3{side * p.x, p.y, p.z}; };
+    s.bone("upperarm" + k, "chest", m({0.15, 1.45, 0}), m(elbow))
+        .bone("forearm" + k, "upperarm" + k, m(elbow), m(wrist))
+        .bone("hand" + k, "forearm" + k, m(wrist), m(fingertip));
+  }
+}
+
+}  // namespace
+
 Skeleton biped(int neckBones, bool ikFeet) {
   SkeletonBuilder s;
   s.bone("hips", "", {0, 1.0, 0}, {0, 1.1, 0}, 10, 0.15)
@@ -42,16 +77,8 @@ Skeleton biped(int neckBones, bool ikFeet) {
     parent = name;
   }
   s.bone("head", parent, {0, 1.6, 0}, {0, 1.85, 0}, 10, 0.1);
-  for (int side : {1, -1}) {
-    std::string k = side > 0 ? ".L" : ".R";
-    double x = side;
-    s.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.4 * x, 1.45, 0})
-        .bone("forearm" + k, "upperarm" + k, {0.4 * x, 1.45, 0}, {0.65 * x, 1.45, 0})
-        .bone("hand" + k, "forearm" + k, {0.65 * x, 1.45, 0}, {0.75 * x, 1.45, 0})
-        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
-        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
-        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
-  }
+  addArms(s, {0.4, 1.45, 0}, {0.65, 1.45, 0}, {0.75, 1.45, 0});  // T-posed
+  addLegs(s);
   if (ikFeet)
     for (int side : {1, -1})
       s.bone(std::string("footIK") + (side > 0 ? ".L" : ".R"), "", {0.1 * side, 0, 0},
@@ -108,16 +135,8 @@ Skeleton lowPelvisBiped(double neckLength) {
       .bone("chest", "spine", {0, 1.3, 0}, {0, 1.5, 0}, 10, 0.15)
       .bone("neck", "chest", {0, 1.5, 0}, chin, 10, 0.05)
       .bone("head", "neck", chin, {0, 1.85, 0}, 10, 0.1);
-  for (int side : {1, -1}) {
-    std::string k = side > 0 ? ".L" : ".R";
-    double x = side;
-    s.bone("upperarm" + k, "chest", {0.15 * x, 1.45, 0}, {0.2 * x, 1.0, 0})
-        .bone("forearm" + k, "upperarm" + k, {0.2 * x, 1.0, 0}, {0.2 * x, 0.7, 0.05})
-        .bone("hand" + k, "forearm" + k, {0.2 * x, 0.7, 0.05}, {0.2 * x, 0.6, 0.05})
-        .bone("thigh" + k, "hips", {0.1 * x, 1.0, 0}, {0.1 * x, 0.55, 0})
-        .bone("shin" + k, "thigh" + k, {0.1 * x, 0.55, 0}, {0.1 * x, 0.1, 0})
-        .bone("foot" + k, "shin" + k, {0.1 * x, 0.1, 0}, {0.1 * x, 0.0, 0.15});
-  }
+  addArms(s, {0.2, 1.0, 0}, {0.2, 0.7, 0.05}, {0.2, 0.6, 0.05});  // hanging
+  addLegs(s);
   return s.build();
 }
 

@@ -23,6 +23,10 @@ class SkeletonBuilder {
   Skeleton sk_;
 };
 
+/// A builder holding every bone of `sk` (names, parents, heads, tails, part vertices;
+/// parts at the default radius), to add more to.
+SkeletonBuilder builderFrom(const Skeleton& sk);
+
 /// A biped 1.85 tall: hips, spine, chest, `neckBones` neck bones, head, two 3-bone arms,
 /// two 3-bone legs; `ikFeet` adds two IK roots at the feet (no geometry). Parts are thin
 /// boxes along the bones, the torso's and head's as thick as a body's.
