@@ -432,7 +432,8 @@ struct CostSettings {
   /// scripts/pieces-report 279 solid pieces of a voxel with repairs against 263 without
   /// (296 against 260 before those rules; 143 would be one each), most of the difference
   /// in fox -> llama (hind feet, the void tail) and KayKit's toy character -> llama (its
-  /// big head sheds bits at t = 0.1-0.2). The rig is better too: posing the in-between's
+  /// big head sheds bits at t = 0.1-0.2); since satellites pair by geometry and limb
+  /// tops meet from the limb centre, 244 against 243. The rig is better too: posing the in-between's
   /// arms moves the horse's forelegs. `charmix-correspond --no-repair` turns both off.
   bool repairLostLimbs = true;
   /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the
