@@ -451,6 +451,17 @@ struct CostSettings {
   /// direction weight 2), 18/21 | 64/110: CesiumMan <-> llama then void the llama's Neck,
   /// paired with the chest above the arms.
   bool repairVoidsDisplacedPartners = true;
+  /// A round of tip repairs whose re-solve moves a limb it does not name (a one-to-one
+  /// pair of two limbs' first bones gone) is tried once more with those pairs held as
+  /// they were, instead of being refused: forcing the robot's head onto the llama's Head
+  /// (left void beside its Neck) otherwise drops the robot's left arm from the llama's
+  /// foreleg and the head repair is abandoned. Measured (issue set | broad set): on
+  /// 18/21 (99.0%) | 77/110 (97.6%), off 18/21 | 75/110 (97.5%): llama <-> robot become
+  /// right, none wrong. Limb repairs held the same way: 18/21 | 77/110 too, but the
+  /// procedural biped's arms, forced onto the quadruped's forelegs, then void both
+  /// characters' necks and heads (the quadruped's neck, paired with the chest above the
+  /// arms, is a displaced partner), so limb repairs are still refused.
+  bool repairsPinOtherLimbs = true;
   /// Satellites (subtrees neither under the body root nor above it: IK feet and pole
   /// targets beside the body under a floor bone, the spider's detached leg IK roots)
   /// pair only with satellites of the other skeleton whose limb corresponds: each is

@@ -197,22 +197,36 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   return out;
 }
 
-/// Whether `after` moved a limb that `repairs` does not name: a one-to-one pair of two
-/// limbs' first bones (hanging from forks, off the midline) of `before` is gone.
-bool movesOtherLimbs(const CorrSkeleton& s, const CorrSkeleton& d,
-                     const std::vector<BonePair>& before, const std::vector<BonePair>& after,
-                     const std::vector<std::pair<int, int>>& repairs) {
+bool oneToOne(const BonePair& p) {
+  return p.source.size() == 1 && p.target.size() == 1;
+}
+
+/// The one-to-one pairs of two limbs' first bones (hanging from forks, off the midline)
+/// in `pairs` that `repairs` does not name.
+std::vector<std::pair<int, int>> otherLimbPairs(const CorrSkeleton& s, const CorrSkeleton& d,
+                                                const std::vector<BonePair>& pairs,
+                                                const std::vector<std::pair<int, int>>& repairs) {
   auto limb = [](const CorrSkeleton& c, int i) {
     return c.hangsFromFork(i) && sideOfMidline(c, i) != 0;
   };
-  auto oneToOne = [](const BonePair& p) { return p.source.size() == 1 && p.target.size() == 1; };
-  for (const BonePair& p : before) {
+  std::vector<std::pair<int, int>> out;
+  for (const BonePair& p : pairs) {
     if (!oneToOne(p) || !limb(s, p.source[0]) || !limb(d, p.target[0])) continue;
     bool named = false;
     for (auto [a, b] : repairs) named = named || a == p.source[0] || b == p.target[0];
-    if (named) continue;
+    if (!named) out.push_back({p.source[0], p.target[0]});
+  }
+  return out;
+}
+
+/// Whether `after` moved a limb that `repairs` does not name: one of
+/// otherLimbPairs(before) is gone.
+bool movesOtherLimbs(const CorrSkeleton& s, const CorrSkeleton& d,
+                     const std::vector<BonePair>& before, const std::vector<BonePair>& after,
+                     const std::vector<std::pair<int, int>>& repairs) {
+  for (auto [a, b] : otherLimbPairs(s, d, before, repairs)) {
     const bool kept = std::any_of(after.begin(), after.end(), [&](const BonePair& q) {
-      return oneToOne(q) && q.source == p.source && q.target == p.target;
+      return oneToOne(q) && q.source.front() == a && q.target.front() == b;
     });
     if (!kept) return true;
   }
@@ -269,6 +283,16 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
           if (source.bones[x].parent == pa && !usedS[x]) more.sourceVoid.push_back(x), usedS[x] = 1;
       }
     SkeletonCorrespondence again = solve(source, s, target, d, settings, more, override);
+    const bool tipsOnly =
+        std::none_of(freshLimb.begin(), freshLimb.end(), [](char limb) { return limb; });
+    if (again.feasible && tipsOnly && settings.repairsPinOtherLimbs &&
+        movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) {
+      // The limbs a tip repair moved are held where they were and the rest solved again:
+      // a head forced onto the head must not cost the arms their forelegs.
+      for (auto [a, b] : otherLimbPairs(s, d, out.pairs, fresh))
+        if (!usedS[a] && !usedD[b]) more.pairs.push_back({a, b}), usedS[a] = usedD[b] = 1;
+      again = solve(source, s, target, d, settings, more, override);
+    }
     if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
     out = std::move(again);
     current = std::move(more);

@@ -97,6 +97,8 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        [](CostSettings& c) { c.satellitesPairByGeometry = false; }},
       {"limb tops from the body root", [](CostSettings& c) { c.limbTopsFromLimbCentre = false; }},
       {"body spokes join the pair below", [](CostSettings& c) { c.bodySpokesStayVoid = false; }},
+      {"repairs moving another limb refused",
+       [](CostSettings& c) { c.repairsPinOtherLimbs = false; }},
       {"flatten forks, skipped bones free",
        [](CostSettings& c) {
          c.flattenForks = true;

@@ -122,6 +122,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"satGeom", [](CostSettings& c, double x) { c.satellitesPairByGeometry = x != 0; }},
       {"limbCentre", [](CostSettings& c, double x) { c.limbTopsFromLimbCentre = x != 0; }},
       {"bodySpokes", [](CostSettings& c, double x) { c.bodySpokesStayVoid = x != 0; }},
+      {"pin", [](CostSettings& c, double x) { c.repairsPinOtherLimbs = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

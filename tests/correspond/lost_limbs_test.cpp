@@ -165,6 +165,30 @@ TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   EXPECT_EQ(partnersOfNeck(moved), "Shoulders,Neck");
 }
 
+TEST(Repairs, ATipRepairHoldsTheLimbsItWouldMove) {
+  // Robot -> llama: the robot's one-bone head takes the llama's Neck, the llama's Head
+  // is left void beside it; the tip repair forces Head -> Head, and the re-solve would
+  // drop the robot's left arm from the llama's foreleg. The arms are held where they
+  // were and the head repair kept.
+  const RigFile& robot = characterRig("robot_expressive");
+  const RigFile& llama = characterRig("quaternius_llama");
+  auto partnersOf = [&](const CostSettings& c, const char* bone) {
+    SkeletonCorrespondence m =
+        correspondSkeletons(robot.skeleton, robot.height, llama.skeleton, llama.height, c);
+    for (const BonePair& p : m.pairs)
+      if (p.source.size() == 1 && robot.skeleton.bones[p.source[0]].name == bone)
+        return boneNames(llama.skeleton, p.target);
+    return std::string("(none)");
+  };
+  const CostSettings held;
+  EXPECT_EQ(partnersOf(held, "Head"), "Head");
+  EXPECT_EQ(partnersOf(held, "Shoulder.L"), "FrontLeg.L");
+  EXPECT_EQ(partnersOf(held, "Shoulder.R"), "FrontLeg.R");
+  CostSettings refused;
+  refused.repairsPinOtherLimbs = false;
+  EXPECT_EQ(partnersOf(refused, "Head"), "Neck");
+}
+
 // Without the repairs (which act on what this reports): the 25 broad-set pairs whose
 // labels lose a part on both sides are all reported, one more is, and none of the 50
 // fully right pairs. (17 before limb tops were placed from the limb centre: with it the
