@@ -558,6 +558,19 @@ struct CostSettings {
   //   skip, lateral, direction and spoke weights, the flattened-fork skip, the arc term,
   //   the part-pair term, a void-factor cap and Eq. 2's frame; one to four changed at a
   //   time, 2134 settings): none above 18/21, and none of those at 18/21 above 66/110.
+  // Measured and removed against the later defaults (18/21 | 77/110, 97.6%):
+  // - Opposed midline spokes (cos < 0) charged w more in the recursion too: w 1 16/21 |
+  //   75/110, 2 16/21 | 71/110, 4 or more 16/21 | 66/110 (CesiumMan <-> fox lose pairs).
+  // - Tip repairs only in a round without limb repairs: 18/21 | 73/110 (the KayKit
+  //   bipeds <-> llama lose their heads); a tip repair refused where the leaf and the
+  //   void chain point apart (the fox's tail tip onto the cow's Torso): no change, the
+  //   recursion itself gives the fox's tail the cow's Hips-Torso spoke.
+  // - A body root never paired with a bone above the other's body root (CesiumMan's
+  //   pelvis took the llama's floor bone, its spine bone above then left void): 18/21
+  //   (98.3%) | 77 -> 79/110 (97.2%), but spider -> horse falls from 83 to 75 of 85
+  //   bones (without the horse's floor bone and hooves to host them, surplus spider legs
+  //   take the neck chain).
+  // - Every subset of flattened forks tried up to 10 options (4 now): no change.
   NormaliseSettings normalise;
 };
 
