@@ -286,6 +286,15 @@ struct CostSettings {
   /// run under a fork (not only from the body root above a chain) 18/21 | 71/110: the
   /// fox against the Quaternius knight and the robot lose the knight's Hips.
   bool bodySpokesStayVoid = true;
+  /// Post-processing: the void midline run under a fork that stays void for being
+  /// bulkier than the bone below (the horse's Shoulders above its thin Neck) does so
+  /// only above a plain chain; a run above a fork is spine and joins the pair below
+  /// (ChainGroupingOptions::spineRunsJoinBelow): CesiumMan's torso_joint_2, bulkier than
+  /// torso_joint_3 which holds its neck and arms, was left void against the llama.
+  /// Measured (issue set | broad set, with both repairs): on 18/21 (99.0%) | 79/110
+  /// (97.6%), off 18/21 | 77/110 (97.6%): CesiumMan <-> llama become right, none wrong,
+  /// every issue-set bone as before.
+  bool spineRunsJoinBelow = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
   /// 14/21 (97.7%) | 50/110 (93.9%), off 14/21 (97.5%) | 46/110 (93.8%); when first

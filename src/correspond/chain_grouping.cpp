@@ -181,7 +181,11 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
           if (sk.nodes[p].children.size() != 1 && sideOfMidline(sk, run[0]) == 0) {
             double bulk = 0;
             for (int b : run) bulk += sk.nodes[b].volumeShare;
-            if (bulk > sk.nodes[sk.nodes[run.back()].children[0]].volumeShare) continue;
+            // Only above a plain chain: a run above a fork is spine (CesiumMan's
+            // torso_joint_2, bulkier than torso_joint_3 which holds its neck and arms).
+            if (bulk > sk.nodes[sk.nodes[run.back()].children[0]].volumeShare &&
+                (!options.spineRunsJoinBelow || plainChainBelow(run.back())))
+              continue;
             // Nor does a run hanging from the body root above a plain chain (the cow's
             // Shoulders above Neck and Head, thinner than its Neck): a spoke of a hub
             // body, not a neck. A run above a fork (the Quaternius knight's Hips above

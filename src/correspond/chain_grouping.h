@@ -43,6 +43,10 @@ struct ChainGroupingOptions {
   /// a plain chain (no fork below it) stays void instead of joining the pair below
   /// (CostSettings::bodySpokesStayVoid).
   bool bodySpokesStayVoid = false;
+  /// With absorbInteriorRuns, the bulky midline run that stays void (more part volume
+  /// than the bone below) does so only above a plain chain; above a fork it joins the
+  /// pair below (CostSettings::spineRunsJoinBelow).
+  bool spineRunsJoinBelow = false;
   /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
   std::vector<std::pair<int, int>> fixedPairs;
 };

@@ -186,6 +186,7 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.fixedPairs = constraints.pairs;
   grouping.opposedSpokesStayVoid = settings.opposedSpokesStayApart;
   grouping.bodySpokesStayVoid = settings.bodySpokesStayVoid;
+  grouping.spineRunsJoinBelow = settings.spineRunsJoinBelow;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);

@@ -97,6 +97,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        [](CostSettings& c) { c.satellitesPairByGeometry = false; }},
       {"limb tops from the body root", [](CostSettings& c) { c.limbTopsFromLimbCentre = false; }},
       {"body spokes join the pair below", [](CostSettings& c) { c.bodySpokesStayVoid = false; }},
+      {"bulky spine runs stay void", [](CostSettings& c) { c.spineRunsJoinBelow = false; }},
       {"repairs moving another limb refused",
        [](CostSettings& c) { c.repairsPinOtherLimbs = false; }},
       {"flatten forks, skipped bones free",

@@ -123,6 +123,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"limbCentre", [](CostSettings& c, double x) { c.limbTopsFromLimbCentre = x != 0; }},
       {"bodySpokes", [](CostSettings& c, double x) { c.bodySpokesStayVoid = x != 0; }},
       {"pin", [](CostSettings& c, double x) { c.repairsPinOtherLimbs = x != 0; }},
+      {"spineRuns", [](CostSettings& c, double x) { c.spineRunsJoinBelow = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

@@ -53,8 +53,8 @@ TEST(LabelledSet, PrintsPerPairTable) {
 }
 
 // With CostSettings::repairLostLimbs and repairLostTips (the defaults; charmix-correspond
-// --no-repair turns them off): measured 18/21 (99.0%) and 77/110 (97.6%), no part lost on
-// both sides in either set, against 14/21 (98.3%) and 50/110 (96.5%) without; the pairs
+// --no-repair turns them off): measured 18/21 (99.0%) and 79/110 (97.6%), no part lost on
+// both sides in either set, against 14/21 (98.3%) and 50/110 (96.6%) without; the pairs
 // fully right without them stay right. Only spider -> horse of the five pairs that can be
 // right stays wrong: the spider's NeckBase takes the horse's Shoulders.
 TEST(LabelledSet, RepairsKeepEveryPart) {
@@ -72,7 +72,7 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
       if (plain.perPair[i].fullyRight()) {
         EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
       }
-    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 18 : 77) << folder;
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 18 : 79) << folder;
   }
 }
 
@@ -220,13 +220,13 @@ namespace charmix::testing {
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the set), a check
 // that choices made on 21 pairs hold on the other 89. The defaults of bone_costs.h, with
-// the repairs: 77/110 pairs, 97.6% of bones, no part lost on both sides; without them
-// 50/110, 96.5%, 45 lost; before tip repairs held the limbs 75/110, 97.5%; before body spokes
-// stayed void 73/110, 97.4%; before limb tops from the limb centre 69/110, 95.1% (without repairs
-// 50/110, 94.4%, 31 lost); before satellites paired by geometry 66/110, 94.7%; with flattened forks
-// before the spoke rules 50/110, 93.9%, 35 lost; the one before it 32/110, 91.0%, 128 lost (scored
-// with lost parts; without that rule it had 37/110). Prints each character's share and holds the
-// measured floor.
+// the repairs: 79/110 pairs, 97.6% of bones, no part lost on both sides; without them
+// 50/110, 96.6%, 45 lost; before bulky spine runs joined below 77/110; before tip repairs held the
+// limbs 75/110, 97.5%; before body spokes stayed void 73/110, 97.4%; before limb tops from the limb
+// centre 69/110, 95.1% (without repairs 50/110, 94.4%, 31 lost); before satellites paired by
+// geometry 66/110, 94.7%; with flattened forks before the spoke rules 50/110, 93.9%, 35 lost; the
+// one before it 32/110, 91.0%, 128 lost (scored with lost parts; without that rule it had 37/110).
+// Prints each character's share and holds the measured floor.
 TEST(LabelledSet, BroadSetHoldsItsFloor) {
   auto set = loadLabelledSet("labels_all");
   ASSERT_EQ(set.size(), 110u);
@@ -247,7 +247,7 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   // and tail hanging along it (the bipeds and the fox), the Quaternius animals, whose
   // Body is a hub holding all four legs and a chain each for neck, tail and back, and the
   // spider. Within a family every pair is right; across families most fail (chain <-> hub
-  // 27/42 with the repairs, 0/42 without).
+  // 29/42 with the repairs, 0/42 without).
   auto family = [](const std::string& c) {
     if (c == "luanti_spider") return std::string("spider");
     if (c == "quaternius_horse" || c == "quaternius_cow" || c == "quaternius_llama")
@@ -266,7 +266,7 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
   EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
-  EXPECT_GE(score.pairsRight, 77);
+  EXPECT_GE(score.pairsRight, 79);
   EXPECT_GE(score.boneAccuracy(), 0.975);
   EXPECT_EQ(lost, 0u);
 }

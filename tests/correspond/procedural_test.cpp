@@ -196,6 +196,27 @@ TEST(Procedural, AThinHubSpokeStaysWithTheBodyNotTheNeck) {
   EXPECT_EQ(partnersOf(match(a, b, off), "shoulders"), "neck");  // the test can fail
 }
 
+TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
+  // CesiumMan -> llama: the recursion skips CesiumMan's torso_joint_2, which is bulkier
+  // than torso_joint_3 below it. torso_joint_3 holds the neck and the arms, so the run
+  // is spine, not a neck base: it joins torso_joint_3's pair instead of staying void.
+  const RigFile& man = characterRig("cesium_man");
+  const RigFile& llama = characterRig("quaternius_llama");
+  auto partnersOfSpine = [&](const CostSettings& c) {
+    SkeletonCorrespondence m =
+        correspondSkeletons(man.skeleton, man.height, llama.skeleton, llama.height, c);
+    const int spine = man.skeleton.find("Skeleton_torso_joint_2");
+    for (const BonePair& p : m.pairs)
+      if (std::find(p.source.begin(), p.source.end(), spine) != p.source.end())
+        return boneNames(llama.skeleton, p.target);
+    return std::string("?");
+  };
+  EXPECT_EQ(partnersOfSpine(CostSettings{}), "Body");
+  CostSettings off;
+  off.spineRunsJoinBelow = false;
+  EXPECT_EQ(partnersOfSpine(off), "");  // void: the test can fail
+}
+
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
   // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
   // give (3, 2) and ([4, 5, 6], 8).
