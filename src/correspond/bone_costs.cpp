@@ -15,9 +15,13 @@ constexpr double kMidline = 0.03;
 
 }  // namespace
 
-int sideOfZone(double x) { return x > kMidline ? 1 : x < -kMidline ? -1 : 0; }
+int sideOfZone(double x) {
+  return x > kMidline ? 1 : x < -kMidline ? -1 : 0;
+}
 
-int sideOfMidline(const CorrSkeleton& c, int i) { return sideOfZone(c.nodes[i].headInSpineFrame.x); }
+int sideOfMidline(const CorrSkeleton& c, int i) {
+  return sideOfZone(c.nodes[i].headInSpineFrame.x);
+}
 
 bool isSpoke(const CorrSkeleton& c, int i) {
   return i < c.bones && c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
@@ -99,6 +103,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     Mat3 parentFrame = b.parent >= 0 ? sk.bones[b.parent].frame : Mat3{};
     n.direction = transpose(parentFrame) * dir;
     n.worldDirection = dir;
+    n.subtreeVertices = geometry[i];
   }
   // The spine frame: X stays left-right; Y runs along the body.
   Vec3 top{0, 1, 0};
@@ -133,20 +138,6 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       const Vec3 w = c.nodes[i].worldDirection;
       c.nodes[i].worldDirection = {-w.x, w.y, -w.z};
     }
-  }
-  if (ref >= 0) {
-    std::vector<char> under(c.bones, 0);  // parents precede children
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int i = 0; i < c.bones; ++i) {
-      const int p = sk.bones[i].parent;
-      under[i] = i == ref || (p >= 0 && under[p]);
-      if (!under[i] || i == ref || sk.bones[p].children.size() < 2) continue;
-      const Vec3 h = c.nodes[i].headInSpineFrame;
-      if (sideOfZone(h.x) == 0) continue;
-      lo = std::min(lo, h.y);
-      hi = std::max(hi, h.y);
-    }
-    if (lo <= hi) c.limbCentre = 0.5 * (lo + hi);
   }
   {
     Box box;
@@ -211,6 +202,16 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     c.leave[i] = clock;
   };
   visit(c.bones);
+  if (ref >= 0) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i = 0; i < c.bones; ++i) {
+      if (i == ref || !c.inSubtree(i, ref) || !c.hangsFromFork(i) || sideOfMidline(c, i) == 0)
+        continue;
+      lo = std::min(lo, c.nodes[i].headInSpineFrame.y);
+      hi = std::max(hi, c.nodes[i].headInSpineFrame.y);
+    }
+    if (lo <= hi) c.limbCentre = 0.5 * (lo + hi);
+  }
   return c;
 }
 
@@ -288,7 +289,8 @@ double BoneCosts::eqOne(int s, int d, unsigned terms) const {
     using F = CostSettings::OctantFrame;
     const double lw = limbTop ? s_.lateralWeight : 1;
     Vec3 sa = a.headInSpineFrame, sb = b.headInSpineFrame;
-    if (limbTop && s_.limbTopsFromLimbCentre && sideOfZone(sa.x) != 0 && sideOfZone(sb.x) != 0) {
+    if (limbTop && s_.limbTopsFromLimbCentre && sideOfMidline(src_, s) != 0 &&
+        sideOfMidline(dst_, d) != 0) {
       sa.y -= src_.limbCentre;
       sb.y -= dst_.limbCentre;
     }

@@ -40,6 +40,8 @@ struct CorrSkeleton {
     double arc = 0;
     /// The part's box volume as a share of the sum over all parts (0 without geometry).
     double volumeShare = 0;
+    /// Part vertices of the bone and every bone below it.
+    int subtreeVertices = 0;
   };
   std::vector<Node> nodes;  ///< bones + 1
   /// The middle, along the spine frame's Y (the body axis), of the heads of the limbs'
@@ -442,8 +444,9 @@ struct CostSettings {
   /// (296 against 260 before those rules; 143 would be one each), most of the difference
   /// in fox -> llama (hind feet, the void tail) and KayKit's toy character -> llama (its
   /// big head sheds bits at t = 0.1-0.2); since satellites pair by geometry and limb
-  /// tops meet from the limb centre, 244 against 243. The rig is better too: posing the in-between's
-  /// arms moves the horse's forelegs. `charmix-correspond --no-repair` turns both off.
+  /// tops meet from the limb centre, 244 against 243. The rig is better too: posing the
+  /// in-between's arms moves the horse's forelegs. `charmix-correspond --no-repair` turns
+  /// both off.
   bool repairLostLimbs = true;
   /// Repair: a tip left void beside a leaf (lostTips: a one-bone head paired with the
   /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:

@@ -45,24 +45,19 @@ std::vector<Limb> voidLimbs(const Skeleton& sk, const CorrSkeleton& c,
                             const std::vector<char>& isVoid) {
   const int n = sk.size();
   std::vector<char> allVoid(n, 0);
-  std::vector<int> vertices(n, 0);
   std::vector<double> longest(n, 0);
   for (int i = n - 1; i >= 0; --i) {  // parents precede children
     bool all = isVoid[i];
     for (int ch : sk.bones[i].children) all = all && allVoid[ch];
     allVoid[i] = all;
-    vertices[i] += sk.bones[i].partVertices;
     longest[i] += c.nodes[i].length;
-    if (const int p = sk.bones[i].parent; p >= 0) {
-      vertices[p] += vertices[i];
-      longest[p] = std::max(longest[p], longest[i]);
-    }
+    if (const int p = sk.bones[i].parent; p >= 0) longest[p] = std::max(longest[p], longest[i]);
   }
   std::vector<Limb> limbs;
   for (int i = 0; i < n; ++i) {
     const int p = sk.bones[i].parent;
     if (p < 0 || c.bodyRoot < 0 || !c.inSubtree(p, c.bodyRoot) || isVoid[p] || !allVoid[i] ||
-        vertices[i] == 0)
+        c.nodes[i].subtreeVertices == 0)
       continue;
     if (c.hangsFromFork(i)) limbs.push_back({i, longest[i]});
   }
@@ -93,9 +88,9 @@ std::vector<std::pair<int, int>> lostLimbs(const Skeleton& source, const CorrSke
       const int pd = pairOfD[target.bones[b[j].top].parent];
       const double ratio =
           std::max(a[i].length, b[j].length) / std::max(1e-9, std::min(a[i].length, b[j].length));
-      const bool ok = ps >= 0 && pd >= 0 && sideOfZone(x.x) == sideOfZone(y.x) && sideOfZone(x.y) == sideOfZone(y.y) &&
-                      length(x - y) <= kFarthest && ratio <= kLengthRatio &&
-                      (pairAbove(ps, pd) || pairAbove(pd, ps)) &&
+      const bool ok = ps >= 0 && pd >= 0 && sideOfZone(x.x) == sideOfZone(y.x) &&
+                      sideOfZone(x.y) == sideOfZone(y.y) && length(x - y) <= kFarthest &&
+                      ratio <= kLengthRatio && (pairAbove(ps, pd) || pairAbove(pd, ps)) &&
                       !(opposedApart && opposedSpokes(S, a[i].top, D, b[j].top));
       m.at(int(i), int(j)) = ok ? length(x - y) : kForbidden;
     }

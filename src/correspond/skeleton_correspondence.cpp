@@ -40,11 +40,6 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
   for (int p = c.bodyRoot; p >= 0; p = sk.bones[p].parent) above[p] = 1, out.above.push_back(p);
   for (int i = 0; i < n; ++i)
     under[i] = i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]);
-  std::vector<int> vertices(n, 0);  // part vertices in each subtree; parents precede children
-  for (int i = n - 1; i >= 0; --i) {
-    vertices[i] += sk.bones[i].partVertices;
-    if (sk.bones[i].parent >= 0) vertices[sk.bones[i].parent] += vertices[i];
-  }
   for (int i = 0; i < n; ++i) {
     if (under[i] || above[i]) continue;
     const int p = sk.bones[i].parent;
@@ -57,7 +52,7 @@ Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
       if (d < bestDistance) bestDistance = d, best = j;
     }
     out.tops.push_back({i, best});
-    out.solid.push_back(vertices[i] > 0);
+    out.solid.push_back(c.nodes[i].subtreeVertices > 0);
   }
   return out;
 }

@@ -83,24 +83,19 @@ TEST(Experiment, DISABLED_Settings) {
     // The procedural answers (as procedural_test.cpp checks them): a one-bone neck against
     // a three-bone one, a biped's legs against a quadruped's hind legs (and its arms
     // against the forelegs), a forced swap of the arms carrying the forearms along.
-    auto partner = [](const SkeletonCorrespondence& m, const Skeleton& a, const Skeleton& b,
-                      const char* x) {
-      for (const BonePair& bp : m.pairs)
-        for (int s : bp.source)
-          if (a.bones[s].name == x) return boneNames(b, bp.target);
-      return std::string("?");
-    };
     int proc = 0;
     {
       Skeleton a = biped(1), b = biped(3);
       auto m = correspondSkeletons(a, 0, b, 0, c);
-      proc += partner(m, a, b, "neck1") == "neck1,neck2,neck3" && partner(m, a, b, "head") == "head";
+      proc += partnersOf(m, a, b, "neck1") == "neck1,neck2,neck3" &&
+              partnersOf(m, a, b, "head") == "head";
     }
     {
       Skeleton a = biped(1), b = quadruped(false);
       auto m = correspondSkeletons(a, 0, b, 0, c);
-      proc += partner(m, a, b, "thigh.L") == "backleg.L" && partner(m, a, b, "shin.R") == "backshin.R";
-      proc += partner(m, a, b, "upperarm.L") == "frontleg.L";
+      proc += partnersOf(m, a, b, "thigh.L") == "backleg.L" &&
+              partnersOf(m, a, b, "shin.R") == "backshin.R";
+      proc += partnersOf(m, a, b, "upperarm.L") == "frontleg.L";
       if (std::getenv("CHARMIX_EXP_PROC"))
         for (const BonePair& bp : m.pairs)
           std::printf("PROC %s -> %s\n", boneNames(a, bp.source).c_str(), boneNames(b, bp.target).c_str());
@@ -110,7 +105,7 @@ TEST(Experiment, DISABLED_Settings) {
       MatchConstraints mc;
       mc.pairs = {{a.find("upperarm.L"), b.find("upperarm.R")}, {a.find("upperarm.R"), b.find("upperarm.L")}};
       auto m = correspondSkeletons(a, 0, b, 0, c, mc);
-      proc += partner(m, a, b, "forearm.L") == "forearm.R";
+      proc += partnersOf(m, a, b, "forearm.L") == "forearm.R";
     }
     const size_t lost = s.partsLost();
     std::printf("EXP %2d/%d %5.1f%% HB %d lost %zu proc %d/4 [%s] fails:%s\n", s.pairsRight, s.pairs,

@@ -83,6 +83,25 @@ std::string boneNames(const Skeleton& sk, const std::vector<int>& bones) {
   return out;
 }
 
+std::string partnersOf(const SkeletonCorrespondence& m, const Skeleton& source,
+                       const Skeleton& target, const std::string& bone, bool ofSource) {
+  const int i = (ofSource ? source : target).find(bone);
+  for (const BonePair& p : m.pairs) {
+    const std::vector<int>& mine = ofSource ? p.source : p.target;
+    if (std::find(mine.begin(), mine.end(), i) != mine.end())
+      return ofSource ? boneNames(target, p.target) : boneNames(source, p.source);
+  }
+  return "?";
+}
+
+std::string partnersOf(const std::string& source, const std::string& target, const CostSettings& c,
+                       const std::string& bone) {
+  const RigFile& s = characterRig(source);
+  const RigFile& d = characterRig(target);
+  return partnersOf(correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, c), s.skeleton,
+                    d.skeleton, bone);
+}
+
 bool applySetting(CostSettings& c, const std::string& key, const std::string& value) {
   using L = CostSettings::LevelRule;
   using Set = void (*)(CostSettings&, double);

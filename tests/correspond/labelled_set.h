@@ -47,6 +47,15 @@ struct SetScore {
 /// The names of `bones` of `sk`, comma-separated.
 std::string boneNames(const Skeleton& sk, const std::vector<int>& bones);
 
+/// The names of the bones paired with `bone` (one of `m`'s source bones when `ofSource`,
+/// else one of its target bones), comma-separated: "" when it goes to void, "?" when no
+/// pair holds it.
+std::string partnersOf(const SkeletonCorrespondence& m, const Skeleton& source,
+                       const Skeleton& target, const std::string& bone, bool ofSource = true);
+/// partnersOf `bone` of the shared character `source` matched with `target` under `c`.
+std::string partnersOf(const std::string& source, const std::string& target, const CostSettings& c,
+                       const std::string& bone);
+
 /// Sets the CostSettings field named `key` (short names, see labelled_set.cpp) to `value`;
 /// false for an unknown name.
 bool applySetting(CostSettings& c, const std::string& key, const std::string& value);

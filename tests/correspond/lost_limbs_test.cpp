@@ -147,15 +147,8 @@ TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   // horse's Shoulders (the neck base on the hub Body, beside the forelegs). The repair
   // forces the arms onto the forelegs, so Spine02 joins Body's pair; the Shoulders, its
   // old partner, stays void instead of moving down onto the fox's neck.
-  const RigFile& fox = characterRig("fox");
-  const RigFile& horse = characterRig("quaternius_horse");
-  auto partnersOfNeck = [&](const CostSettings& c) {
-    SkeletonCorrespondence m =
-        correspondSkeletons(fox.skeleton, fox.height, horse.skeleton, horse.height, c);
-    for (const BonePair& p : m.pairs)
-      if (p.source.size() == 1 && fox.skeleton.bones[p.source[0]].name == "b_Neck_04")
-        return boneNames(horse.skeleton, p.target);
-    return std::string("(none)");
+  auto partnersOfNeck = [](const CostSettings& c) {
+    return partnersOf("fox", "quaternius_horse", c, "b_Neck_04");
   };
   CostSettings repair;
   repair.repairLostLimbs = repair.repairLostTips = true;
@@ -170,23 +163,16 @@ TEST(Repairs, ATipRepairHoldsTheLimbsItWouldMove) {
   // is left void beside it; the tip repair forces Head -> Head, and the re-solve would
   // drop the robot's left arm from the llama's foreleg. The arms are held where they
   // were and the head repair kept.
-  const RigFile& robot = characterRig("robot_expressive");
-  const RigFile& llama = characterRig("quaternius_llama");
-  auto partnersOf = [&](const CostSettings& c, const char* bone) {
-    SkeletonCorrespondence m =
-        correspondSkeletons(robot.skeleton, robot.height, llama.skeleton, llama.height, c);
-    for (const BonePair& p : m.pairs)
-      if (p.source.size() == 1 && robot.skeleton.bones[p.source[0]].name == bone)
-        return boneNames(llama.skeleton, p.target);
-    return std::string("(none)");
+  auto partnersIn = [](const CostSettings& c, const char* bone) {
+    return partnersOf("robot_expressive", "quaternius_llama", c, bone);
   };
   const CostSettings held;
-  EXPECT_EQ(partnersOf(held, "Head"), "Head");
-  EXPECT_EQ(partnersOf(held, "Shoulder.L"), "FrontLeg.L");
-  EXPECT_EQ(partnersOf(held, "Shoulder.R"), "FrontLeg.R");
+  EXPECT_EQ(partnersIn(held, "Head"), "Head");
+  EXPECT_EQ(partnersIn(held, "Shoulder.L"), "FrontLeg.L");
+  EXPECT_EQ(partnersIn(held, "Shoulder.R"), "FrontLeg.R");
   CostSettings refused;
   refused.repairsPinOtherLimbs = false;
-  EXPECT_EQ(partnersOf(refused, "Head"), "Neck");
+  EXPECT_EQ(partnersIn(refused, "Head"), "Neck");
 }
 
 // Without the repairs (which act on what this reports): the 25 broad-set pairs whose

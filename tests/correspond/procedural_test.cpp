@@ -182,34 +182,19 @@ TEST(Procedural, AThinHubSpokeStaysWithTheBodyNotTheNeck) {
   // recursion skips it (neck with neck, head with head); it then stays void (part of
   // the body, which the labels call torso) rather than topping the neck's pair.
   Skeleton a = lowPelvisBiped(0.06), b = hubQuadruped(0.04, 0.1, 0.3);
-  auto partnersOf = [&](const SkeletonCorrespondence& m, const std::string& bone) {
-    const int i = b.find(bone);
-    for (const BonePair& p : m.pairs)
-      if (std::find(p.target.begin(), p.target.end(), i) != p.target.end())
-        return boneNames(a, p.source);
-    return std::string("?");
-  };
-  EXPECT_EQ(partnersOf(match(a, b), "shoulders"), "");
-  EXPECT_EQ(partnersOf(match(a, b), "neck"), "neck");
+  EXPECT_EQ(partnersOf(match(a, b), a, b, "shoulders", false), "");
+  EXPECT_EQ(partnersOf(match(a, b), a, b, "neck", false), "neck");
   CostSettings off;
   off.bodySpokesStayVoid = false;
-  EXPECT_EQ(partnersOf(match(a, b, off), "shoulders"), "neck");  // the test can fail
+  EXPECT_EQ(partnersOf(match(a, b, off), a, b, "shoulders", false), "neck");  // can fail
 }
 
 TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
   // CesiumMan -> llama: the recursion skips CesiumMan's torso_joint_2, which is bulkier
   // than torso_joint_3 below it. torso_joint_3 holds the neck and the arms, so the run
   // is spine, not a neck base: it joins torso_joint_3's pair instead of staying void.
-  const RigFile& man = characterRig("cesium_man");
-  const RigFile& llama = characterRig("quaternius_llama");
-  auto partnersOfSpine = [&](const CostSettings& c) {
-    SkeletonCorrespondence m =
-        correspondSkeletons(man.skeleton, man.height, llama.skeleton, llama.height, c);
-    const int spine = man.skeleton.find("Skeleton_torso_joint_2");
-    for (const BonePair& p : m.pairs)
-      if (std::find(p.source.begin(), p.source.end(), spine) != p.source.end())
-        return boneNames(llama.skeleton, p.target);
-    return std::string("?");
+  auto partnersOfSpine = [](const CostSettings& c) {
+    return partnersOf("cesium_man", "quaternius_llama", c, "Skeleton_torso_joint_2");
   };
   EXPECT_EQ(partnersOfSpine(CostSettings{}), "Body");
   CostSettings off;
