@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     s.force = cli.flag("force");
     if (cli.flag("repair") && cli.flag("no-repair"))
       throw ConfigError("--repair and --no-repair contradict each other");
-    if (cli.flag("no-repair")) s.costs.repairLostLimbs = s.costs.repairLostTips = false;
+    if (cli.flag("no-repair")) s.costs.repairsOff();
     if (s.output.empty()) throw ConfigError("-o FILE is required");
     CorrespondResult r = runCorrespond(s);
     // A warning, not a report: printed with --quiet too.

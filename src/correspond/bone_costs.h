@@ -452,6 +452,15 @@ struct CostSettings {
   /// base of a longer neck, the head beyond it void) is forced onto the leaf. Alone:
   /// 15/21 (98.8%) lost 6 | 56/110 (94.4%) lost 35.
   bool repairLostTips = true;
+  /// Repair: a head left on a part-less bone below its own head's partner
+  /// (shiftedHeadChains: the spider's JawBase on the horse's Head, its Head on the Neck
+  /// and its NeckBase on the Shoulders) has its chain moved one bone down, head onto
+  /// head. Measured (issue set | broad set, with the other repairs): on 19/21 (99.2%) lost
+  /// 0 | 81/110 (97.8%) lost 0, off 18/21 (99.0%) | 79/110 (97.6%). Of the 110 pairs it
+  /// fires on spider <-> horse only, and both become fully right.
+  bool repairHeadChains = true;
+  /// Turns every repair off (charmix-correspond --no-repair).
+  void repairsOff() { repairLostLimbs = repairLostTips = repairHeadChains = false; }
   /// With repairLostLimbs: a forced limb pair (a, b) needs a's parent paired at or above
   /// b's parent. A bone that was paired with a's parent and hangs from b's parent, beside
   /// the limb (the horse's Shoulders, paired with the fox's Spine02 above its arms, which

@@ -149,4 +149,44 @@ std::vector<std::pair<int, int>> lostTips(const Skeleton& source, const CorrSkel
   return out;
 }
 
+std::vector<std::vector<std::pair<int, int>>> shiftedHeadChains(
+    const Skeleton& source, const CorrSkeleton& S, const Skeleton& target, const CorrSkeleton& D,
+    const std::vector<BonePair>& pairs) {
+  // Per bone of each side: its one-to-one partner, or -1.
+  std::vector<int> toTarget(source.size(), -1), toSource(target.size(), -1);
+  for (const BonePair& p : pairs)
+    if (p.source.size() == 1 && p.target.size() == 1) {
+      toTarget[p.source[0]] = p.target[0];
+      toSource[p.target[0]] = p.source[0];
+    }
+  std::vector<std::vector<std::pair<int, int>>> out;
+  // `leafSide` holds the head; `other` the part-less bone paired with it.
+  auto scan = [&](const Skeleton& leafSide, const CorrSkeleton& leafNorm,
+                  const std::vector<int>& toOther, const Skeleton& other,
+                  const std::vector<int>& toLeafSide, bool leafSideIsTarget) {
+    for (int y = 0; y < leafSide.size(); ++y) {
+      const Bone& head = leafSide.bones[y];
+      if (!head.children.empty() || head.partVertices == 0 || sideOfMidline(leafNorm, y) != 0)
+        continue;
+      const int x = toOther[y];
+      if (x < 0 || other.bones[x].partVertices != 0) continue;
+      int up = other.bones[x].parent, below = y;
+      if (up < 0 || other.bones[up].partVertices == 0) continue;
+      std::vector<std::pair<int, int>> chain;
+      for (; up >= 0; up = other.bones[up].parent) {
+        const int partner = toLeafSide[up];
+        if (partner < 0 || partner != leafSide.bones[below].parent ||
+            leafSide.bones[partner].children.size() != 1)
+          break;
+        chain.push_back(leafSideIsTarget ? std::make_pair(up, below) : std::make_pair(below, up));
+        below = partner;
+      }
+      if (!chain.empty()) out.push_back(chain);
+    }
+  };
+  scan(target, D, toSource, source, toTarget, true);
+  scan(source, S, toTarget, target, toSource, false);
+  return out;
+}
+
 }  // namespace charmix

@@ -38,4 +38,18 @@ std::vector<std::pair<int, int>> lostTips(const Skeleton& source, const CorrSkel
                                           const Skeleton& target, const CorrSkeleton& D,
                                           const std::vector<BonePair>& pairs);
 
+/// Per head chain, the pairs (source bone, target bone) that move it one bone down onto
+/// its head:
+/// a midline leaf with part vertices (a head) paired one-to-one with a bone without any
+/// (the spider's part-less JawBase), whose parent has some and is paired one-to-one with
+/// the leaf's parent. From that parent up, while its partner lies on a single chain of the
+/// leaf's side (one child each), each bone takes the bone below its partner: the spider's
+/// Head the horse's Head, its NeckBase the Neck; the top of the chain (the horse's
+/// Shoulders, torso) is left to the re-solve. Both directions are scanned.
+std::vector<std::vector<std::pair<int, int>>> shiftedHeadChains(const Skeleton& source,
+                                                                const CorrSkeleton& S,
+                                                                const Skeleton& target,
+                                                                const CorrSkeleton& D,
+                                                                const std::vector<BonePair>& pairs);
+
 }  // namespace charmix

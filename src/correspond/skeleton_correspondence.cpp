@@ -239,11 +239,11 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   const CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
   const CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
   SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override);
-  // Repairs: limbs both characters lose, and tips lost beside a leaf, are forced into the
-  // pairs the checks name and the rest re-solved, as a user's edits would be, unless
-  // that moves another limb. Bones already forced are left alone. Like a user's pairs, a
-  // repaired pair takes in no void run (the labels keep a Quaternius neck base, torso,
-  // out of the head's pair: with runs joining, 14/21 | 50/110).
+  // Repairs: limbs both characters lose, tips lost beside a leaf, and head chains one
+  // bone off their head, are forced into the pairs the checks name and the rest re-solved, as a
+  // user's edits would be, unless that moves another limb. Bones already forced are left alone.
+  // Like a user's pairs, a repaired pair takes in no void run (the labels keep a Quaternius neck
+  // base, torso, out of the head's pair: with runs joining, 14/21 | 50/110).
   MatchConstraints current = constraints;
   for (int round = 0; round < kRepairRounds && out.feasible && !override.pair; ++round) {
     std::vector<std::pair<int, int>> repairs;
@@ -263,6 +263,17 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
         fresh.push_back({a, b});
         freshLimb.push_back(r < limbRepairs);
         usedS[a] = usedD[b] = 1;
+      }
+    if (settings.repairHeadChains)  // a chain moves whole or not at all
+      for (const auto& chain : shiftedHeadChains(source, s, target, d, out.pairs)) {
+        if (std::any_of(chain.begin(), chain.end(),
+                        [&](std::pair<int, int> p) { return usedS[p.first] || usedD[p.second]; }))
+          continue;
+        for (auto [a, b] : chain) {
+          fresh.push_back({a, b});
+          freshLimb.push_back(0);
+          usedS[a] = usedD[b] = 1;
+        }
       }
     if (fresh.empty()) break;
     MatchConstraints more = current;

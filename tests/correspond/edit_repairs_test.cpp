@@ -2,7 +2,7 @@
 // issue's labelled set that the stage without its repairs (--no-repair) gets wrong and that
 // a hierarchical correspondence can get right, tests/data/edits holds a few forced pairs,
 // in the --edit format, that make the re-solved correspondence fully right. With the
-// repairs (the defaults) only one of those pairs still needs its edits.
+// repairs (the defaults) none of those pairs needs its edits.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -32,7 +32,7 @@ const std::set<std::string> kUnsatisfiable = {"cesium_man__luanti_spider.json",
 TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
   auto set = loadLabelledSet();
   CostSettings plain;
-  plain.repairLostLimbs = plain.repairLostTips = false;
+  plain.repairsOff();
   SetScore automatic = scoreSet(set, plain), repaired0 = scoreSet(set, CostSettings{});
   int repaired = 0, edited = 0;
   size_t edits = 0;
@@ -65,15 +65,11 @@ TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
     for (const std::string& w : score.lost) std::printf("      lost %s\n", w.c_str());
     EXPECT_TRUE(score.fullyRight()) << p.file;
     repaired += score.fullyRight();
-    // With the repairs: right on its own, except spider -> horse, which its edits fix.
-    if (p.file == "luanti_spider__quaternius_horse.json") {
-      EXPECT_FALSE(repaired0.perPair[i].fullyRight()) << p.file;
-      SkeletonCorrespondence r =
-          correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{}, forced);
-      EXPECT_TRUE(scorePair(p, r).fullyRight()) << p.file << " with repairs and its edits";
-    } else {
-      EXPECT_TRUE(repaired0.perPair[i].fullyRight()) << p.file << " with repairs";
-    }
+    // With the repairs: right on its own, and still right with its edits.
+    EXPECT_TRUE(repaired0.perPair[i].fullyRight()) << p.file << " with repairs";
+    SkeletonCorrespondence r =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{}, forced);
+    EXPECT_TRUE(scorePair(p, r).fullyRight()) << p.file << " with repairs and its edits";
   }
   std::printf("automatic %d/%zu; with %zu edits over %d pairs %d/%zu fully right\n",
               automatic.pairsRight, set.size(), edits, edited, automatic.pairsRight + repaired,

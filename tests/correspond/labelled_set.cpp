@@ -143,6 +143,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"bodySpokes", [](CostSettings& c, double x) { c.bodySpokesStayVoid = x != 0; }},
       {"pin", [](CostSettings& c, double x) { c.repairsPinOtherLimbs = x != 0; }},
       {"spineRuns", [](CostSettings& c, double x) { c.spineRunsJoinBelow = x != 0; }},
+      {"headChains", [](CostSettings& c, double x) { c.repairHeadChains = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

@@ -26,9 +26,9 @@ TEST(LabelledSet, PrintsPerPairTable) {
   EXPECT_GE(set.size(), 12u);
   const size_t lost = score.partsLost();
   std::printf("parts lost on both sides: %zu\n", lost);
-  // Regression floor at the measured level (18/21, 1167/1179 bones = 98.98%, no part lost
-  // on both sides; without the repairs 14/21, 98.3%, 4 lost). The issue's
-  // target (90% of pairs fully right, 19/21) is NOT met. Two pairs cannot be met by any
+  // Regression floor at the measured level (19/21, 1169/1179 bones = 99.15%, no part lost
+  // on both sides; without the repairs 14/21, 98.3%, 4 lost): the issue's target, 90% of
+  // pairs fully right, is met, and it is the most this set allows. Two pairs cannot be met by any
   // hierarchical correspondence. In cesium_man -> luanti_spider every CesiumMan torso bone must
   // pair with the spider's Body or abdomen (Body.001, Body.002; the groups are 3 against 3, so none
   // may go to void), yet the bone holding the neck (torso_joint_3) can only pair with Body (the
@@ -37,9 +37,10 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // In luanti_spider -> kaykit_mannequin_medium the abdomen must pair with a mannequin
   // torso bone, all of which are ancestors of the head, so the head's partner would have
   // to lie below the abdomen, not in the spider's head. So 19/21 is the most the set
-  // allows. The third wrong pair is spider -> horse: the spider's NeckBase takes the
-  // horse's Shoulders (labelled torso). Without the repairs (LabelledSet.RepairsKeepEveryPart
-  // scores both ways) four more fail: fox -> llama and mannequin -> horse lose the arms
+  // allows. Without the repairs (LabelledSet.RepairsKeepEveryPart scores both ways) five
+  // more fail: spider -> horse (its part-less NeckBase takes the horse's Shoulders, labelled
+  // torso, its Head the Neck and its JawBase the Head, which the head-chain repair moves
+  // one bone down); fox -> llama and mannequin -> horse lose the arms
   // and forelegs on both sides (and the mannequin's chest takes the horse's Neck); in fox
   // -> horse and quaternius_knight -> llama the neck takes the Quaternius Shoulders and
   // the Quaternius head goes void. tests/data/edits holds the few edits that make each of
@@ -47,19 +48,19 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
-  EXPECT_GE(score.pairsRight, 18);
-  EXPECT_GE(score.boneAccuracy(), 0.989);
+  EXPECT_GE(score.pairsRight, 19);
+  EXPECT_GE(score.boneAccuracy(), 0.9915);
   EXPECT_EQ(lost, 0u);
 }
 
-// With CostSettings::repairLostLimbs and repairLostTips (the defaults; charmix-correspond
-// --no-repair turns them off): measured 18/21 (99.0%) and 79/110 (97.6%), no part lost on
-// both sides in either set, against 14/21 (98.3%) and 50/110 (96.6%) without; the pairs
-// fully right without them stay right. Only spider -> horse of the five pairs that can be
-// right stays wrong: the spider's NeckBase takes the horse's Shoulders.
+// With CostSettings::repairLostLimbs, repairLostTips and repairHeadChains (the defaults;
+// charmix-correspond --no-repair turns them off): measured 19/21 (99.2%) and 81/110
+// (97.8%), no part lost on both sides in either set, against 14/21 (98.3%) and 50/110
+// (96.6%) without; the pairs fully right without them stay right, and the five pairs of
+// the issue set that can be right and fail without them are right.
 TEST(LabelledSet, RepairsKeepEveryPart) {
   CostSettings repair, none;
-  none.repairLostLimbs = none.repairLostTips = false;
+  none.repairsOff();
   for (const char* folder : {"labels", "labels_all"}) {
     auto set = loadLabelledSet(folder);
     SetScore plain = scoreSet(set, none), repaired = scoreSet(set, repair);
@@ -72,7 +73,7 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
       if (plain.perPair[i].fullyRight()) {
         EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
       }
-    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 18 : 79) << folder;
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 19 : 81) << folder;
   }
 }
 
@@ -220,8 +221,9 @@ namespace charmix::testing {
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the issue's set), a check
 // that choices made on 21 pairs hold on the other 89. The defaults of bone_costs.h, with
-// the repairs: 79/110 pairs, 97.6% of bones, no part lost on both sides; without them
-// 50/110, 96.6%, 45 lost; before bulky spine runs joined below 77/110; before tip repairs held the
+// the repairs: 81/110 pairs, 97.8% of bones, no part lost on both sides; without them
+// 50/110, 96.6%, 45 lost; before head chains were moved onto their heads 79/110, 97.6%
+// (spider <-> horse); before bulky spine runs joined below 77/110; before tip repairs held the
 // limbs 75/110, 97.5%; before body spokes stayed void 73/110, 97.4%; before limb tops from the limb
 // centre 69/110, 95.1% (without repairs 50/110, 94.4%, 31 lost); before satellites paired by
 // geometry 66/110, 94.7%; with flattened forks before the spoke rules 50/110, 93.9%, 35 lost; the
@@ -246,8 +248,9 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   // By rig family: characters whose torso is a chain of spine bones with the limbs, neck
   // and tail hanging along it (the bipeds and the fox), the Quaternius animals, whose
   // Body is a hub holding all four legs and a chain each for neck, tail and back, and the
-  // spider. Within a family every pair is right; across families most fail (chain <-> hub
-  // 29/42 with the repairs, 0/42 without).
+  // spider. Within a family every pair is right; across families many fail (chain <-> hub
+  // 29/42 with the repairs, 0/42 without; hub <-> spider 2/6, 0/6 before head chains
+  // were moved onto their heads).
   auto family = [](const std::string& c) {
     if (c == "luanti_spider") return std::string("spider");
     if (c == "quaternius_horse" || c == "quaternius_cow" || c == "quaternius_llama")
@@ -266,8 +269,8 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
   EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
-  EXPECT_GE(score.pairsRight, 79);
-  EXPECT_GE(score.boneAccuracy(), 0.975);
+  EXPECT_GE(score.pairsRight, 81);
+  EXPECT_GE(score.boneAccuracy(), 0.977);
   EXPECT_EQ(lost, 0u);
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <functional>
+#include <map>
 
 #include "correspond/labelled_set.h"
 #include "correspond/lost_limbs.h"
@@ -142,6 +143,90 @@ TEST(LostTips, PairsALeafWithTheHeadLeftVoidBeyondItsPartner) {
   EXPECT_TRUE(tips(a, b, pairs).empty());
 }
 
+namespace {
+
+/// A hub body whose head spoke runs neckbase (no part) -> head -> jaw (no part) -> pincer,
+/// like the spider's NeckBase, Head, JawBase and Pincer, with hubQuadruped's legs.
+Skeleton bridgedHead() {
+  const Skeleton hub = hubQuadruped();
+  SkeletonBuilder s;
+  for (const Bone& b : hub.bones) {
+    if (b.name == "shoulders" || b.name == "neck" || b.name == "head") continue;
+    s.bone(b.name, b.parent >= 0 ? hub.bones[b.parent].name : "", b.head, b.tail, b.partVertices);
+  }
+  s.bone("neckbase", "body", {0, 1.05, 0.1}, {0, 1.2, 0.4}, 0)
+      .bone("head", "neckbase", {0, 1.2, 0.4}, {0, 1.3, 0.7}, 100, 0.1)
+      .bone("jaw", "head", {0, 1.3, 0.7}, {0, 1.25, 0.8}, 0)
+      .bone("pincer", "jaw", {0, 1.25, 0.8}, {0, 1.2, 0.9}, 10);
+  return s.build();
+}
+
+}  // namespace
+
+TEST(HeadChains, AHeadOnAPartlessBoneMovesItsChainOneBoneDown) {
+  const Skeleton a = bridgedHead();
+  const Skeleton b = hubQuadruped();
+  // Shifted up by one: neckbase -> shoulders, head -> neck, jaw -> head, pincer void.
+  const std::map<std::string, std::string> shift = {
+      {"neckbase", "shoulders"}, {"head", "neck"}, {"jaw", "head"}, {"pincer", ""}};
+  auto shifted = [&](const std::string& n) { return shift.count(n) ? shift.at(n) : n; };
+  auto chains = [&](const Skeleton& x, const Skeleton& y, const std::vector<BonePair>& pairs) {
+    return shiftedHeadChains(x, normaliseSkeleton(x, 0), y, normaliseSkeleton(y, 0), pairs);
+  };
+  using P = std::pair<int, int>;
+  auto found = chains(a, b, pairsByName(a, b, shifted));
+  ASSERT_EQ(found.size(), 1u);
+  // Head onto head, neckbase onto neck; the shoulders, atop the chain, are left alone.
+  EXPECT_EQ(found[0], (std::vector<P>{{a.find("head"), b.find("head")},
+                                      {a.find("neckbase"), b.find("neck")}}));
+  // The other way round: the leaf is the source's.
+  std::vector<BonePair> reversed = pairsByName(a, b, shifted);
+  for (BonePair& p : reversed) std::swap(p.source, p.target);
+  found = chains(b, a, reversed);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], (std::vector<P>{{b.find("head"), a.find("head")},
+                                      {b.find("neck"), a.find("neckbase")}}));
+  // The walk stops where the pairs stop: neckbase void, only the head moves.
+  auto noBase = pairsByName(
+      a, b, [&](const std::string& n) { return n == "neckbase" ? std::string() : shifted(n); });
+  found = chains(a, b, noBase);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0], (std::vector<P>{{a.find("head"), b.find("head")}}));
+  // A jaw with a part of its own may hold the head; a part-less bone above it is no head.
+  Skeleton solidJaw = a;
+  solidJaw.bones[a.find("jaw")].partVertices = 10;
+  EXPECT_TRUE(chains(solidJaw, b, pairsByName(a, b, shifted)).empty());
+  Skeleton bareHead = a;
+  bareHead.bones[a.find("head")].partVertices = 0;
+  EXPECT_TRUE(chains(bareHead, b, pairsByName(a, b, shifted)).empty());
+  // Head with head: nothing to move.
+  EXPECT_TRUE(chains(a, b,
+                     pairsByName(a, b,
+                                 [](const std::string& n) {
+                                   return n == "neckbase" ? std::string("neck") : n;
+                                 }))
+                  .empty());
+}
+
+TEST(HeadChains, TheSpidersHeadMeetsTheHorsesHead) {
+  // Spider -> horse: the recursion gives the part-less NeckBase the horse's Shoulders
+  // (labelled torso), the Head its Neck and the part-less JawBase.L its Head. The repair
+  // moves the chain down: NeckBase -> Neck, Head -> Head, the Shoulders void.
+  auto partnersIn = [](const CostSettings& c, const char* source, const char* target,
+                       const char* bone) { return partnersOf(source, target, c, bone); };
+  const CostSettings on;
+  CostSettings off;
+  off.repairHeadChains = false;
+  EXPECT_EQ(partnersIn(off, "luanti_spider", "quaternius_horse", "NeckBase"), "Shoulders");
+  EXPECT_EQ(partnersIn(off, "luanti_spider", "quaternius_horse", "JawBase.L"), "Head");
+  EXPECT_EQ(partnersIn(on, "luanti_spider", "quaternius_horse", "NeckBase"), "Neck");
+  EXPECT_EQ(partnersIn(on, "luanti_spider", "quaternius_horse", "Head"), "Head");
+  EXPECT_EQ(partnersIn(on, "luanti_spider", "quaternius_horse", "JawBase.L"), "");
+  EXPECT_EQ(partnersIn(on, "quaternius_horse", "luanti_spider", "Shoulders"), "");
+  EXPECT_EQ(partnersIn(on, "quaternius_horse", "luanti_spider", "Neck"), "NeckBase");
+  EXPECT_EQ(partnersIn(on, "quaternius_horse", "luanti_spider", "Head"), "Head");
+}
+
 TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   // Fox -> horse: by default the fox's Spine02, which holds its arms, pairs with the
   // horse's Shoulders (the neck base on the hub Body, beside the forelegs). The repair
@@ -183,7 +268,7 @@ TEST(Repairs, ATipRepairHoldsTheLimbsItWouldMove) {
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   auto set = loadLabelledSet("labels_all");
   CostSettings plain;
-  plain.repairLostLimbs = plain.repairLostTips = false;
+  plain.repairsOff();
   SetScore score = scoreSet(set, plain);
   int lossPairs = 0, reported = 0, extra = 0;
   for (size_t i = 0; i < set.size(); ++i) {
