@@ -556,6 +556,7 @@ struct CostSettings {
   // against 18/21 (99.0%) | 66/110 (94.7%)), each aimed at spider -> horse, where the
   // spider's part-less NeckBase takes the horse's Shoulders (labelled torso): the labelled
   // answer costs 1.84 more (130.55 against 128.71), and no change below made it cheaper.
+  // The repair repairHeadChains now gets it right after the search instead.
   // - A bone with a part paired with one without pays w times the part's volume share,
   //   as if voided: w 2 18/21 (98.0%), 4 and 8 17/21, 12 to 25 16/21; at 16 the spider's
   //   leg bases take Shoulders, Neck and Head instead. Only between midline spokes (the
@@ -592,6 +593,13 @@ struct CostSettings {
   //   bones (without the horse's floor bone and hooves to host them, surplus spider legs
   //   take the neck chain).
   // - Every subset of flattened forks tried up to 10 options (4 now): no change.
+  // Measured and removed against 18/21 (99.0%), before repairHeadChains, on the issue set:
+  // - Two spokes whose tails lie one on the midline and one off it (the spider's leg
+  //   bases run sideways from the body's centre) charged 3 more: 18/21 (98.1%).
+  // - A bone whose head and tail lie on one side against one wholly on the midline
+  //   charged 3 or 10 more: 18/21 (99.0%), no change; with the part-pair term above at 16
+  //   18/21 (98.6%): the spider's surplus leg no longer takes the horse's neck chain, but
+  //   its head goes to the horse's Hips-Torso spoke and its part-less Body.001 to void.
   NormaliseSettings normalise;
 };
 
