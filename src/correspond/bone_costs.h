@@ -459,8 +459,20 @@ struct CostSettings {
   /// 0 | 81/110 (97.8%) lost 0, off 18/21 (99.0%) | 79/110 (97.6%). Of the 110 pairs it
   /// fires on spider <-> horse only, and both become fully right.
   bool repairHeadChains = true;
+  /// Repair, in a round of its own once the others have nothing left to do: the two
+  /// heads (headTip) are forced together when one is void and the other is paired with
+  /// another bone (lostHeads: a KayKit biped's big one-bone head took the cow's `Back`,
+  /// which points up like a neck, leaving the cow's Shoulders, Neck and Head void; two
+  /// skipped bones cost more than the mismatch). Measured (issue set | broad set): on
+  /// 19/21 (99.2%) | 87/110 (98.0%) lost 0 | 0, off 19/21 | 81/110 (97.8%). Of the 110
+  /// pairs it fires on the six KayKit bipeds <-> cow only, all then fully right. Run in
+  /// the same round as the other repairs it fired on 20 more pairs, where the re-solve
+  /// moved a limb, so the whole round was refused (the same pairs in the end).
+  bool repairLostHeads = true;
   /// Turns every repair off (charmix-correspond --no-repair).
-  void repairsOff() { repairLostLimbs = repairLostTips = repairHeadChains = false; }
+  void repairsOff() {
+    repairLostLimbs = repairLostTips = repairHeadChains = repairLostHeads = false;
+  }
   /// With repairLostLimbs: a forced limb pair (a, b) needs a's parent paired at or above
   /// b's parent. A bone that was paired with a's parent and hangs from b's parent, beside
   /// the limb (the horse's Shoulders, paired with the fox's Spine02 above its arms, which

@@ -189,4 +189,28 @@ std::vector<std::vector<std::pair<int, int>>> shiftedHeadChains(
   return out;
 }
 
+int headTip(const Skeleton& sk, const CorrSkeleton& c) {
+  int best = -1;
+  if (c.bodyRoot < 0) return best;
+  for (int i = 0; i < sk.size(); ++i) {
+    const Bone& b = sk.bones[i];
+    if (!b.children.empty() || b.partVertices == 0 || sideOfMidline(c, i) != 0 || i == c.bodyRoot ||
+        !c.inSubtree(i, c.bodyRoot) || c.nodes[i].headInSpineFrame.y <= c.limbCentre)
+      continue;
+    if (best < 0 || b.partVertices > sk.bones[best].partVertices) best = i;
+  }
+  return best;
+}
+
+std::vector<std::pair<int, int>> lostHeads(const Skeleton& source, const CorrSkeleton& S,
+                                           const Skeleton& target, const CorrSkeleton& D,
+                                           const std::vector<BonePair>& pairs) {
+  const int hs = headTip(source, S), hd = headTip(target, D);
+  if (hs < 0 || hd < 0) return {};
+  const std::vector<int> pairOfS = pairOfBones(source.size(), pairs, true);
+  const std::vector<int> pairOfD = pairOfBones(target.size(), pairs, false);
+  const bool oneLost = (pairOfS[hs] < 0) != (pairOfD[hd] < 0);
+  return oneLost ? std::vector<std::pair<int, int>>{{hs, hd}} : std::vector<std::pair<int, int>>{};
+}
+
 }  // namespace charmix

@@ -52,4 +52,17 @@ std::vector<std::vector<std::pair<int, int>>> shiftedHeadChains(const Skeleton& 
                                                                 const CorrSkeleton& D,
                                                                 const std::vector<BonePair>& pairs);
 
+/// A character's head: of the midline leaves under the body root that hold part vertices
+/// and lie beyond the limb centre along the body (CorrSkeleton::limbCentre: above a
+/// biped's arms and legs, in front of a quadruped's legs), the one with the most part
+/// vertices; -1 if none (the spider, whose head has jaws below it).
+int headTip(const Skeleton& sk, const CorrSkeleton& c);
+
+/// The pair (source head, target head) (headTip) when one of the two is void and the other
+/// is paired with some other bone (a KayKit biped's big head with the cow's `Back`, the
+/// cow's neck chain and head void); none otherwise.
+std::vector<std::pair<int, int>> lostHeads(const Skeleton& source, const CorrSkeleton& S,
+                                           const Skeleton& target, const CorrSkeleton& D,
+                                           const std::vector<BonePair>& pairs);
+
 }  // namespace charmix

@@ -239,8 +239,9 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   const CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
   const CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
   SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override);
-  // Repairs: limbs both characters lose, tips lost beside a leaf, and head chains one
-  // bone off their head, are forced into the pairs the checks name and the rest re-solved, as a
+  // Repairs: limbs both characters lose, tips lost beside a leaf, head chains one bone
+  // off their head and, last, a head lost against one paired elsewhere, are forced into
+  // the pairs the checks name and the rest re-solved, as a
   // user's edits would be, unless that moves another limb. Bones already forced are left alone.
   // Like a user's pairs, a repaired pair takes in no void run (the labels keep a Quaternius neck
   // base, torso, out of the head's pair: with runs joining, 14/21 | 50/110).
@@ -275,6 +276,13 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
           usedS[a] = usedD[b] = 1;
         }
       }
+    if (fresh.empty() && settings.repairLostHeads)
+      for (auto [a, b] : lostHeads(source, s, target, d, out.pairs))
+        if (!usedS[a] && !usedD[b]) {
+          fresh.push_back({a, b});
+          freshLimb.push_back(0);
+          usedS[a] = usedD[b] = 1;
+        }
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());

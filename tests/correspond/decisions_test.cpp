@@ -133,10 +133,11 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"opposed spokes may pair", [](CostSettings& c) { c.opposedSpokesStayApart = false; }},
       {"repairs off", [](CostSettings& c) { c.repairsOff(); }},
       {"lost limbs repaired only",
-       [](CostSettings& c) { c.repairLostTips = c.repairHeadChains = false; }},
+       [](CostSettings& c) { c.repairLostTips = c.repairHeadChains = c.repairLostHeads = false; }},
       {"lost tips repaired only",
-       [](CostSettings& c) { c.repairLostLimbs = c.repairHeadChains = false; }},
+       [](CostSettings& c) { c.repairLostLimbs = c.repairHeadChains = c.repairLostHeads = false; }},
       {"head chains left off their heads", [](CostSettings& c) { c.repairHeadChains = false; }},
+      {"lost heads not repaired", [](CostSettings& c) { c.repairLostHeads = false; }},
       {"repairs move displaced partners",
        [](CostSettings& c) { c.repairVoidsDisplacedPartners = false; }},
   };

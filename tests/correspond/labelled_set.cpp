@@ -144,6 +144,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"pin", [](CostSettings& c, double x) { c.repairsPinOtherLimbs = x != 0; }},
       {"spineRuns", [](CostSettings& c, double x) { c.spineRunsJoinBelow = x != 0; }},
       {"headChains", [](CostSettings& c, double x) { c.repairHeadChains = x != 0; }},
+      {"lostHeads", [](CostSettings& c, double x) { c.repairLostHeads = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

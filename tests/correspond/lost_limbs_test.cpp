@@ -227,6 +227,41 @@ TEST(HeadChains, TheSpidersHeadMeetsTheHorsesHead) {
   EXPECT_EQ(partnersIn(on, "quaternius_horse", "luanti_spider", "Head"), "Head");
 }
 
+TEST(LostHeads, TheHeadsAreForcedTogetherWhenOneIsLost) {
+  const Skeleton a = biped(), b = hubQuadruped();
+  const CorrSkeleton s = normaliseSkeleton(a, 0), d = normaliseSkeleton(b, 0);
+  // The head: the heaviest midline leaf beyond the limb centre, not the body-side ends.
+  ASSERT_EQ(headTip(a, s), a.find("head"));
+  ASSERT_EQ(headTip(b, d), b.find("head"));
+  Skeleton headless = a;  // a head without a part is no head; nor is a hand, off the midline
+  headless.bones[a.find("head")].partVertices = 0;
+  EXPECT_EQ(headTip(headless, normaliseSkeleton(headless, 0)), -1);
+  // The biped's head on the quadruped's shoulders, the quadruped's head void.
+  auto onShoulders = pairsByName(a, b, [](const std::string& n) {
+    return n == "head" ? std::string("shoulders") : std::string();
+  });
+  using P = std::pair<int, int>;
+  EXPECT_EQ(lostHeads(a, s, b, d, onShoulders), (std::vector<P>{{a.find("head"), b.find("head")}}));
+  // Head with head, or both void: nothing to repair.
+  auto together =
+      pairsByName(a, b, [](const std::string& n) { return n == "head" ? n : std::string(); });
+  EXPECT_TRUE(lostHeads(a, s, b, d, together).empty());
+  auto neither = pairsByName(a, b, [](const std::string&) { return std::string(); });
+  EXPECT_TRUE(lostHeads(a, s, b, d, neither).empty());
+}
+
+TEST(LostHeads, TheKayKitHeadMeetsTheCowsHead) {
+  // KayKit knight -> cow: the knight's one-bone head takes the cow's Back (above the tail,
+  // pointing up like a neck), the cow's Shoulders, Neck and Head go void; the repair
+  // forces head -> Head, the Back and tail then void.
+  CostSettings off;
+  off.repairLostHeads = false;
+  EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", off, "head"), "Back");
+  EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", CostSettings{}, "head"), "Head");
+  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Head"), "head");
+  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Back"), "");
+}
+
 TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   // Fox -> horse: by default the fox's Spine02, which holds its arms, pairs with the
   // horse's Shoulders (the neck base on the hub Body, beside the forelegs). The repair
