@@ -288,6 +288,16 @@ struct CostSettings {
   /// run under a fork (not only from the body root above a chain) 18/21 | 71/110: the
   /// fox against the Quaternius knight and the robot lose the knight's Hips.
   bool bodySpokesStayVoid = true;
+  /// Post-processing: the same spoke paired one-to-one, with more part volume than the
+  /// whole plain chain below it (the horse's Shoulders, 0.146 of its part volume, above
+  /// Neck and Head, 0.114), leaves its pair to the void run below it, which would join it
+  /// (ChainGroupingOptions::bulkySpokesLeavePairs): CesiumMan's and the Quaternius
+  /// knight's first neck bone took `Shoulders, Neck`, now `Neck`, the Shoulders void as the
+  /// labels keep them. Measured (issue set | broad set, with the repairs): on 19/21
+  /// (99.2%) | 91/110 (98.1%) lost 0 | 0, off 19/21 | 87/110 (98.0%); it changes those
+  /// four pairs only. Against the run alone (not the chain down to the leaf) it also took
+  /// the fox's first tail bone out of its pair with the cow's Hips.
+  bool bulkySpokesLeavePairs = true;
   /// Post-processing: the void midline run under a fork that stays void for being
   /// bulkier than the bone below (the horse's Shoulders above its thin Neck) does so
   /// only above a plain chain; a run above a fork is spine and joins the pair below
@@ -480,9 +490,10 @@ struct CostSettings {
   /// void in the re-solve instead of moving down onto the fox's neck (and the same the
   /// other way round). The labels keep the Quaternius Shoulders with the torso. Measured
   /// with both repairs and the other defaults: on 18/21 | 66/110, off 16/21 (98.6%) |
-  /// 62/110 (94.4%); voiding every such partner, not only the limb's siblings (at spoke
-  /// direction weight 2), 18/21 | 64/110: CesiumMan <-> llama then void the llama's Neck,
-  /// paired with the chest above the arms.
+  /// 62/110 (94.4%); since bulky spokes leave their pairs, off 18/21 (99.0%) | 89/110
+  /// (98.0%) against 19/21 | 91/110 (fox -> llama fails); voiding every such partner, not only the
+  /// limb's siblings (at spoke direction weight 2), 18/21 | 64/110: CesiumMan <-> llama then void
+  /// the llama's Neck, paired with the chest above the arms.
   bool repairVoidsDisplacedPartners = true;
   /// A round of tip repairs whose re-solve moves a limb it does not name (a one-to-one
   /// pair of two limbs' first bones gone) is tried once more with those pairs held as

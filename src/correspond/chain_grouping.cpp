@@ -208,6 +208,25 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
         std::vector<int>& mine = sourceSide ? pair.source : pair.target;
         const std::vector<int>& other = sourceSide ? pair.target : pair.source;
         if (other.size() != 1 || mine.back() != p) continue;  // must stay one-to-chain
+        if (options.bulkySpokesLeavePairs && mine.size() == 1 &&
+            sk.nodes[p].parent == sk.bodyRoot && sideOfMidline(sk, p) == 0 && ends == 1 &&
+            plainChainBelow(p)) {
+          // A body spoke bulkier than the neck and head below it is body: the run takes
+          // its place in the pair and it stays void, as it would if it were the run.
+          double below = 0;
+          for (int w = run[0];; w = sk.nodes[w].children[0]) {
+            below += sk.nodes[w].volumeShare;
+            if (sk.nodes[w].children.empty()) break;
+          }
+          if (sk.nodes[p].volumeShare > below) {
+            mine = run;
+            for (int r : run) isVoid[r] = 0, pairOf[r] = pairOf[p];
+            isVoid[p] = 1;
+            pairOf[p] = -1;
+            pair.cost = -1;
+            continue;
+          }
+        }
         for (int r : run) {
           mine.push_back(r);
           isVoid[r] = 0;

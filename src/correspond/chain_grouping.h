@@ -47,6 +47,11 @@ struct ChainGroupingOptions {
   /// than the bone below) does so only above a plain chain; above a fork it joins the
   /// pair below (CostSettings::spineRunsJoinBelow).
   bool spineRunsJoinBelow = false;
+  /// A midline bone that hangs from the body root, is paired one-to-one and holds more
+  /// part volume than the whole plain chain below it does not take in the void run below
+  /// it: the run takes its place in the pair and it stays void (CostSettings::
+  /// bulkySpokesLeavePairs).
+  bool bulkySpokesLeavePairs = false;
   /// Pairs a user forced (source, target): they stay one-to-one, no run joins them.
   std::vector<std::pair<int, int>> fixedPairs;
 };

@@ -182,6 +182,7 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.opposedSpokesStayVoid = settings.opposedSpokesStayApart;
   grouping.bodySpokesStayVoid = settings.bodySpokesStayVoid;
   grouping.spineRunsJoinBelow = settings.spineRunsJoinBelow;
+  grouping.bulkySpokesLeavePairs = settings.bulkySpokesLeavePairs;
   if (settings.chainsMayStayVoid)
     grouping.chainVoidCost = [&](int node, bool fromSource) {
       return matcher.subtreeVoidCost(node, fromSource);

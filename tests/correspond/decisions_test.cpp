@@ -138,6 +138,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
        [](CostSettings& c) { c.repairLostLimbs = c.repairHeadChains = c.repairLostHeads = false; }},
       {"head chains left off their heads", [](CostSettings& c) { c.repairHeadChains = false; }},
       {"lost heads not repaired", [](CostSettings& c) { c.repairLostHeads = false; }},
+      {"bulky spokes keep their pairs", [](CostSettings& c) { c.bulkySpokesLeavePairs = false; }},
       {"repairs move displaced partners",
        [](CostSettings& c) { c.repairVoidsDisplacedPartners = false; }},
   };

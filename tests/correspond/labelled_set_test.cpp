@@ -55,7 +55,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
 
 // With CostSettings::repairLostLimbs, repairLostTips, repairHeadChains and repairLostHeads
 // (the defaults; charmix-correspond --no-repair turns them off): measured 19/21 (99.2%) and
-// 87/110 (98.0%), no part lost on both sides in either set, against 14/21 (98.3%) and 50/110
+// 91/110 (98.1%), no part lost on both sides in either set, against 14/21 (98.3%) and 50/110
 // (96.6%) without; the pairs fully right without them stay right, and the five pairs of
 // the issue set that can be right and fail without them are right.
 TEST(LabelledSet, RepairsKeepEveryPart) {
@@ -73,7 +73,7 @@ TEST(LabelledSet, RepairsKeepEveryPart) {
       if (plain.perPair[i].fullyRight()) {
         EXPECT_TRUE(repaired.perPair[i].fullyRight()) << set[i].file;
       }
-    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 19 : 87) << folder;
+    EXPECT_GE(repaired.pairsRight, std::string(folder) == "labels" ? 19 : 91) << folder;
   }
 }
 
@@ -221,8 +221,9 @@ namespace charmix::testing {
 // The broad set: every ordered pair of the 11 characters (tests/data/labels_all, labelled
 // by make_labels.py --all from the same per-character groups as the issue's set), a check
 // that choices made on 21 pairs hold on the other 89. The defaults of bone_costs.h, with
-// the repairs: 87/110 pairs, 98.0% of bones, no part lost on both sides; without them
-// 50/110, 96.6%, 45 lost; before lost heads were repaired 81/110, 97.8% (the KayKit
+// the repairs: 91/110 pairs, 98.1% of bones, no part lost on both sides; without them
+// 50/110, 96.6%, 45 lost; before bulky spokes left their pairs 87/110, 98.0% (CesiumMan and
+// the Quaternius knight <-> horse); before lost heads were repaired 81/110, 97.8% (the KayKit
 // bipeds <-> cow); before head chains were moved onto their heads 79/110, 97.6%
 // (spider <-> horse); before bulky spine runs joined below 77/110; before tip repairs held the
 // limbs 75/110, 97.5%; before body spokes stayed void 73/110, 97.4%; before limb tops from the limb
@@ -250,7 +251,7 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   // and tail hanging along it (the bipeds and the fox), the Quaternius animals, whose
   // Body is a hub holding all four legs and a chain each for neck, tail and back, and the
   // spider. Within a family every pair is right; across families many fail (chain <-> hub
-  // 35/42 with the repairs, 0/42 without; hub <-> spider 2/6, 0/6 before head chains
+  // 39/42 with the repairs, 0/42 without; hub <-> spider 2/6, 0/6 before head chains
   // were moved onto their heads).
   auto family = [](const std::string& c) {
     if (c == "luanti_spider") return std::string("spider");
@@ -270,8 +271,8 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
     std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
   EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
-  EXPECT_GE(score.pairsRight, 87);
-  EXPECT_GE(score.boneAccuracy(), 0.979);
+  EXPECT_GE(score.pairsRight, 91);
+  EXPECT_GE(score.boneAccuracy(), 0.980);
   EXPECT_EQ(lost, 0u);
 }
 

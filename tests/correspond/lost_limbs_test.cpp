@@ -275,6 +275,10 @@ TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {
   EXPECT_EQ(partnersOfNeck(repair), "Neck");
   CostSettings moved = repair;
   moved.repairVoidsDisplacedPartners = false;
+  // The Shoulders, bulkier than the Neck and Head below them, now also leave the neck's
+  // pair by themselves (bulkySpokesLeavePairs); without either rule they top it.
+  EXPECT_EQ(partnersOfNeck(moved), "Neck");
+  moved.bulkySpokesLeavePairs = false;
   EXPECT_EQ(partnersOfNeck(moved), "Shoulders,Neck");
 }
 

@@ -202,6 +202,54 @@ TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
   EXPECT_EQ(partnersOfSpine(off), "");  // void: the test can fail
 }
 
+TEST(Grouping, ABulkySpokePairedWithANeckLeavesThePairToTheRunBelow) {
+  // The recursion pairs a one-bone neck with the hub's shoulders, bulkier than the neck
+  // and head below together, and the void neck below would join that pair. The shoulders
+  // are body: the neck takes their place and they stay void.
+  SkeletonBuilder sb;
+  sb.bone("chest", "", {0, 1.0, 0}, {0, 1.3, 0}, 10, 0.2)
+      .bone("neck", "chest", {0, 1.3, 0}, {0, 1.45, 0}, 10, 0.05)
+      .bone("head", "neck", {0, 1.45, 0}, {0, 1.7, 0}, 10, 0.1);
+  const Skeleton a = sb.build(), b = hubQuadruped();
+  const CorrSkeleton cs = normaliseSkeleton(a, 0), cd = normaliseSkeleton(b, 0);
+  ASSERT_EQ(cd.bodyRoot, b.find("body"));
+  const std::vector<std::pair<int, int>> initial = {{a.find("chest"), b.find("body")},
+                                                    {a.find("neck"), b.find("shoulders")},
+                                                    {a.find("head"), b.find("head")}};
+  auto neckPair = [&](bool rule) {
+    ChainGroupingOptions o;
+    o.bulkySpokesLeavePairs = rule;
+    auto pairs = groupVoidChains(
+        cs, cd, initial, {0.0, 0.0, 0.0}, [](int, int) { return 0.0; }, {}, {}, o);
+    for (const BonePair& p : pairs)
+      if (p.source == std::vector<int>{a.find("neck")}) return p.target;
+    return std::vector<int>{-1};
+  };
+  EXPECT_EQ(neckPair(true), std::vector<int>{b.find("neck")});
+  EXPECT_EQ(neckPair(false), (std::vector<int>{b.find("shoulders"), b.find("neck")}));
+  // Thin shoulders are no body: they keep the pair and the neck joins it.
+  const Skeleton thin = hubQuadruped(0.02);
+  const CorrSkeleton ct = normaliseSkeleton(thin, 0);
+  ChainGroupingOptions o;
+  o.bulkySpokesLeavePairs = true;
+  auto pairs = groupVoidChains(
+      cs, ct, initial, {0.0, 0.0, 0.0}, [](int, int) { return 0.0; }, {}, {}, o);
+  bool joined = false;
+  for (const BonePair& p : pairs)
+    joined = joined || p.target == std::vector<int>{thin.find("shoulders"), thin.find("neck")};
+  EXPECT_TRUE(joined);
+}
+
+TEST(Grouping, CesiumMansNeckMeetsTheHorsesNeckNotItsShoulders) {
+  auto partnersOfNeck = [](const CostSettings& c) {
+    return partnersOf("cesium_man", "quaternius_horse", c, "Skeleton_neck_joint_1");
+  };
+  EXPECT_EQ(partnersOfNeck(CostSettings{}), "Neck");
+  CostSettings off;
+  off.bulkySpokesLeavePairs = false;
+  EXPECT_EQ(partnersOfNeck(off), "Shoulders,Neck");
+}
+
 TEST(AlgorithmOne, SupplementExampleGivesLeadingOneToOneThenOneToMany) {
   // Supplement §1.5: src_chain [3, 4, 5, 6] and tgt_chain [2, 8] under a 1-to-1 root pair
   // give (3, 2) and ([4, 5, 6], 8).
