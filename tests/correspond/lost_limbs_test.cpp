@@ -260,6 +260,16 @@ TEST(LostHeads, TheKayKitHeadMeetsTheCowsHead) {
   EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", CostSettings{}, "head"), "Head");
   EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Head"), "head");
   EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Back"), "");
+  // The heads found: the cow's Head, the knight's head; none for the spider, whose head
+  // has jaws below it and whose one midline leaf, the abdomen, lies behind its legs.
+  auto head = [](const char* character) {
+    const RigFile& r = characterRig(character);
+    const int h = headTip(r.skeleton, normaliseSkeleton(r.skeleton, r.height));
+    return h < 0 ? std::string("none") : r.skeleton.bones[h].name;
+  };
+  EXPECT_EQ(head("quaternius_cow"), "Head");
+  EXPECT_EQ(head("kaykit_knight"), "head");
+  EXPECT_EQ(head("luanti_spider"), "none");
 }
 
 TEST(Repairs, ThePartnerTheForcedForelegsDisplaceStaysVoid) {

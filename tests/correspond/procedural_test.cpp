@@ -210,34 +210,30 @@ TEST(Grouping, ABulkySpokePairedWithANeckLeavesThePairToTheRunBelow) {
   sb.bone("chest", "", {0, 1.0, 0}, {0, 1.3, 0}, 10, 0.2)
       .bone("neck", "chest", {0, 1.3, 0}, {0, 1.45, 0}, 10, 0.05)
       .bone("head", "neck", {0, 1.45, 0}, {0, 1.7, 0}, 10, 0.1);
-  const Skeleton a = sb.build(), b = hubQuadruped();
-  const CorrSkeleton cs = normaliseSkeleton(a, 0), cd = normaliseSkeleton(b, 0);
-  ASSERT_EQ(cd.bodyRoot, b.find("body"));
-  const std::vector<std::pair<int, int>> initial = {{a.find("chest"), b.find("body")},
-                                                    {a.find("neck"), b.find("shoulders")},
-                                                    {a.find("head"), b.find("head")}};
-  auto neckPair = [&](bool rule) {
+  const Skeleton a = sb.build(), bulky = hubQuadruped(), thin = hubQuadruped(0.02);
+  const CorrSkeleton cs = normaliseSkeleton(a, 0);
+  // The names the neck pairs with, neck with shoulders and head with head to begin with.
+  auto neckPair = [&](const Skeleton& b, bool rule) {
+    const CorrSkeleton cd = normaliseSkeleton(b, 0);
+    EXPECT_EQ(cd.bodyRoot, b.find("body"));
     ChainGroupingOptions o;
     o.bulkySpokesLeavePairs = rule;
     auto pairs = groupVoidChains(
-        cs, cd, initial, {0.0, 0.0, 0.0}, [](int, int) { return 0.0; }, {}, {}, o);
+        cs, cd,
+        {{a.find("chest"), b.find("body")},
+         {a.find("neck"), b.find("shoulders")},
+         {a.find("head"), b.find("head")}},
+        {0.0, 0.0, 0.0}, [](int, int) { return 0.0; }, {}, {}, o);
+    std::string names;
     for (const BonePair& p : pairs)
-      if (p.source == std::vector<int>{a.find("neck")}) return p.target;
-    return std::vector<int>{-1};
+      if (p.source == std::vector<int>{a.find("neck")})
+        for (int t : p.target) names += (names.empty() ? "" : ",") + b.bones[t].name;
+    return names;
   };
-  EXPECT_EQ(neckPair(true), std::vector<int>{b.find("neck")});
-  EXPECT_EQ(neckPair(false), (std::vector<int>{b.find("shoulders"), b.find("neck")}));
+  EXPECT_EQ(neckPair(bulky, true), "neck");
+  EXPECT_EQ(neckPair(bulky, false), "shoulders,neck");
   // Thin shoulders are no body: they keep the pair and the neck joins it.
-  const Skeleton thin = hubQuadruped(0.02);
-  const CorrSkeleton ct = normaliseSkeleton(thin, 0);
-  ChainGroupingOptions o;
-  o.bulkySpokesLeavePairs = true;
-  auto pairs = groupVoidChains(
-      cs, ct, initial, {0.0, 0.0, 0.0}, [](int, int) { return 0.0; }, {}, {}, o);
-  bool joined = false;
-  for (const BonePair& p : pairs)
-    joined = joined || p.target == std::vector<int>{thin.find("shoulders"), thin.find("neck")};
-  EXPECT_TRUE(joined);
+  EXPECT_EQ(neckPair(thin, true), "shoulders,neck");
 }
 
 TEST(Grouping, CesiumMansNeckMeetsTheHorsesNeckNotItsShoulders) {
