@@ -305,7 +305,9 @@ struct CostSettings {
   /// torso_joint_3 which holds its neck and arms, was left void against the llama.
   /// Measured (issue set | broad set, with both repairs): on 18/21 (99.0%) | 79/110
   /// (97.6%), off 18/21 | 77/110 (97.6%): CesiumMan <-> llama become right, none wrong,
-  /// every issue-set bone as before.
+  /// every issue-set bone as before. Since limb tops pair with no satellite
+  /// (limbTopsNotSatellites) CesiumMan's spine joins the llama's Body without it, and no
+  /// pair of either set depends on it (19/21 | 91/110 off too).
   bool spineRunsJoinBelow = true;
   /// Post-processing: a void run from a root down to a paired bone joins that pair (the
   /// fox's zero-length _rootJoint above b_Root_00); see groupVoidChains. Measured: on
@@ -525,6 +527,15 @@ struct CostSettings {
   /// (94.7%): robot -> horse, horse -> robot and robot -> cow become right, none wrong;
   /// without repairs 14/21 | 50/110 either way, bones 94.4% on, 94.1% off.
   bool satellitesPairByGeometry = true;
+  /// A limb's first bone (under the body root, hanging from a fork, off the midline)
+  /// pairs with no satellite of the other skeleton (in the second pass): CesiumMan's
+  /// thighs took the horse's and the llama's hind IK feet, the rest of both characters'
+  /// legs void, so the in-betweens' legs shrank away. Now the legs pair with the hind
+  /// legs and the IK feet go void. The labels accept both (a leg's surplus bones may go
+  /// void): 19/21 | 91/110 either way, and only CesiumMan <-> horse and <-> llama change;
+  /// scripts/pieces-report on those four pairs counts 69 solid pieces over 44 in-betweens
+  /// against 100.
+  bool limbTopsNotSatellites = true;
   /// Alternatives measured and not kept; each is off (1 or 0) by default, except
   /// flattenSkipFactor (kept at 0.6 with flattenForks). The first numbers are against the
   /// defaults before the three above (13/21, 93.9%).

@@ -87,7 +87,7 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
                                                     const Skeleton& D, const CorrSkeleton& cd,
                                                     const HierarchyMatch& first,
                                                     const MatchConstraints& user,
-                                                    bool geometryApart) {
+                                                    bool geometryApart, bool limbTopsApart) {
   Satellites ss = satellites(S, cs), sd = satellites(D, cd);
   std::vector<std::pair<int, int>> out;
   if (ss.tops.empty() && sd.tops.empty()) return out;
@@ -111,6 +111,18 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
   }
   for (auto [q, attach] : sd.tops)
     for (int a : ss.above) add(a, q);
+  if (limbTopsApart) {
+    auto limbTop = [](const CorrSkeleton& c, int i) {
+      return c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
+             c.hangsFromFork(i) && sideOfMidline(c, i) != 0;
+    };
+    for (auto [q, attach] : sd.tops)
+      for (int a = 0; a < S.size(); ++a)
+        if (limbTop(cs, a)) add(a, q);
+    for (auto [r, attach] : ss.tops)
+      for (int b = 0; b < D.size(); ++b)
+        if (limbTop(cd, b)) add(r, b);
+  }
   return out;
 }
 
@@ -148,8 +160,9 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   first.emplace(s, d, costs, constraints);
   HierarchyMatch initial = first->solve();
   if (settings.detachedRootsFollowLimbs && initial.feasible) {
-    std::vector<std::pair<int, int>> conflicts = satelliteConflicts(
-        source, s, target, d, initial, constraints, settings.satellitesPairByGeometry);
+    std::vector<std::pair<int, int>> conflicts =
+        satelliteConflicts(source, s, target, d, initial, constraints,
+                           settings.satellitesPairByGeometry, settings.limbTopsNotSatellites);
     if (!conflicts.empty()) {
       MatchConstraints refined = constraints;
       refined.forbidden.insert(refined.forbidden.end(), conflicts.begin(), conflicts.end());

@@ -139,6 +139,7 @@ TEST(Decisions, DefaultsScoreAtLeastAsWellAsEachAlternative) {
       {"head chains left off their heads", [](CostSettings& c) { c.repairHeadChains = false; }},
       {"lost heads not repaired", [](CostSettings& c) { c.repairLostHeads = false; }},
       {"bulky spokes keep their pairs", [](CostSettings& c) { c.bulkySpokesLeavePairs = false; }},
+      {"limb tops may take satellites", [](CostSettings& c) { c.limbTopsNotSatellites = false; }},
       {"repairs move displaced partners",
        [](CostSettings& c) { c.repairVoidsDisplacedPartners = false; }},
   };

@@ -146,6 +146,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"headChains", [](CostSettings& c, double x) { c.repairHeadChains = x != 0; }},
       {"lostHeads", [](CostSettings& c, double x) { c.repairLostHeads = x != 0; }},
       {"bulkySpokes", [](CostSettings& c, double x) { c.bulkySpokesLeavePairs = x != 0; }},
+      {"limbTopsNotSat", [](CostSettings& c, double x) { c.limbTopsNotSatellites = x != 0; }},
       {"repairTips", [](CostSettings& c, double x) { c.repairLostTips = x != 0; }},
   };
   auto it = setters.find(key);

@@ -199,7 +199,24 @@ TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
   EXPECT_EQ(partnersOfSpine(CostSettings{}), "Body");
   CostSettings off;
   off.spineRunsJoinBelow = false;
+  // Since the thighs no longer take the llama's IK feet, the spine joins Body anyway
+  // (torso_joint_1 with it); with the thighs on the feet, the rule decides.
+  EXPECT_EQ(partnersOfSpine(off), "Body");
+  off.limbTopsNotSatellites = false;
   EXPECT_EQ(partnersOfSpine(off), "");  // void: the test can fail
+}
+
+TEST(Satellites, CesiumMansThighsTakeTheHindLegsNotTheIKFeet) {
+  auto partnersIn = [](const CostSettings& c, const char* target, const char* bone) {
+    return partnersOf("cesium_man", target, c, bone);
+  };
+  CostSettings off;
+  off.limbTopsNotSatellites = false;
+  for (const char* target : {"quaternius_horse", "quaternius_llama"}) {
+    EXPECT_EQ(partnersIn(off, target, "leg_joint_L_1"), "BackFoot.L") << target;
+    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_L_1"), "BackLeg.L") << target;
+    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_R_1"), "BackLeg.R") << target;
+  }
 }
 
 TEST(Grouping, ABulkySpokePairedWithANeckLeavesThePairToTheRunBelow) {
