@@ -83,12 +83,13 @@ void BM_Correspond60x60Satellites(benchmark::State& state) {
 }
 BENCHMARK(BM_Correspond60x60Satellites)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-/// 60 x 60 random bones with the repairs (argument 1: lost limbs and tips checked after
-/// each solve and re-solved with them forced) against the same pair without (0).
+/// 60 x 60 random bones with the repairs (argument 1: lost limbs, tips, head chains and
+/// heads checked after each solve and re-solved with them forced) against the same pair
+/// without (0).
 void BM_Correspond60x60Repair(benchmark::State& state) {
   Skeleton a = randomSkeleton(60, 3), b = randomSkeleton(60, 4);
   CostSettings settings;
-  settings.repairLostLimbs = settings.repairLostTips = state.range(0) != 0;
+  if (state.range(0) == 0) settings.repairsOff();
   for (auto _ : state) {
     SkeletonCorrespondence m = correspondSkeletons(a, 0, b, 0, settings);
     benchmark::DoNotOptimize(m.totalCost);
