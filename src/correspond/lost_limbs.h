@@ -1,7 +1,8 @@
 /// @file lost_limbs.h
 /// @brief Limbs a correspondence sends to void on both characters where they could pair,
 /// so that both vanish from the in-between (a biped's arms and a quadruped's forelegs),
-/// and the user edits that would pair them. No labels: only the pairs and the skeletons.
+/// heads and tips it leaves off their counterparts, and the user edits that would pair
+/// them (the repairs of correspondSkeletons). No labels: only the pairs and the skeletons.
 #pragma once
 
 #include <utility>

@@ -255,10 +255,10 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override);
   // Repairs: limbs both characters lose, tips lost beside a leaf, head chains one bone
   // off their head and, last, a head lost against one paired elsewhere, are forced into
-  // the pairs the checks name and the rest re-solved, as a
-  // user's edits would be, unless that moves another limb. Bones already forced are left alone.
-  // Like a user's pairs, a repaired pair takes in no void run (the labels keep a Quaternius neck
-  // base, torso, out of the head's pair: with runs joining, 14/21 | 50/110).
+  // the pairs the checks name and the rest re-solved, as a user's edits would be, unless
+  // that moves another limb. Bones already forced are left alone. Like a user's pairs, a
+  // repaired pair takes in no void run (the labels keep a Quaternius neck base, torso,
+  // out of the head's pair: with runs joining, 14/21 | 50/110).
   MatchConstraints current = constraints;
   for (int round = 0; round < kRepairRounds && out.feasible && !override.pair; ++round) {
     std::vector<std::pair<int, int>> repairs;
