@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
          {"suggest-edits", "EDITS.json", "",
           "write the edits that would pair limbs both characters lose"},
          {"no-repair", "", "",
-          "leave limbs both characters lose, and heads lost beside a leaf, void (repairs "
-          "force them into pairs by default)"},
+          "no repairs: leave limbs both characters lose and heads lost beside a leaf void, "
+          "and head chains one bone off their heads (by default repairs force them into "
+          "pairs)"},
          {"repair", "", "", "force those into pairs (the default; for scripts)"},
          {"force", "", "", "replace files charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
