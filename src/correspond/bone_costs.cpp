@@ -28,6 +28,11 @@ bool isSpoke(const CorrSkeleton& c, int i) {
          sideOfMidline(c, i) == 0;
 }
 
+bool isLimbTop(const CorrSkeleton& c, int i) {
+  return i < c.bones && c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
+         c.hangsFromFork(i) && sideOfMidline(c, i) != 0;
+}
+
 bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d) {
   return isSpoke(S, s) && isSpoke(D, d) &&
          dot(S.nodes[s].worldDirection, D.nodes[d].worldDirection) < 0;
@@ -205,8 +210,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
   if (ref >= 0) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int i = 0; i < c.bones; ++i) {
-      if (i == ref || !c.inSubtree(i, ref) || !c.hangsFromFork(i) || sideOfMidline(c, i) == 0)
-        continue;
+      if (!isLimbTop(c, i)) continue;
       lo = std::min(lo, c.nodes[i].headInSpineFrame.y);
       hi = std::max(hi, c.nodes[i].headInSpineFrame.y);
     }

@@ -82,6 +82,11 @@ int sideOfMidline(const CorrSkeleton& c, int i);
 /// itself (a neck, a tail, a spine; see CostSettings::midlineSpokeDirectionWeight).
 bool isSpoke(const CorrSkeleton& c, int i);
 
+/// Whether bone `i` is a limb's first bone: under the body root (not the root itself),
+/// hanging from a fork, off the midline (an arm, a leg, a spider's leg base is not: its
+/// head lies on the midline).
+bool isLimbTop(const CorrSkeleton& c, int i);
+
 /// Whether source bone `s` and target bone `d` are spokes that point apart: world
 /// directions at more than 90° (a tail and a bone pointing up into the rump, or forward).
 bool opposedSpokes(const CorrSkeleton& S, int s, const CorrSkeleton& D, int d);

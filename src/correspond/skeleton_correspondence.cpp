@@ -112,16 +112,12 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
   for (auto [q, attach] : sd.tops)
     for (int a : ss.above) add(a, q);
   if (limbTopsApart) {
-    auto limbTop = [](const CorrSkeleton& c, int i) {
-      return c.bodyRoot >= 0 && i != c.bodyRoot && c.inSubtree(i, c.bodyRoot) &&
-             c.hangsFromFork(i) && sideOfMidline(c, i) != 0;
-    };
-    for (auto [q, attach] : sd.tops)
-      for (int a = 0; a < S.size(); ++a)
-        if (limbTop(cs, a)) add(a, q);
-    for (auto [r, attach] : ss.tops)
-      for (int b = 0; b < D.size(); ++b)
-        if (limbTop(cd, b)) add(r, b);
+    for (int a = 0; a < S.size(); ++a)
+      if (isLimbTop(cs, a))
+        for (auto [q, attach] : sd.tops) add(a, q);
+    for (int b = 0; b < D.size(); ++b)
+      if (isLimbTop(cd, b))
+        for (auto [r, attach] : ss.tops) add(r, b);
   }
   return out;
 }
@@ -273,30 +269,22 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
       for (auto t : lostTips(source, s, target, d, out.pairs)) repairs.push_back(t);
     std::vector<std::pair<int, int>> fresh;
     std::vector<char> freshLimb;  // per fresh repair: a limb's (not a tip's)
-    for (size_t r = 0; r < repairs.size(); ++r)
-      if (auto [a, b] = repairs[r]; !usedS[a] && !usedD[b]) {
+    // Takes the pairs of one repair, all of them or none when a bone is already used.
+    auto take = [&](const std::vector<std::pair<int, int>>& group, bool limb) {
+      if (std::any_of(group.begin(), group.end(),
+                      [&](std::pair<int, int> p) { return usedS[p.first] || usedD[p.second]; }))
+        return;
+      for (auto [a, b] : group) {
         fresh.push_back({a, b});
-        freshLimb.push_back(r < limbRepairs);
+        freshLimb.push_back(limb);
         usedS[a] = usedD[b] = 1;
       }
+    };
+    for (size_t r = 0; r < repairs.size(); ++r) take({repairs[r]}, r < limbRepairs);
     if (settings.repairHeadChains)  // a chain moves whole or not at all
-      for (const auto& chain : shiftedHeadChains(source, s, target, d, out.pairs)) {
-        if (std::any_of(chain.begin(), chain.end(),
-                        [&](std::pair<int, int> p) { return usedS[p.first] || usedD[p.second]; }))
-          continue;
-        for (auto [a, b] : chain) {
-          fresh.push_back({a, b});
-          freshLimb.push_back(0);
-          usedS[a] = usedD[b] = 1;
-        }
-      }
+      for (const auto& chain : shiftedHeadChains(source, s, target, d, out.pairs)) take(chain, false);
     if (fresh.empty() && settings.repairLostHeads)
-      for (auto [a, b] : lostHeads(source, s, target, d, out.pairs))
-        if (!usedS[a] && !usedD[b]) {
-          fresh.push_back({a, b});
-          freshLimb.push_back(0);
-          usedS[a] = usedD[b] = 1;
-        }
+      for (auto head : lostHeads(source, s, target, d, out.pairs)) take({head}, false);
     if (fresh.empty()) break;
     MatchConstraints more = current;
     more.pairs.insert(more.pairs.end(), fresh.begin(), fresh.end());
