@@ -1,5 +1,6 @@
 // charmix-segment CHARACTER -o DIR: rig.json, rest.ply and parts.png for one character.
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/cli.h"
 #include "core/errors.h"
@@ -18,9 +19,13 @@ int main(int argc, char** argv) {
                      {"no-preview", "", "", "do not write parts.png"},
                      {"preview-size", "N", "512", "preview pixels per view, 64-4096"},
                      {"force", "", "", "replace existing files that charmix did not write"},
+                     {"allow-outside-uris", "", "",
+                      "read buffer uris that leave the model's folder (also "
+                      "CHARMIX_ALLOW_OUTSIDE_URIS=1, which charmix-pose needs for such a model)"},
                      {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
     if (!cli.given("output")) throw ConfigError("-o DIR is required");
+    if (cli.flag("allow-outside-uris")) ::setenv("CHARMIX_ALLOW_OUTSIDE_URIS", "1", 1);
     SegmentSettings s;
     s.input = cli.positional()[0];
     s.outputDir = cli.value("output");

@@ -54,8 +54,24 @@ void removeStaleTemps(const std::filesystem::path& p) {
 InputFile::InputFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
-  fd_ = ::open(path.c_str(), O_RDONLY);
+  // O_NONBLOCK: opening a FIFO for reading must not wait for a writer; it is refused below.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(path, "", "not a regular file (a device, FIFO or socket is never read)");
+  }
+  if (static_cast<unsigned long long>(st.st_size) > kMaxInputBytes) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(path, "", std::to_string(st.st_size) + " bytes is more than the " +
+                                   std::to_string(kMaxInputBytes >> 30) + " GiB an input may hold");
+  }
+  size_ = static_cast<size_t>(st.st_size);
+  const int flags = ::fcntl(fd_, F_GETFL);
+  if (flags >= 0) ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK);
 }
 
 InputFile::~InputFile() { ::close(fd_); }
@@ -64,13 +80,15 @@ FileView::FileView(const std::string& path) {
   const InputFile file(path);
   const int fd = file.fd();
   // Block reads (a byte-at-a-time iterator cost more than hashing the bytes): the size
-  // fstat reports is only a first guess, so pipes and growing files read whole too, in
-  // doubling pieces.
-  struct stat st {};
-  size_t capacity = ::fstat(fd, &st) == 0 && st.st_size > 0 ? static_cast<size_t>(st.st_size) + 1 : 1 << 16;
+  // fstat reported is only a first guess for a file that is still growing, so reads go on
+  // in doubling pieces, up to the input cap.
+  size_t capacity = file.size() > 0 ? file.size() + 1 : 1 << 16;
   data_.reset(new unsigned char[capacity]);
   for (;;) {
     if (size_ == capacity) {
+      if (capacity > kMaxInputBytes)
+        throw InputError(path, "", "grew past the " + std::to_string(kMaxInputBytes >> 30) +
+                                       " GiB an input may hold while it was read");
       std::unique_ptr<unsigned char[]> bigger(new unsigned char[capacity * 2]);
       std::memcpy(bigger.get(), data_.get(), size_);
       data_ = std::move(bigger);

@@ -10,21 +10,28 @@
 
 namespace charmix {
 
+/// The largest input file any stage reads (4 GiB): checked before anything is allocated.
+inline constexpr unsigned long long kMaxInputBytes = 4ull << 30;
+
 /// The bytes of `path` (a FileView's, copied). @throws InputError when it cannot be opened or read.
 std::vector<unsigned char> readFileBytes(const std::string& path);
 
 /// An input file open for reading: its descriptor, closed on destruction.
 class InputFile {
  public:
-  /// @throws InputError naming the file when it is a folder or cannot be opened.
+  /// @throws InputError naming the file when it is not a regular file (a folder, device,
+  /// FIFO or socket), is larger than kMaxInputBytes, or cannot be opened.
   explicit InputFile(const std::string& path);
   ~InputFile();
   InputFile(const InputFile&) = delete;
   InputFile& operator=(const InputFile&) = delete;
   int fd() const { return fd_; }
+  /// The size fstat reported when the file was opened.
+  size_t size() const { return size_; }
 
  private:
   int fd_ = -1;
+  size_t size_ = 0;
 };
 
 /// A whole file's bytes, read-only, for large inputs that are only looked at: read into a

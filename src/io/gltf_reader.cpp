@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <set>
 
 #include "core/errors.h"
@@ -77,8 +77,9 @@ class AccessorReader {
   /// `components` per element. `want` lists the allowed component counts.
   std::vector<double> floats(int index, std::initializer_list<int> want, int* components) const {
     const tinygltf::Accessor& a = accessor(index, want, components);
+    const Span s = span(index, a, *components);
     std::vector<double> out(a.count * *components, 0.0);
-    forEachComponent(index, a, *components, [&](size_t i, const unsigned char* p) {
+    forEachComponent(a, s, *components, [&](size_t i, const unsigned char* p) {
       double v = 0;
       switch (a.componentType) {
         case TINYGLTF_COMPONENT_TYPE_FLOAT: {
@@ -125,8 +126,9 @@ class AccessorReader {
     const tinygltf::Accessor& a = accessor(index, want, components);
     if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT)
       throw InputError(file_, field(index), "integer data expected, found FLOAT");
+    const Span s = span(index, a, *components);
     std::vector<uint32_t> out(a.count * *components, 0);
-    forEachComponent(index, a, *components, [&](size_t i, const unsigned char* p) {
+    forEachComponent(a, s, *components, [&](size_t i, const unsigned char* p) {
       switch (componentSize(a.componentType)) {
         case 1:
           out[i] = *p;
@@ -167,34 +169,74 @@ class AccessorReader {
     return a;
   }
 
-  template <class F>
-  void forEachComponent(int index, const tinygltf::Accessor& a, int components, F&& f) const {
-    if (a.count == 0) return;
-    if (a.bufferView < 0) return;  // glTF: all zeros
+  /// Where an accessor's elements lie, validated with overflow-safe arithmetic before
+  /// anything is allocated for them.
+  struct Span {
+    const unsigned char* base = nullptr;  // null: no bufferView, all elements zero
+    size_t stride = 0;
+    size_t csize = 0;
+  };
+
+  Span span(int index, const tinygltf::Accessor& a, int components) const {
+    Span s;
+    s.csize = componentSize(a.componentType);
+    const size_t elem = s.csize * components;
+    // A count larger than any buffer could hold is refused before the element count is
+    // multiplied out, so neither the product nor the allocation can overflow.
+    constexpr size_t kMaxBytes = size_t(1) << 40;
+    if (a.count > kMaxBytes / elem)
+      throw InputError(file_, field(index) + ".count",
+                       std::to_string(a.count) + " elements is more than any buffer holds");
+    if (a.count == 0) return s;
+    if (a.bufferView < 0) {
+      // glTF: all zeros. There is no buffer to bound the count, so cap it by the largest
+      // buffer in the file (a zero-filled accessor longer than every buffer is not a mesh).
+      size_t largest = 0;
+      for (const auto& b : model_.buffers) largest = std::max(largest, b.data.size());
+      if (a.count * elem > std::max<size_t>(largest, size_t(1) << 20))
+        throw InputError(file_, field(index) + ".count",
+                         "a zero-filled accessor larger than every buffer in the file");
+      return s;
+    }
     if (a.bufferView >= static_cast<int>(model_.bufferViews.size()))
       throw InputError(file_, field(index) + ".bufferView", "no such bufferView");
+    const std::string viewField = "bufferViews[" + std::to_string(a.bufferView) + "]";
     const tinygltf::BufferView& view = model_.bufferViews[a.bufferView];
     if (view.buffer < 0 || view.buffer >= static_cast<int>(model_.buffers.size()))
-      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "].buffer",
-                       "no such buffer");
+      throw InputError(file_, viewField + ".buffer", "no such buffer");
     const tinygltf::Buffer& buffer = model_.buffers[view.buffer];
-    size_t csize = componentSize(a.componentType);
-    size_t elem = csize * components;
-    size_t stride = view.byteStride ? view.byteStride : elem;
-    if (stride < elem)
-      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "].byteStride",
-                       "smaller than the element size");
-    if (view.byteOffset + view.byteLength > buffer.data.size())
-      throw InputError(file_, "bufferViews[" + std::to_string(a.bufferView) + "]",
+    s.stride = view.byteStride ? view.byteStride : elem;
+    if (s.stride < elem)
+      throw InputError(file_, viewField + ".byteStride", "smaller than the element size");
+    const size_t size = buffer.data.size();
+    if (view.byteOffset > size || view.byteLength > size - view.byteOffset)
+      throw InputError(file_, viewField,
                        "runs past the end of buffer " + std::to_string(view.buffer));
-    size_t need = a.byteOffset + stride * (a.count - 1) + elem;
-    if (need > view.byteLength)
+    // need = byteOffset + stride * (count - 1) + elem <= byteLength, without overflow.
+    const size_t len = view.byteLength;
+    bool fits = a.byteOffset <= len && elem <= len - a.byteOffset;
+    if (fits) {
+      const size_t room = len - a.byteOffset - elem;
+      fits = (a.count - 1) <= room / s.stride;
+    }
+    if (!fits)
       throw InputError(file_, field(index),
-                       "runs past the end of its bufferView (" + std::to_string(need) + " > " +
-                           std::to_string(view.byteLength) + " bytes)");
-    const unsigned char* base = buffer.data.data() + view.byteOffset + a.byteOffset;
+                       "runs past the end of its bufferView (" + std::to_string(a.count) +
+                           " elements of " + std::to_string(elem) + " bytes, stride " +
+                           std::to_string(s.stride) + ", offset " +
+                           std::to_string(a.byteOffset) + ", view " + std::to_string(len) +
+                           " bytes)");
+    s.base = buffer.data.data() + view.byteOffset + a.byteOffset;
+    return s;
+  }
+
+  template <class F>
+  void forEachComponent(const tinygltf::Accessor& a, const Span& s, int components,
+                        F&& f) const {
+    if (!s.base) return;
     for (size_t e = 0; e < a.count; ++e)
-      for (int k = 0; k < components; ++k) f(e * components + k, base + e * stride + k * csize);
+      for (int k = 0; k < components; ++k)
+        f(e * components + k, s.base + e * s.stride + k * s.csize);
   }
 
   const tinygltf::Model& model_;
@@ -209,10 +251,71 @@ Trs nodeTrs(const tinygltf::Node& n) {
   return t;
 }
 
+bool allowOutside() {
+  const char* v = std::getenv("CHARMIX_ALLOW_OUTSIDE_URIS");
+  return v && *v && std::string(v) != "0";
+}
+
+// tinygltf's own file access expands `~` and shell words and reads any path a uri names;
+// these read only regular files, through the same capped reader as every other input,
+// and keep a model's side files inside its folder (a uri of enough `../` would otherwise
+// carry any file's bytes into the stage outputs).
+struct SideFiles {
+  fs::path folder;  // canonical folder of the model
+  std::string model;
+  std::string refused;  // the error tinygltf's message loses, reported by loadModel
+};
+
+bool sideFileExists(const std::string& path, void*) {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+std::string sideFileExpand(const std::string& path, void*) { return path; }
+
+bool sideFileRead(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                  void* user) {
+  auto* side = static_cast<SideFiles*>(user);
+  std::error_code ec;
+  const fs::path real = fs::weakly_canonical(path, ec);
+  if (ec) {
+    if (err) *err += "cannot resolve " + path;
+    return false;
+  }
+  if (!allowOutside()) {
+    auto rel = real.lexically_relative(side->folder);
+    if (rel.empty() || *rel.begin() == "..") {
+      side->refused = "buffer uri '" + path + "' leaves the model's folder (set " +
+                      "CHARMIX_ALLOW_OUTSIDE_URIS=1 to allow it)";
+      if (err) *err += side->refused;
+      return false;
+    }
+  }
+  try {
+    *out = readFileBytes(real.string());
+  } catch (const InputError& e) {
+    side->refused = std::string("buffer uri: ") + e.what();
+    if (err) *err += side->refused;
+    return false;
+  }
+  return true;
+}
+
+bool sideFileWrite(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                   void*) {
+  if (err) *err += "charmix never writes through the glTF reader";
+  return false;
+}
+
 void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
                tinygltf::Model* model) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(ignoreImage, nullptr);
+  SideFiles side;
+  std::error_code ec;
+  side.folder = fs::weakly_canonical(fs::absolute(path, ec).parent_path(), ec);
+  side.model = path;
+  loader.SetFsCallbacks({sideFileExists, sideFileExpand, sideFileRead, sideFileWrite, &side});
   std::string err, warn;
   std::string base = fs::path(path).parent_path().string();
   bool isGlb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
@@ -225,6 +328,7 @@ void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
                                     reinterpret_cast<const char*>(bytes.data()),
                                     static_cast<unsigned>(bytes.size()), base);
   }
+  if (!ok && !side.refused.empty()) throw InputError(path, "buffers", side.refused);
   if (!ok) {
     std::string msg = firstLine(err.empty() ? warn : err);
     if (msg.empty()) msg = "not a valid glTF file";
@@ -288,24 +392,41 @@ Character readGltfCharacter(const std::string& path) {
       ch.nodes[c].parent = i;
     }
   }
-  for (int i = 0; i < nodeCount; ++i) {  // each node has one parent; a cycle never reaches a root
-    int steps = 0;
-    for (int p = ch.nodes[i].parent; p >= 0; p = ch.nodes[p].parent)
-      if (++steps > nodeCount)
-        throw InputError(path, "nodes[" + std::to_string(i) + "]",
+  {
+    // Each node has one parent, so a cycle is a walk up that meets itself; walks stop at
+    // nodes already known to reach a root, which keeps this linear in the node count.
+    std::vector<char> state(nodeCount, 0);  // 0 unseen, 1 on the current walk, 2 reaches a root
+    std::vector<int> walk;
+    for (int i = 0; i < nodeCount; ++i) {
+      walk.clear();
+      int p = i;
+      for (; p >= 0 && state[p] == 0; p = ch.nodes[p].parent) {
+        state[p] = 1;
+        walk.push_back(p);
+      }
+      if (p >= 0 && state[p] == 1)
+        throw InputError(path, "nodes[" + std::to_string(p) + "]",
                          "the node graph has a cycle through this node");
-  }
-  std::vector<Mat4> world(nodeCount);
-  std::vector<char> done(nodeCount, 0);
-  std::function<const Mat4&(int)> worldOf = [&](int i) -> const Mat4& {
-    if (!done[i]) {
-      Mat4 local = ch.nodes[i].hasMatrix ? ch.nodes[i].matrix : toMat4(ch.nodes[i].trs);
-      world[i] = ch.nodes[i].parent >= 0 ? worldOf(ch.nodes[i].parent) * local : local;
-      done[i] = 1;
+      for (int n : walk) state[n] = 2;
     }
-    return world[i];
-  };
-  for (int i = 0; i < nodeCount; ++i) worldOf(i);
+  }
+  // World matrices walking up to the nearest computed ancestor and back down: iterative,
+  // because a file's node chain can be deeper than any call stack.
+  std::vector<Mat4> world(nodeCount);
+  {
+    std::vector<char> done(nodeCount, 0);
+    std::vector<int> path;
+    for (int i = 0; i < nodeCount; ++i) {
+      path.clear();
+      for (int p = i; p >= 0 && !done[p]; p = ch.nodes[p].parent) path.push_back(p);
+      for (auto it = path.rbegin(); it != path.rend(); ++it) {
+        const SceneNode& n = ch.nodes[*it];
+        Mat4 local = n.hasMatrix ? n.matrix : toMat4(n.trs);
+        world[*it] = n.parent >= 0 ? world[n.parent] * local : local;
+        done[*it] = 1;
+      }
+    }
+  }
 
   // --- joints: union over skins, ordered depth-first so parents precede children
   if (model.skins.empty())
@@ -332,21 +453,28 @@ Character readGltfCharacter(const std::string& path) {
     for (int c : model.nodes[i].children) kids[i].push_back(c);
 
   Skeleton& sk = ch.skeleton;
-  std::function<void(int, int)> visit = [&](int node, int parentBone) {
-    int me = parentBone;
-    if (isJoint[node]) {
-      Bone b;
-      b.node = node;
-      b.parent = parentBone;
-      b.head = world[node].translation();
-      me = sk.size();
-      if (parentBone >= 0) sk.bones[parentBone].children.push_back(me);
-      sk.bones.push_back(b);
-      ch.nodes[node].bone = me;
+  // Depth-first, children in file order, with an explicit stack (no recursion over the
+  // input's depth).
+  {
+    std::vector<std::pair<int, int>> stack;  // (node, bone of its nearest joint ancestor)
+    for (auto r = topNodes.rbegin(); r != topNodes.rend(); ++r) stack.push_back({*r, -1});
+    while (!stack.empty()) {
+      auto [node, parentBone] = stack.back();
+      stack.pop_back();
+      int me = parentBone;
+      if (isJoint[node]) {
+        Bone b;
+        b.node = node;
+        b.parent = parentBone;
+        b.head = world[node].translation();
+        me = sk.size();
+        if (parentBone >= 0) sk.bones[parentBone].children.push_back(me);
+        sk.bones.push_back(b);
+        ch.nodes[node].bone = me;
+      }
+      for (auto c = kids[node].rbegin(); c != kids[node].rend(); ++c) stack.push_back({*c, me});
     }
-    for (int c : kids[node]) visit(c, me);
-  };
-  for (int r : topNodes) visit(r, -1);
+  }
 
   // Deterministic unique names: glTF name, else node_<index>; repeats get #2, #3, ...
   {

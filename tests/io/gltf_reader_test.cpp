@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <filesystem>
 
 #include "core/errors.h"
 #include "io/character_reader.h"
+#include "io/file_bytes.h"
 #include "io/gltf_reader.h"
 #include "testkit/procedural_gltf.h"
 #include "testkit/temp_dir.h"
@@ -114,6 +118,126 @@ TEST(GltfReader, RejectsFileWithoutSkin) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "skins");
   }
+}
+
+
+// --- hostile files: each must be refused with the field named, before anything large is
+// allocated or read.
+
+const std::string kArm = std::string(CHARMIX_TEST_DATA) + "/../../fuzz/corpus/gltf/arm.gltf";
+
+/// arm.gltf with `from` replaced by `to` (once; the text must contain it).
+std::string armWith(const std::string& from, const std::string& to) {
+  std::string s = testing::readText(kArm);
+  const size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+std::string refusal(const std::string& path, std::string* field = nullptr) {
+  try {
+    readGltfCharacter(path);
+  } catch (const InputError& e) {
+    if (field) *field = e.field();
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(GltfReader, AccessorCountsThatWouldWrapAreRefusedBeforeAllocating) {
+  TempDir dir;
+  struct Case {
+    std::string from, to, field;
+  };
+  const std::vector<Case> cases = {
+      // WEIGHTS_0 (accessor 3) and JOINTS_0 (2) with counts whose byte sizes wrap size_t.
+      {R"("componentType":5126,"count":6,"type":"VEC4")",
+       R"("componentType":5126,"count":4611686018427387904,"type":"VEC4")", "accessors[3].count"},
+      {R"("componentType":5121,"count":6,"type":"VEC4")",
+       R"("componentType":5121,"count":4611686018427387905,"type":"VEC4")", "accessors[2].count"},
+      // POSITION with 3e8 elements: fits size_t, far past its 72-byte view.
+      {R"("count":6,"type":"VEC3")", R"("count":300000000,"type":"VEC3")", "accessors[0]"},
+      // byteOffset near 2^64: offset + size wraps to a small number.
+      {R"("bufferView":0,"componentType":5126)",
+       R"("bufferView":0,"byteOffset":18446744073709551600,"componentType":5126)", "accessors[0]"},
+      {R"({"buffer":0,"byteOffset":0,"byteLength":72})",
+       R"({"buffer":0,"byteOffset":18446744073709551600,"byteLength":72})", "bufferViews[0]"},
+  };
+  for (const Case& c : cases) {
+    testing::writeText(dir.file("bad.gltf"), armWith(c.from, c.to));
+    std::string field;
+    const std::string what = refusal(dir.file("bad.gltf"), &field);
+    EXPECT_EQ(field, c.field) << c.to << ": " << what;
+  }
+}
+
+TEST(GltfReader, AZeroFilledAccessorLargerThanEveryBufferIsRefused) {
+  TempDir dir;
+  testing::writeText(dir.file("bad.gltf"),
+                     armWith(R"({"bufferView":3,"componentType":5126,"count":6,"type":"VEC4"})",
+                             R"({"componentType":5126,"count":1099511627776,"type":"VEC4"})"));
+  std::string field;
+  refusal(dir.file("bad.gltf"), &field);
+  EXPECT_EQ(field, "accessors[3].count");
+}
+
+TEST(GltfReader, ANodeChainDeeperThanTheStackIsRead) {
+  // 50,000 nested nodes above the arm: an iterative walk reads it, a recursive one overflows.
+  const int depth = 50000;
+  std::string s = testing::readText(kArm);
+  std::string nodes;
+  for (int i = 0; i < depth; ++i)
+    nodes += R"({"name":"n)" + std::to_string(i) + R"(","children":[)" + std::to_string(i + 1) + "]},";
+  const std::string oldNodes =
+      R"([{"name":"arm","children":[1]},{"name":"j0","children":[2]},{"name":"j1","translation":[0,1,0]},{"name":"mesh","mesh":0,"skin":0}])";
+  const std::string d = std::to_string(depth);
+  const std::string newNodes = "[" + nodes + R"({"name":"arm","children":[)" +
+                               std::to_string(depth + 1) + R"(]},{"name":"j0","children":[)" +
+                               std::to_string(depth + 2) +
+                               R"(]},{"name":"j1","translation":[0,1,0]},{"name":"mesh","mesh":0,"skin":0}])";
+  ASSERT_NE(s.find(oldNodes), std::string::npos);
+  s.replace(s.find(oldNodes), oldNodes.size(), newNodes);
+  s.replace(s.find(R"("nodes":[0,3])"), 13, R"("nodes":[0,)" + std::to_string(depth + 3) + "]");
+  s.replace(s.find(R"("joints":[1,2])"), 14,
+            R"("joints":[)" + std::to_string(depth + 1) + "," + std::to_string(depth + 2) + "]");
+  TempDir dir;
+  testing::writeText(dir.file("deep.gltf"), s);
+  Character ch = readGltfCharacter(dir.file("deep.gltf"));
+  ASSERT_EQ(ch.skeleton.size(), 2);
+  EXPECT_EQ(ch.skeleton.bones[0].name, "j0");
+  EXPECT_EQ(ch.skeleton.bones[1].parent, 0);
+  EXPECT_NEAR(ch.skeleton.bones[1].head.y, 1.0, 1e-9);
+}
+
+/// arm.gltf with its buffer moved to a side file named by `uri`.
+std::string armWithBufferUri(const std::string& uri) {
+  std::string s = testing::readText(kArm);
+  const size_t at = s.find(R"("uri":"data:)");
+  const size_t end = s.find('"', at + 7);
+  s.replace(at, end + 1 - at, R"("uri":")" + uri + "\"");
+  return s;
+}
+
+TEST(GltfReader, BufferUrisMustNameRegularFilesInsideTheModelsFolder) {
+  TempDir dir;
+  std::filesystem::create_directories(dir.file("model"));
+  testing::writeText(dir.file("outside.bin"), std::string(344, '\0'));
+  ASSERT_EQ(::mkfifo(dir.file("model/fifo.bin").c_str(), 0600), 0);
+  for (const std::string uri : {"../outside.bin", "fifo.bin", "/dev/zero"}) {
+    testing::writeText(dir.file("model/bad.gltf"), armWithBufferUri(uri));
+    std::string field;
+    const std::string what = refusal(dir.file("model/bad.gltf"), &field);
+    EXPECT_NE(what, "accepted") << uri;
+    EXPECT_TRUE(field == "buffers" || field.empty()) << uri << ": " << field << " " << what;
+  }
+}
+
+TEST(FileView, RefusesDevicesAndFifos) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo(dir.file("fifo").c_str(), 0600), 0);
+  for (const std::string path : {std::string("/dev/zero"), dir.file("fifo")})
+    EXPECT_THROW(readFileBytes(path), InputError) << path;
 }
 
 }  // namespace
