@@ -13,13 +13,26 @@ int main(int argc, char** argv) {
                     "Measures stage outputs read from files and prints a table (and writes a\n"
                     "JSON report with -o). Surfaces are .ply meshes or .vdb level sets (their\n"
                     "zero crossing). --a alone: area, enclosed volume, components; --a and --b:\n"
-                    "also the Chamfer distance both ways (mean, p95, max) in world units and\n"
-                    "voxels. --correspondence with --labels: bone-level accuracy against a\n"
+                    "also the Chamfer distance both ways (mean, p90, p95, p99, max, share beyond\n"
+                    "3 voxels) in world units and voxels; with --drop-pockets the pockets' share\n"
+                    "of each area too. --correspondence with --labels: bone-level accuracy against a\n"
                     "charmix.correspondence-labels/1 file. --alpha-a with --alpha-b: silhouette\n"
-                    "IoU of two charmix-render EXR frames.",
+                    "IoU of two charmix-render EXR frames. --skin CHARACTER in place of --b: the\n"
+                    "character skinned by its own --clip at --frame (plain glTF linear blend\n"
+                    "skinning, not through the unified rig), e.g. a t=0 blend against its source.\n"
+                    "Clip time as charmix-pose: frame / fps, looped, root motion kept.",
                     {},
                     {{"a", "FILE", "", "surface (.ply or .vdb)"},
                      {"b", "FILE", "", "second surface, compared with --a"},
+                     {"skin", "CHARACTER", "",
+                      "instead of --b: this .glb/.gltf skinned by its own --clip (glTF LBS)"},
+                     {"clip", "NAME|#N", "", "the --skin clip (default: the rest pose)"},
+                     {"frame", "F", "0", "the --skin frame, 0 or more"},
+                     {"fps", "FPS", "30", "frames per second of --frame, as charmix-pose"},
+                     {"no-loop", "", "", "hold the clip's last key past its end instead of looping"},
+                     {"root-motion", "MODE", "keep",
+                      "keep, or remove the roots' horizontal travel (as charmix-pose)"},
+                     {"write-skinned", "FILE.ply", "", "write the --skin mesh"},
                      {"voxel-size", "H", "",
                       "world units per voxel for voxel figures (default: the level set's, else "
                       "1/128 of the largest extent)"},
@@ -43,6 +56,15 @@ int main(int argc, char** argv) {
     EvalSettings s;
     s.a = cli.value("a");
     s.b = cli.value("b");
+    s.skin.character = cli.value("skin");
+    s.skin.clip = cli.value("clip");
+    s.skin.frame = cli.number("frame", 0, 1e9);
+    s.skin.fps = cli.number("fps", 1e-6, 1e6);
+    s.skin.loop = !cli.flag("no-loop");
+    const std::string rm = cli.value("root-motion");
+    if (rm != "keep" && rm != "remove") throw ConfigError("--root-motion: expected keep or remove");
+    s.skin.keepRootMotion = rm == "keep";
+    s.writeSkinned = cli.value("write-skinned");
     if (cli.given("voxel-size")) s.voxelSize = cli.number("voxel-size", 1e-12, 1e12);
     s.samples = cli.integer("samples", 1, 100000000);
     s.dropPockets = cli.flag("drop-pockets");
@@ -59,6 +81,7 @@ int main(int argc, char** argv) {
     EvalReport r = runEval(s);
     if (!cli.flag("quiet")) {
       std::fputs(evalTable(r).c_str(), stdout);
+      if (!s.writeSkinned.empty()) std::printf("wrote %s\n", s.writeSkinned.c_str());
       if (!s.output.empty()) std::printf("wrote %s\n", s.output.c_str());
     }
     return 0;

@@ -11,13 +11,21 @@
 #include "core/version.h"
 #include "io/file_bytes.h"
 #include "io/json_fields.h"
+#include "io/ply.h"
 
 namespace charmix {
 namespace {
 
 void checkSettings(const EvalSettings& s) {
+  const bool skin = !s.skin.character.empty();
+  if (skin && !s.b.empty()) throw ConfigError("--skin stands for --b: give one of them");
+  if (!s.writeSkinned.empty() && !skin) throw ConfigError("--write-skinned needs --skin");
+  if (skin && s.a.empty() && s.writeSkinned.empty())
+    throw ConfigError("--skin needs --a to compare with, or --write-skinned");
+  if (!skin && (!s.skin.clip.empty() || s.skin.frame != 0))
+    throw ConfigError("--clip and --frame need --skin");
   if (!s.b.empty() && s.a.empty()) throw ConfigError("--b needs --a");
-  if (s.a.empty() && s.correspondence.empty() && s.alphaA.empty())
+  if (s.a.empty() && s.correspondence.empty() && s.alphaA.empty() && !skin)
     throw ConfigError(
         "nothing to measure: give --a (and --b), --correspondence with --labels, or --alpha-a with "
         "--alpha-b");
@@ -29,7 +37,8 @@ void checkSettings(const EvalSettings& s) {
   if (s.samples < 1) throw ConfigError("--samples must be at least 1");
   if (!(s.scaleA > 0 && std::isfinite(s.scaleA))) throw ConfigError("--scale-a must be positive");
   if (!(s.scaleB > 0 && std::isfinite(s.scaleB))) throw ConfigError("--scale-b must be positive");
-  if (s.scaleB != 1 && s.b.empty()) throw ConfigError("--scale-b needs --b");
+  if (s.scaleB != 1 && s.b.empty() && s.skin.character.empty())
+    throw ConfigError("--scale-b needs --b or --skin");
   if (!(s.alphaThreshold > 0 && s.alphaThreshold < 1))
     throw ConfigError("--alpha-threshold must lie in (0, 1)");
 }
@@ -54,11 +63,16 @@ double largestExtent(const EvalSurface& s, Box* box) {
 nlohmann::ordered_json statsJson(const DistanceStats& d, double voxel) {
   nlohmann::ordered_json j;
   j["mean"] = d.mean;
+  j["p90"] = d.p90;
   j["p95"] = d.p95;
+  j["p99"] = d.p99;
   j["max"] = d.max;
   j["mean_voxels"] = d.mean / voxel;
+  j["p90_voxels"] = d.p90 / voxel;
   j["p95_voxels"] = d.p95 / voxel;
+  j["p99_voxels"] = d.p99 / voxel;
   j["max_voxels"] = d.max / voxel;
+  j["share_beyond_3_voxels"] = d.farShare;
   j["samples"] = d.samples;
   return j;
 }
@@ -74,6 +88,8 @@ nlohmann::ordered_json shapeJson(const ShapeReport& s) {
   j["solid_components"] = s.components.solids;
   j["solid_components_of_a_voxel"] = s.solidsOfAVoxel;
   j["inner_pockets"] = s.components.pockets;
+  j["inner_pocket_area"] = s.components.pocketArea;
+  j["inner_pocket_area_share"] = s.components.pocketAreaShare;
   std::vector<double> top(
       s.components.volumes.begin(),
       s.components.volumes.begin() + std::min<size_t>(8, s.components.volumes.size()));
@@ -98,8 +114,23 @@ EvalReport runEval(const EvalSettings& s) {
 
   // Read every input before measuring anything, so a bad one fails fast.
   std::optional<EvalSurface> a, b;
+  if (!s.writeSkinned.empty()) checkReplaceable(s.writeSkinned, kPlyMarker, s.force);
   if (!s.a.empty()) a = loadEvalSurface(s.a);
   if (!s.b.empty()) b = loadEvalSurface(s.b);
+  if (!s.skin.character.empty()) {
+    SkinnedReference ref = skinReference(s.skin);
+    r.skinnedClip = ref.clip;
+    r.skinnedTime = ref.time;
+    if (!s.writeSkinned.empty()) {
+      PlyMesh m;
+      m.positions = ref.surface.positions;
+      m.triangles = ref.surface.triangles;
+      writePly(s.writeSkinned, m,
+               "skinned " + s.skin.character + " clip " + ref.clip + " time " +
+                   fmt("%.6g", ref.time) + " s");
+    }
+    if (a) b = std::move(ref.surface);
+  }
   auto scale = [](EvalSurface& surface, double f) {
     if (f == 1) return;
     for (Vec3& p : surface.positions) p = p * f;
@@ -162,11 +193,13 @@ EvalReport runEval(const EvalSettings& s) {
     if (b) {
       r.shapeB = measureShape(*b);
       countSolids(*r.shapeB);
+      r.farDistance = EvalReport::kFarVoxels * r.voxelSize;
       if (s.dropPockets)
         r.distance = chamferDistance(withoutPockets(*a, &r.pocketsDroppedA),
-                                     withoutPockets(*b, &r.pocketsDroppedB), s.samples);
+                                     withoutPockets(*b, &r.pocketsDroppedB), s.samples,
+                                     r.farDistance);
       else
-        r.distance = chamferDistance(*a, *b, s.samples);
+        r.distance = chamferDistance(*a, *b, s.samples, r.farDistance);
     }
   }
   if (corr) r.labels = scoreCorrespondence(*labels, *corr);
@@ -190,18 +223,39 @@ nlohmann::ordered_json evalReportJson(const EvalReport& r) {
     j["a"] = shapeJson(*r.shapeA);
   }
   if (r.shapeB) j["b"] = shapeJson(*r.shapeB);
+  if (r.skinnedClip) {
+    nlohmann::ordered_json k;
+    k["character"] = r.settings.skin.character;
+    k["clip"] = *r.skinnedClip;
+    k["frame"] = r.settings.skin.frame;
+    k["fps"] = r.settings.skin.fps;
+    k["loop"] = r.settings.skin.loop;
+    k["keep_root_motion"] = r.settings.skin.keepRootMotion;
+    k["time"] = r.skinnedTime;
+    k["skinning"] = "glTF linear blend skinning, the clip's node world matrices";
+    if (!r.settings.writeSkinned.empty()) k["written"] = r.settings.writeSkinned;
+    j["skinned_b"] = k;
+  }
   if (r.distance) {
     const ChamferDistance& d = *r.distance;
     nlohmann::ordered_json c;
     c["mean"] = d.mean();
+    c["p90"] = d.p90();
     c["p95"] = d.p95();
+    c["p99"] = d.p99();
     c["max"] = d.max();
     c["mean_voxels"] = d.mean() / r.voxelSize;
+    c["p90_voxels"] = d.p90() / r.voxelSize;
     c["p95_voxels"] = d.p95() / r.voxelSize;
+    c["p99_voxels"] = d.p99() / r.voxelSize;
     c["max_voxels"] = d.max() / r.voxelSize;
+    c["beyond_distance"] = r.farDistance;
     c["inner_pockets_left_out"] = r.settings.dropPockets;
-    if (r.settings.dropPockets)
+    if (r.settings.dropPockets) {
       c["pockets_dropped"] = {{"a", r.pocketsDroppedA}, {"b", r.pocketsDroppedB}};
+      c["pocket_area_share"] = {{"a", r.shapeA->components.pocketAreaShare},
+                                {"b", r.shapeB->components.pocketAreaShare}};
+    }
     c["a_to_b"] = statsJson(d.aToB, r.voxelSize);
     c["b_to_a"] = statsJson(d.bToA, r.voxelSize);
     j["chamfer"] = c;
@@ -265,9 +319,17 @@ std::string evalTable(const EvalReport& r) {
     both(
         "  inner pockets", [](const ShapeReport& s) { return double(s.components.pockets); },
         "%.0f");
+    both(
+        "  pocket share of area", [](const ShapeReport& s) { return s.components.pocketAreaShare; },
+        "%.4f");
     o << "  a: " << r.shapeA->file << "\n";
     if (r.shapeB) o << "  b: " << r.shapeB->file << "\n";
+    if (r.skinnedClip)
+      o << "     skinned by " << *r.skinnedClip << " at " << fmt("%.6g", r.skinnedTime) << " s\n";
   }
+  if (r.skinnedClip && !r.shapeA)
+    o << "skinned " << r.settings.skin.character << " by " << *r.skinnedClip << " at "
+      << fmt("%.6g", r.skinnedTime) << " s\n";
   if (r.distance) {
     const ChamferDistance& d = *r.distance;
     const double h = r.voxelSize;
@@ -280,12 +342,19 @@ std::string evalTable(const EvalReport& r) {
     auto line = [&](const std::string& name, double v) {
       row(name, fmt("%.6g", v), fmt("%.4f", v / h));
     };
+    auto share = [&](const std::string& name, double v) { row(name, fmt("%.4f", v)); };
     line("a->b mean", d.aToB.mean);
+    line("a->b p90", d.aToB.p90);
     line("a->b p95", d.aToB.p95);
+    line("a->b p99", d.aToB.p99);
     line("a->b max", d.aToB.max);
+    share("a->b share beyond 3 voxels", d.aToB.farShare);
     line("b->a mean", d.bToA.mean);
+    line("b->a p90", d.bToA.p90);
     line("b->a p95", d.bToA.p95);
+    line("b->a p99", d.bToA.p99);
     line("b->a max", d.bToA.max);
+    share("b->a share beyond 3 voxels", d.bToA.farShare);
     line("chamfer mean", d.mean());
     line("chamfer p95", d.p95());
     line("hausdorff", d.max());

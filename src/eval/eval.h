@@ -12,6 +12,7 @@
 
 #include "eval/correspondence_score.h"
 #include "eval/silhouette.h"
+#include "eval/skinned_reference.h"
 #include "eval/surface_distance.h"
 #include "eval/surface_measures.h"
 
@@ -21,6 +22,10 @@ inline constexpr const char* kEvalFormat = "charmix.eval/1";
 
 struct EvalSettings {
   std::string a, b;      ///< surfaces (.ply / .vdb); b needs a; both give the Chamfer distance
+  /// A character skinned by one of its own clips (skin.character non-empty) stands for b:
+  /// the reference that does not go through the unified rig.
+  SkinReferenceSettings skin;
+  std::string writeSkinned;  ///< the skinned mesh as .ply ("" none); needs skin
   double voxelSize = 0;  ///< world units per voxel for voxel figures; 0: from a level set
                          ///< input, else 1/128 of the inputs' largest extent
   int samples = 50000;   ///< area-uniform points per surface for the Chamfer distance
@@ -59,6 +64,11 @@ struct EvalReport {
   std::optional<ShapeReport> shapeA, shapeB;
   std::optional<ChamferDistance> distance;
   int pocketsDroppedA = 0, pocketsDroppedB = 0;  ///< with settings.dropPockets
+  /// Distances farther than this count as far (DistanceStats::farShare), world units.
+  double farDistance = 0;
+  static constexpr double kFarVoxels = 3;  ///< farDistance in voxels
+  std::optional<std::string> skinnedClip;  ///< with --skin: the clip ("rest" without one)
+  double skinnedTime = 0;                  ///< with --skin: clip time, seconds
   std::optional<LabelScore> labels;
   std::optional<SilhouetteOverlap> silhouette;
   double seconds = 0;

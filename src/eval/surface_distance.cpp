@@ -40,8 +40,10 @@ std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, 
   return out;
 }
 
-DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface& to) {
+DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface& to,
+                             double farDistance) {
   DistanceStats st;
+  st.farDistance = farDistance > 0 ? farDistance : 0;
   st.samples = static_cast<int>(points.size());
   if (points.empty()) return st;
   TriangleBvh bvh(to.positions, to.triangles);
@@ -51,19 +53,31 @@ DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface&
                       for (size_t i = r.begin(); i != r.end(); ++i) d[i] = bvh.distance(points[i]);
                     });
   double sum = 0;
+  size_t far = 0;
   for (double x : d) {
     sum += x;
     st.max = std::max(st.max, x);
+    far += st.farDistance > 0 && x > st.farDistance;
   }
   st.mean = sum / static_cast<double>(d.size());
-  st.p95 = quantile(std::move(d), 0.95);
+  st.farShare = static_cast<double>(far) / static_cast<double>(d.size());
+  // One sort serves every quantile (nearest rank, as quantile()).
+  std::sort(d.begin(), d.end());
+  auto rank = [&](double q) {
+    size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(d.size())));
+    return d[k == 0 ? 0 : std::min(k - 1, d.size() - 1)];
+  };
+  st.p90 = rank(0.90);
+  st.p95 = rank(0.95);
+  st.p99 = rank(0.99);
   return st;
 }
 
-ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b, int samplesPerSide) {
+ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b, int samplesPerSide,
+                                double farDistance) {
   ChamferDistance c;
-  c.aToB = pointDistances(sampleSurface(a, samplesPerSide, 1), b);
-  c.bToA = pointDistances(sampleSurface(b, samplesPerSide, 2), a);
+  c.aToB = pointDistances(sampleSurface(a, samplesPerSide, 1), b, farDistance);
+  c.bToA = pointDistances(sampleSurface(b, samplesPerSide, 2), a, farDistance);
   return c;
 }
 

@@ -12,14 +12,20 @@ namespace charmix {
 
 /// Statistics of one direction's point-to-surface distances, world units.
 struct DistanceStats {
-  double mean = 0, p95 = 0, max = 0;
+  double mean = 0, p90 = 0, p95 = 0, p99 = 0, max = 0;
   int samples = 0;
+  /// Share (0..1) of the samples farther than `farDistance` from the other surface; 0 when
+  /// no threshold was given.
+  double farShare = 0;
+  double farDistance = 0;  ///< world units; 0: farShare not measured
 };
 
 struct ChamferDistance {
   DistanceStats aToB, bToA;
   double mean() const { return 0.5 * (aToB.mean + bToA.mean); }  ///< symmetric Chamfer
+  double p90() const { return aToB.p90 > bToA.p90 ? aToB.p90 : bToA.p90; }
   double p95() const { return aToB.p95 > bToA.p95 ? aToB.p95 : bToA.p95; }
+  double p99() const { return aToB.p99 > bToA.p99 ? aToB.p99 : bToA.p99; }
   double max() const { return aToB.max > bToA.max ? aToB.max : bToA.max; }  ///< Hausdorff
 };
 
@@ -29,12 +35,15 @@ std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed =
                                 bool withVertices = false);
 
 /// Distances from the points to the nearest point of `to` (exact point-to-triangle),
-/// over TBB. World units.
-DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface& to);
+/// over TBB. World units. `farDistance` > 0 (world units) also counts the share of points
+/// farther than it (DistanceStats::farShare).
+DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface& to,
+                             double farDistance = 0);
 
-/// Both directions, `samplesPerSide` area-uniform points on each surface.
+/// Both directions, `samplesPerSide` area-uniform points on each surface; `farDistance` as
+/// for pointDistances (charmix-eval passes 3 voxels).
 ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b,
-                                int samplesPerSide = 50000);
+                                int samplesPerSide = 50000, double farDistance = 0);
 
 /// The q-quantile (0..1) of `v` by nearest rank; 0 for an empty vector.
 double quantile(std::vector<double> v, double q);

@@ -85,8 +85,19 @@ std::map<int, double> componentVolumes(const EvalSurface& s, const std::vector<i
 }  // namespace
 
 SurfaceComponents surfaceComponents(const EvalSurface& s) {
-  std::map<int, double> volume = componentVolumes(s, componentRoots(s));
+  std::vector<int> roots = componentRoots(s);
+  std::map<int, double> volume = componentVolumes(s, roots);
   SurfaceComponents c;
+  // The same rule as withoutPockets: a triangle belongs to a pocket when its component
+  // encloses negative volume.
+  double total = 0;
+  for (const auto& t : s.triangles) {
+    const double a = 0.5 * length(cross(s.positions[t[1]] - s.positions[t[0]],
+                                        s.positions[t[2]] - s.positions[t[0]]));
+    total += a;
+    if (volume[roots[t[0]]] < 0) c.pocketArea += a;
+  }
+  c.pocketAreaShare = total > 0 ? c.pocketArea / total : 0;
   for (const auto& [root, v] : volume) {
     ++c.total;
     (v > 0 ? c.solids : c.pockets) += 1;

@@ -19,6 +19,9 @@ struct SurfaceComponents {
   int pockets = 0;  ///< pieces of negative volume: sealed inner cavities, inward-facing
   /// Enclosed volume of each piece, largest magnitude first (world units cubed).
   std::vector<double> volumes;
+  /// Area of the pockets' triangles, world units squared (the area --drop-pockets leaves
+  /// out), and its share (0..1) of the whole surface's area.
+  double pocketArea = 0, pocketAreaShare = 0;
 };
 
 /// Connected components after welding vertices closer than 1e-6 of the bounding-box
