@@ -19,7 +19,7 @@ t:
     - [0, 0.0, linear]
     - [2, 1.0, linear]
 voxel: {resolution: 48}       # voxels across each character's largest extent
-blend: {mode: advect}
+blend: {mode: revoxelize}
 camera: auto                  # framed automatically, 35° azimuth
 render: {width: 160, height: 90, spp: 4, material: parts}
 # output defaults to renders/<name>/beauty.####.exr

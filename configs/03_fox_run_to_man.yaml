@@ -17,6 +17,6 @@ t:
     - [0, 0.0, smoothstep]    # eases out of the fox and into the man
     - [47, 1.0]
 voxel: {resolution: 128}
-blend: {mode: advect}
+blend: {mode: revoxelize}
 camera: {azimuth: 60, elevation: 10}
 render: {width: 960, height: 540, spp: 16, material: parts}

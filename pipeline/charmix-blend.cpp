@@ -20,13 +20,16 @@ int main(int argc, char** argv) {
          {"mesh", "FRAME.ply", "", "also write the surface mesh, coloured by unified bone"},
          {"source-parts", "PARTS.vdb", "", "source part fields (default: beside its rig.json)"},
          {"target-parts", "PARTS.vdb", "", "target part fields (default: beside its rig.json)"},
-         {"mode", "MODE", "advect", "deformed parts: rigid, revoxelize (skinned parts voxelized "
-                                  "again) or advect (query points moved by skinning)"},
+         {"mode", "MODE", "revoxelize", "deformed parts: revoxelize (skinned parts voxelized "
+                                      "again), rigid, or advect (query points moved by a "
+                                      "fitted displacement; far off under large bends)"},
          {"smooth-union", "K", "0", "smooth union of parts at joints, radius K output voxels"},
          {"voxel-size", "H", "", "world voxel size (default: lerp of the parts' sizes); fix it "
                                  "for a shot"},
          {"voxel-budget", "N", "", voxelBudgetHelp()},
          {"keep-specks", "", "", "keep solid pieces thinner than a voxel (removed by default)"},
+         {"keep-pockets", "", "", "keep sealed inner pockets where parts' caps cross (filled "
+                                  "by default)"},
          {"force", "", "", "replace existing files that charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -45,12 +48,14 @@ int main(int argc, char** argv) {
     s.voxelBudget = cli.given("voxel-budget") ? cli.number("voxel-budget", 1, 1e18)
                                               : defaultVoxelBudget();
     s.keepSpecks = cli.flag("keep-specks");
+    s.keepPockets = cli.flag("keep-pockets");
     s.force = cli.flag("force");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {
-      std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu specks removed, %zu triangles, "
-                  "%.2f s\nwrote %s\n",
-                  r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.specks, r.meshTriangles, r.seconds,
+      std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu pocket voxels filled, %zu specks "
+                  "removed, %zu triangles, %.2f s\nwrote %s\n",
+                  r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.pocketVoxels, r.specks,
+                  r.meshTriangles, r.seconds,
                   s.outputPath.c_str());
       if (!s.meshPath.empty()) std::printf("wrote %s\n", s.meshPath.c_str());
     }

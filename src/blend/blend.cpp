@@ -253,17 +253,21 @@ BlendField::BlendField(const BlendSettings& s) {
     // Each side's parts voxelized again from its skinned mesh, in place of the rest parts.
     std::optional<PartFieldSet> a, b;
     std::vector<Box> sb, db;
+    // A side whose weight is 0 at this t (the target at t = 0, the source at 1) is never
+    // sampled: its rest parts stand in, unvoxelized.
     bothSides(
         [&] {
           DeformedCharacter ds(uf.sourceRig, pose.source.world, srcParts, padVoxels);
-          a.emplace(ds.revoxelize());
-          sb = boxes(ds, a->parts().size());
+          sb = boxes(ds, srcParts.parts().size());
+          if (t < 1) a.emplace(ds.revoxelize());
         },
         [&] {
           DeformedCharacter dd(uf.targetRig, pose.target.world, dstParts, padVoxels);
-          b.emplace(dd.revoxelize());
-          db = boxes(dd, b->parts().size());
+          db = boxes(dd, dstParts.parts().size());
+          if (t > 0) b.emplace(dd.revoxelize());
         });
+    if (!a) a.emplace(std::move(srcParts));
+    if (!b) b.emplace(std::move(dstParts));
     impl_ = std::make_unique<Impl>(std::move(pose), std::move(uf), std::move(*a), std::move(*b));
     impl_->srcDeformedBox = std::move(sb);
     impl_->dstDeformedBox = std::move(db);
@@ -280,7 +284,17 @@ BlendField::BlendField(const BlendSettings& s) {
   impl_->h = h;
 
   const UnifiedSkeleton& UU = ufr.skeleton;
-  std::vector<Mat4> posed = posedTransforms(asSkeleton(UU), impl_->pose.unifiedSide.deltas);
+  // Unify scales each side by H(t) / its rest height (the common-size lerp).
+  const double heightS = readRigJson(ufr.sourceRig).height, heightD = readRigJson(ufr.targetRig).height;
+  const double heightT = heightS + (heightD - heightS) * t;
+  // The pose's deltas carry translations sized for the unified skeleton it was made on
+  // (a shot poses once, at the skeleton's t, and blends every frame at its own t): resized
+  // to this t, so that at t = 0 a root's move is the source's own, not a lerp of sizes.
+  const double heightPose = heightS + (heightD - heightS) * impl_->pose.t;
+  std::vector<Mat4> deltas = impl_->pose.unifiedSide.deltas;
+  if (heightPose > 0)
+    for (Mat4& d : deltas) d = scaledTranslation(d, heightT / heightPose);
+  std::vector<Mat4> posed = posedTransforms(asSkeleton(UU), deltas);
   Evaluator& ev = impl_->ev;
   ev.smooth = s.smoothUnion * h;
   std::vector<int>& evBone = impl_->evBone;  // evaluator bone -> unified bone
@@ -302,9 +316,6 @@ BlendField::BlendField(const BlendSettings& s) {
     impl_->srcDeformedBox = boxes(*ev.srcAdvect, src.parts().size());
     impl_->dstDeformedBox = boxes(*ev.dstAdvect, dst.parts().size());
   }
-  // Unify scales each side by H(t) / its rest height (the common-size lerp).
-  const double heightS = readRigJson(ufr.sourceRig).height, heightD = readRigJson(ufr.targetRig).height;
-  const double heightT = heightS + (heightD - heightS) * t;
   const double toSource = heightS > 0 ? heightT / heightS : 1, toTarget = heightD > 0 ? heightT / heightD : 1;
   for (size_t k = 0; k < UU.bones.size(); ++k) {
     const UnifiedBone& ub = UU.bones[k];
@@ -471,6 +482,23 @@ BlendResult runBlend(const BlendSettings& s) {
   // the voxels for the same band on horse -> mannequin.)
   const int nc[3] = {n[0] - 1, n[1] - 1, n[2] - 1};  // cells
   const size_t cells = size_t(std::max(nc[0], 0)) * std::max(nc[1], 0) * std::max(nc[2], 0);
+  // Inside or outside at every fine voxel, for filling sealed pockets below: a cell that is
+  // not evaluated lies wholly farther from the surface than its corners' values allow, so
+  // it takes its first corner's sign; an evaluated cell records each voxel's own.
+  SignLattice signs;
+  for (int a = 0; a < 3; ++a) signs.lo[a] = lo[a], signs.n[a] = std::max(nc[a], 0) * kCoarse;
+  signs.inside.assign(size_t(signs.n[0]) * signs.n[1] * signs.n[2], SignLattice::kOutside);
+  tbb::parallel_for(0, std::max(nc[0], 0), [&](int i) {
+    for (int j = 0; j < nc[1]; ++j)
+      for (int k = 0; k < nc[2]; ++k) {
+        if (!(coarse[cidx(i, j, k)] < 0)) continue;
+        for (int a = 0; a < kCoarse; ++a)
+          for (int b = 0; b < kCoarse; ++b)
+            std::fill_n(&signs.inside[signs.index(lo[0] + i * kCoarse + a, lo[1] + j * kCoarse + b,
+                                                  lo[2] + k * kCoarse)],
+                        kCoarse, SignLattice::kInside);
+      }
+  });
   std::vector<uint8_t> done(cells, 0);
   struct Work {
     SurfaceBand out;
@@ -492,6 +520,8 @@ BlendResult runBlend(const BlendSettings& s) {
           double val = ev.value(Vec3{double(v[0]), double(v[1]), double(v[2])} * h, w.near.data(),
                                 w.near.size(), nullptr, bandReach);
           ++w.evaluated;
+          signs.inside[signs.index(v[0], v[1], v[2])] =
+              val < 0 ? SignLattice::kInside : SignLattice::kOutside;
           if (!(std::abs(val) <= bandReach)) continue;
           w.out.ijk.push_back(v);
           w.out.values.push_back(static_cast<float>(val));
@@ -552,6 +582,7 @@ BlendResult runBlend(const BlendSettings& s) {
   res.evaluated = coarse.size();
   for (const Work& w : works) res.evaluated += w.evaluated;
   res.bandVoxels = band.ijk.size();
+  if (!s.keepPockets) res.pocketVoxels = fillPockets(band, signs);
   if (!s.keepSpecks) res.specks = removeSpecks(band);
 
   SurfaceMesh mesh;

@@ -30,12 +30,14 @@ struct BlendSettings {
   std::string sourceParts, targetParts;  ///< empty: parts.vdb beside each rig.json
   std::string outputPath;      ///< frame.vdb
   std::string meshPath;        ///< optional .ply
-  std::string mode = "advect";
+  std::string mode = "revoxelize";
   double voxelSize = 0;        ///< world units; 0: lerp of the two parts' voxel sizes
   double smoothUnion = 0;      ///< smooth-min radius at joints, output voxels; 0: hard min
   double voxelBudget = 1073741824.0;  ///< max dense-equivalent lattice voxels (core/voxel_budget.h)
   /// Keep solid pieces smaller than the lattice can hold (blend/specks.h).
   bool keepSpecks = false;
+  /// Keep sealed inner pockets (blend/specks.h fillPockets); filled by default.
+  bool keepPockets = false;
   bool force = false;
 };
 
@@ -43,6 +45,7 @@ struct BlendResult {
   double t = 0, voxelSize = 0, seconds = 0;
   size_t evaluated = 0, bandVoxels = 0, meshTriangles = 0;
   size_t specks = 0;  ///< solid pieces removed as smaller than the lattice holds
+  size_t pocketVoxels = 0;  ///< band voxels of sealed inner pockets, filled
 };
 
 /// The blended field V(x) of one frame, loaded from the settings' files.

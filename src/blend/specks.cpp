@@ -1,6 +1,7 @@
 #include "blend/specks.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -81,6 +82,46 @@ size_t removeSpecks(SurfaceBand& band) {
     for (size_t i = 0; i < band.ijk.size(); ++i)
       if (speck.get(inBand.index(band.ijk[i]))) band.values[i] = -band.values[i];
   return removed;
+}
+
+size_t fillPockets(SurfaceBand& band, SignLattice& L) {
+  const int n0 = L.n[0], n1 = L.n[1], n2 = L.n[2];
+  if (n0 <= 0 || n1 <= 0 || n2 <= 0) return 0;
+  constexpr uint8_t kReached = 2;
+  std::vector<uint8_t>& state = L.inside;
+  const size_t s1 = size_t(n2), s0 = size_t(n1) * n2;
+  std::vector<uint32_t> stack;
+  auto seed = [&](size_t v) {
+    if (state[v] == SignLattice::kOutside) state[v] = kReached, stack.push_back(uint32_t(v));
+  };
+  for (int i = 0; i < n0; ++i)
+    for (int j = 0; j < n1; ++j)
+      for (int k = 0; k < n2; ++k)
+        if (i == 0 || j == 0 || k == 0 || i == n0 - 1 || j == n1 - 1 || k == n2 - 1)
+          seed(i * s0 + j * s1 + k);
+  while (!stack.empty()) {
+    const size_t v = stack.back();
+    stack.pop_back();
+    const int i = int(v / s0), j = int(v / s1 % n1), k = int(v % s1);
+    if (i > 0) seed(v - s0);
+    if (i < n0 - 1) seed(v + s0);
+    if (j > 0) seed(v - s1);
+    if (j < n1 - 1) seed(v + s1);
+    if (k > 0) seed(v - 1);
+    if (k < n2 - 1) seed(v + 1);
+  }
+  size_t turned = 0;
+  const float inside = -static_cast<float>(band.halfWidth * band.voxelSize);
+  for (size_t x = 0; x < band.ijk.size(); ++x) {
+    if (!(band.values[x] > 0)) continue;
+    const auto& v = band.ijk[x];
+    bool in = true;
+    for (int a = 0; a < 3; ++a) in = in && v[a] >= L.lo[a] && v[a] < L.lo[a] + L.n[a];
+    if (!in || state[L.index(v[0], v[1], v[2])] == kReached) continue;
+    band.values[x] = inside;
+    ++turned;
+  }
+  return turned;
 }
 
 }  // namespace charmix

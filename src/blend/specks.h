@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <array>
+#include <cstdint>
+#include <vector>
 
 #include "io/vdb_surface.h"
 
@@ -19,5 +21,26 @@ inline constexpr int kSpeckVoxels = 8;
 /// frame. A piece is kept when a neighbour of its voxels is not in the band (it may be the
 /// unevaluated deep inside of something larger). Returns how many pieces were removed.
 size_t removeSpecks(SurfaceBand& band);
+
+/// Which voxels of a box of the output lattice lie inside the blended solid, one byte each
+/// (kInside or kOutside). The box's faces must lie outside the solid.
+struct SignLattice {
+  static constexpr uint8_t kOutside = 0, kInside = 1;
+  std::array<int, 3> lo{0, 0, 0};  ///< first voxel, lattice coordinates
+  std::array<int, 3> n{0, 0, 0};   ///< voxels per axis
+  std::vector<uint8_t> inside;
+  size_t index(int i, int j, int k) const {
+    return (size_t(i - lo[0]) * n[1] + (j - lo[1])) * n[2] + (k - lo[2]);
+  }
+};
+
+/// Fills sealed inner pockets: the outside voxels that no 6-connected path of outside
+/// voxels joins to the box's faces become inside, and the band's values there are made
+/// negative, so the level set bounds the solid and not the union of the parts' capped
+/// shells (two parts whose caps cross enclose a wedge of nothing). A cavity that opens to
+/// the outside through a channel at some step of t stays open there: the enclosed volume
+/// then steps by the cavity's, though the surface seen from outside barely changes.
+/// Returns the band voxels turned.
+size_t fillPockets(SurfaceBand& band, SignLattice& lattice);
 
 }  // namespace charmix

@@ -83,4 +83,11 @@ Mat4 averageTransforms(const std::vector<Mat4>& ts) {
   return toMat4(Trs{t / n, normalize(sum), s / n});
 }
 
+Mat4 scaledTranslation(Mat4 m, double ratio) {
+  m.m[3][0] *= ratio;
+  m.m[3][1] *= ratio;
+  m.m[3][2] *= ratio;
+  return m;
+}
+
 }  // namespace charmix

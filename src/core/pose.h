@@ -34,6 +34,10 @@ std::vector<Vec3> skinMesh(const Character& character, const std::vector<Mat4>& 
 /// arithmetically.
 Mat4 averageTransforms(const std::vector<Mat4>& transforms);
 
+/// `m` with its translation multiplied by `ratio`: a delta carried between two sizes of
+/// one skeleton (a pose made at one unified height, used at another).
+Mat4 scaledTranslation(Mat4 m, double ratio);
+
 /// Identity deltas for `n` bones.
 std::vector<Mat4> identityDeltas(size_t n);
 

@@ -1,6 +1,7 @@
 #include "pose/pose_stage.h"
 
 #include <cmath>
+#include <optional>
 
 #include "core/errors.h"
 #include "core/pose.h"
@@ -72,6 +73,10 @@ PoseFile computePose(const PoseSettings& s) {
   p.fps = s.fps;
   p.t = uf.skeleton.t;
   std::vector<Mat4> u = identityDeltas(uf.skeleton.bones.size());
+  // The character whose clip poses the shot keeps its own deltas: carried through the
+  // unified skeleton and back, a bone split into pieces there would come back swung onto
+  // the chord of the pieces at the unified skeleton's t, not as its clip has it.
+  std::optional<std::vector<Mat4>> ownSource, ownTarget;
   if (!s.clip.empty()) {
     auto colon = s.clip.find(':');
     std::string where = s.clip.substr(0, colon);
@@ -86,6 +91,7 @@ PoseFile computePose(const PoseSettings& s) {
       std::vector<Mat4> d = clipDeltas(ch, clip, p.time);
       if (!s.keepRootMotion) removeRootMotion(ch.skeleton, d);
       u = unifiedFromCharacter(in, where == "source" ? Side::Source : Side::Target, d);
+      (where == "source" ? ownSource : ownTarget) = std::move(d);
     } else if (where == "rig") {
       // A clip made on the exported unified rig: its joints are the unified bones by name.
       auto c2 = rest.rfind(':');
@@ -108,8 +114,10 @@ PoseFile computePose(const PoseSettings& s) {
     }
   }
   p.unifiedSide = makeSide(US, u);
-  p.source = makeSide(srcRig.skeleton, characterFromUnified(in, Side::Source, u));
-  p.target = makeSide(dstRig.skeleton, characterFromUnified(in, Side::Target, u));
+  p.source = makeSide(srcRig.skeleton,
+                      ownSource ? *ownSource : characterFromUnified(in, Side::Source, u));
+  p.target = makeSide(dstRig.skeleton,
+                      ownTarget ? *ownTarget : characterFromUnified(in, Side::Target, u));
   return p;
 }
 

@@ -12,13 +12,6 @@ const BoneRef& refOf(const UnifiedBone& k, Side side) {
   return side == Side::Source ? k.source : k.target;
 }
 
-Mat4 scaledTranslation(Mat4 m, double ratio) {
-  m.m[3][0] *= ratio;
-  m.m[3][1] *= ratio;
-  m.m[3][2] *= ratio;
-  return m;
-}
-
 double unifiedHeight(const TransferInput& in) {
   return in.sourceHeight + (in.targetHeight - in.sourceHeight) * in.unified->t;
 }

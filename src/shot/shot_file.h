@@ -59,7 +59,7 @@ struct Shot {
   int frameStart = 0, frameEnd = 0;  ///< inclusive
   TCurve t;
   int voxelResolution = 128;  ///< voxels across a character's largest rest extent
-  std::string blendMode = "advect";
+  std::string blendMode = "revoxelize";
   double blendVoxelSize = 0;  ///< world units; 0: the blend stage's default
   ShotCamera camera;
   int width = 960, height = 540, spp = 16;

@@ -55,7 +55,7 @@ testing::SegmentedPair& knightMannequin() {
 
 /// Blends the rest pose at t; returns the mesh (and the settings used).
 PlyMesh blendRest(testing::SegmentedPair& p, double t, BlendResult* res = nullptr,
-                  BlendSettings* used = nullptr) {
+                  BlendSettings* used = nullptr, bool keepPockets = false) {
   std::string tag = std::to_string(t);
   UnifySettings us;
   us.correspondencePath = p.correspondence;
@@ -72,6 +72,7 @@ PlyMesh blendRest(testing::SegmentedPair& p, double t, BlendResult* res = nullpt
   bs.posePath = ps.outputPath;
   bs.outputPath = p.dir.file("f" + tag + ".vdb");
   bs.meshPath = p.dir.file("f" + tag + ".ply");
+  bs.keepPockets = keepPockets;
   bs.force = true;
   BlendResult r = runBlend(bs);
   if (res) *res = r;
@@ -296,41 +297,49 @@ double meanChamfer(const PlyMesh& a, const PlyMesh& b) {
 }
 
 // 21 steps of t in rest pose: volume and shape change smoothly, and nothing floats off.
+// The field is measured with its sealed pockets kept (a cavity that opens to the outside
+// at one step changes the enclosed volume by its own, which says nothing of the field's
+// smoothness); the default output, pockets filled, must have none and change its shape as
+// smoothly.
 TEST(Blend, TwentyOneStepsOfTChangeSmoothly) {
   auto& p = horseCow();
-  std::vector<PlyMesh> m;
-  double h = 0;
-  for (int i = 0; i <= 20; ++i) {
-    BlendResult r;
-    m.push_back(blendRest(p, i / 20.0, &r));
-    h = r.voxelSize;
-  }
-  std::vector<double> dv, dc;
-  int worstSolids = 0, worstPockets = 0;
-  for (int i = 0; i <= 20; ++i) {
-    // Solid pieces (positive enclosed volume) and sealed inner pockets (negative).
-    SurfaceComponents pieces = surfaceComponents(surface(m[i]));
-    worstSolids = std::max(worstSolids, pieces.solids);
-    worstPockets = std::max(worstPockets, pieces.pockets);
-    if (i == 0) continue;
-    dv.push_back(std::abs(signedVolume(m[i]) - signedVolume(m[i - 1])));
-    dc.push_back(meanChamfer(m[i], m[i - 1]) / h);
-  }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  double maxV = *std::max_element(dv.begin(), dv.end()), maxC = *std::max_element(dc.begin(), dc.end());
-  std::printf("[ smooth   ] horse->cow, 21 steps: volume step max/median %.2f, Chamfer step max/median "
-              "%.2f (median %.3f voxels), most solid pieces %d, most sealed inner pockets %d\n",
-              maxV / median(dv), maxC / median(dc), median(dc), worstSolids, worstPockets);
-  EXPECT_LE(maxV, 3 * median(dv));
-  EXPECT_LE(maxC, 3 * median(dc));
-  // Both inputs are single shells: at most that + the one floater the issue allows, specks
-  // included (the cow's horn tips thinner than a voxel came off as 2 before the blend
-  // removed such specks). Sealed inner pockets between capped parts are reported, not
-  // bounded: they are invisible but real.
-  EXPECT_LE(worstSolids, 2);
+  for (bool keepPockets : {true, false}) {
+    std::vector<PlyMesh> m;
+    double h = 0;
+    for (int i = 0; i <= 20; ++i) {
+      BlendResult r;
+      m.push_back(blendRest(p, i / 20.0, &r, nullptr, keepPockets));
+      h = r.voxelSize;
+    }
+    std::vector<double> dv, dc;
+    int worstSolids = 0, worstPockets = 0;
+    for (int i = 0; i <= 20; ++i) {
+      // Solid pieces (positive enclosed volume) and sealed inner pockets (negative).
+      SurfaceComponents pieces = surfaceComponents(surface(m[i]));
+      worstSolids = std::max(worstSolids, pieces.solids);
+      worstPockets = std::max(worstPockets, pieces.pockets);
+      if (i == 0) continue;
+      dv.push_back(std::abs(signedVolume(m[i]) - signedVolume(m[i - 1])));
+      dc.push_back(meanChamfer(m[i], m[i - 1]) / h);
+    }
+    double maxV = *std::max_element(dv.begin(), dv.end()), maxC = *std::max_element(dc.begin(), dc.end());
+    std::printf("[ smooth   ] horse->cow, 21 steps, pockets %s: volume step max/median %.2f, Chamfer "
+                "step max/median %.2f (median %.3f voxels), most solid pieces %d, most sealed inner "
+                "pockets %d\n",
+                keepPockets ? "kept" : "filled", maxV / median(dv), maxC / median(dc), median(dc),
+                worstSolids, worstPockets);
+    if (keepPockets) EXPECT_LE(maxV, 3 * median(dv));
+    else EXPECT_EQ(worstPockets, 0);
+    EXPECT_LE(maxC, 3 * median(dc)) << (keepPockets ? "kept" : "filled");
+    // Both inputs are single shells: at most that + the one floater the issue allows, specks
+    // included (the cow's horn tips thinner than a voxel came off as 2 before the blend
+    // removed such specks).
+    EXPECT_LE(worstSolids, 2);
+  }
 }
 
 TEST(Blend, InBetweenLiesBetweenTheEndpoints) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 namespace charmix {
 namespace {
@@ -80,6 +81,57 @@ TEST(Specks, AThinPlateOfManyVoxelsStays) {
   SurfaceBand before = b;
   EXPECT_EQ(removeSpecks(b), 0u);
   EXPECT_EQ(b.values, before.values);
+}
+
+/// A ball of radius 10 with a spherical cavity of radius 5 at its centre, and `mouth`
+/// voxels of tunnel from the cavity out along +x (0: sealed), as a band and a sign lattice.
+std::pair<SurfaceBand, SignLattice> hollowBall(double mouth) {
+  SurfaceBand band;
+  band.voxelSize = 1;
+  band.halfWidth = 3;
+  SignLattice L;
+  L.lo = {-14, -14, -14};
+  L.n = {29, 29, 29};
+  L.inside.assign(29 * 29 * 29, SignLattice::kOutside);
+  for (int i = -14; i <= 14; ++i)
+    for (int j = -14; j <= 14; ++j)
+      for (int k = -14; k <= 14; ++k) {
+        const Vec3 p{double(i), double(j), double(k)};
+        double v = std::max(length(p) - 10, 5 - length(p));  // shell between radii 5 and 10
+        if (mouth > 0 && i > 0) v = std::max(v, mouth - std::hypot(double(j), double(k)));
+        L.inside[L.index(i, j, k)] = v < 0 ? SignLattice::kInside : SignLattice::kOutside;
+        if (std::abs(v) > 3) continue;
+        band.ijk.push_back({i, j, k});
+        band.values.push_back(static_cast<float>(v));
+      }
+  return {band, L};
+}
+
+size_t positiveNear(const SurfaceBand& b, double r) {
+  size_t n = 0;
+  for (size_t i = 0; i < b.ijk.size(); ++i)
+    if (b.values[i] > 0 &&
+        length(Vec3{double(b.ijk[i][0]), double(b.ijk[i][1]), double(b.ijk[i][2])}) < r)
+      ++n;
+  return n;
+}
+
+TEST(Pockets, ASealedCavityIsFilledAnOpenOneStays) {
+  auto [sealed, L] = hollowBall(0);
+  ASSERT_GT(positiveNear(sealed, 5), 0u);
+  const size_t turned = fillPockets(sealed, L);
+  EXPECT_EQ(turned, positiveNear(hollowBall(0).first, 5));
+  EXPECT_EQ(positiveNear(sealed, 5), 0u);
+  // Outside the ball nothing changes.
+  size_t outer = 0;
+  for (size_t i = 0; i < sealed.ijk.size(); ++i)
+    if (sealed.values[i] > 0) ++outer;
+  EXPECT_GT(outer, 0u);
+
+  auto [open, L2] = hollowBall(2.5);  // a tunnel of radius 2.5 voxels to the outside
+  const size_t before = positiveNear(open, 5);
+  EXPECT_EQ(fillPockets(open, L2), 0u);
+  EXPECT_EQ(positiveNear(open, 5), before);
 }
 
 }  // namespace
