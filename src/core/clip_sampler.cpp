@@ -1,6 +1,10 @@
 #include "core/clip_sampler.h"
 
+#include "core/errors.h"
+
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <functional>
 
 namespace charmix {
@@ -125,6 +129,33 @@ std::vector<Mat4> boneLocalMatrices(const Character& ch, const Clip& clip, doubl
     out[i] = p >= 0 ? inverseAffine(world[p]) * world[i] : world[i];
   }
   return out;
+}
+
+const Clip& findCharacterClip(const Character& ch, const std::string& spec,
+                              const std::string& file) {
+  if (!spec.empty() && spec[0] == '#') {
+    int idx = -1;
+    try {
+      idx = std::stoi(spec.substr(1));
+    } catch (...) {
+    }
+    for (const Clip& c : ch.clips)
+      if (c.index == idx) return c;
+  } else {
+    for (const Clip& c : ch.clips)
+      if (c.name == spec) return c;
+  }
+  std::string names;
+  for (const Clip& c : ch.clips)
+    names += (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
+  throw InputError(file, "animations",
+                   "no clip '" + spec + "' (has: " + (names.empty() ? "none" : names) + ")");
+}
+
+double characterClipTime(const Clip& c, double frame, double fps, bool loop) {
+  double t = frame / fps;
+  if (loop && c.duration > 0) t = std::fmod(t, c.duration);
+  return c.start + std::min(t, c.duration);
 }
 
 }  // namespace charmix

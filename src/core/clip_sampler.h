@@ -3,6 +3,7 @@
 /// CUBICSPLINE) into node and bone transforms.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/character.h"
@@ -24,5 +25,14 @@ std::vector<Mat4> boneWorldMatrices(const Character& character, const Clip& clip
 /// Per-bone local transforms at `time`: relative to the parent bone's world matrix (through
 /// any non-joint nodes between them), or world for roots. Index = bone.
 std::vector<Mat4> boneLocalMatrices(const Character& character, const Clip& clip, double time);
+
+/// The clip named by `spec` ("NAME" or "#N") in `character`.
+/// @throws InputError naming `file` and listing the clips when there is none such.
+const Clip& findCharacterClip(const Character& character, const std::string& spec,
+                              const std::string& file);
+
+/// The clip time of `frame` at `fps`: start + frame / fps,
+/// wrapped by the duration when `loop`, else held at the last key. Seconds.
+double characterClipTime(const Clip& clip, double frame, double fps, bool loop);
 
 }  // namespace charmix

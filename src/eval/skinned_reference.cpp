@@ -9,33 +9,6 @@
 
 namespace charmix {
 
-const Clip& findCharacterClip(const Character& ch, const std::string& spec,
-                              const std::string& file) {
-  if (!spec.empty() && spec[0] == '#') {
-    int idx = -1;
-    try {
-      idx = std::stoi(spec.substr(1));
-    } catch (...) {
-    }
-    for (const Clip& c : ch.clips)
-      if (c.index == idx) return c;
-  } else {
-    for (const Clip& c : ch.clips)
-      if (c.name == spec) return c;
-  }
-  std::string names;
-  for (const Clip& c : ch.clips)
-    names += (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
-  throw InputError(file, "animations",
-                   "no clip '" + spec + "' (has: " + (names.empty() ? "none" : names) + ")");
-}
-
-double characterClipTime(const Clip& c, double frame, double fps, bool loop) {
-  double t = frame / fps;
-  if (loop && c.duration > 0) t = std::fmod(t, c.duration);
-  return c.start + std::min(t, c.duration);
-}
-
 std::vector<Vec3> skinCharacter(const Character& ch, const Clip* clip, double time,
                                 bool keepRootMotion) {
   const Skeleton& sk = ch.skeleton;

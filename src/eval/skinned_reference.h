@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/character.h"
+#include "core/clip_sampler.h"
 #include "eval/eval_surface.h"
 
 namespace charmix {
@@ -30,14 +31,6 @@ struct SkinnedReference {
   double time = 0;      ///< clip time sampled, seconds (the clip's own clock)
 };
 
-/// The clip named by `spec` ("NAME" or "#N"), as charmix-pose finds it.
-/// @throws InputError naming `file` and listing the clips when there is none such.
-const Clip& findCharacterClip(const Character& character, const std::string& spec,
-                              const std::string& file);
-
-/// The clip time of `frame` at `fps`, as charmix-pose computes it: start + frame / fps,
-/// wrapped by the duration when `loop`, else held at the last key. Seconds.
-double characterClipTime(const Clip& clip, double frame, double fps, bool loop);
 
 /// Plain glTF linear blend skinning of the character's rest mesh: vertex = Σ_i w_i ·
 /// (J_i(τ) · J_i(rest)^-1) · rest_i, where J is the joint node's world matrix through the

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/clip_sampler.h"
 #include "core/errors.h"
 #include "core/pose.h"
 #include "io/character_reader.h"
@@ -14,31 +15,6 @@
 
 namespace charmix {
 namespace {
-
-/// The clip named by `spec` ("NAME" or "#N") in `ch`.
-const Clip& findClip(const Character& ch, const std::string& spec, const std::string& file) {
-  if (!spec.empty() && spec[0] == '#') {
-    int idx = -1;
-    try {
-      idx = std::stoi(spec.substr(1));
-    } catch (...) {
-    }
-    for (const Clip& c : ch.clips)
-      if (c.index == idx) return c;
-  } else {
-    for (const Clip& c : ch.clips)
-      if (c.name == spec) return c;
-  }
-  std::string names;
-  for (const Clip& c : ch.clips) names += (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
-  throw InputError(file, "animations", "no clip '" + spec + "' (has: " + (names.empty() ? "none" : names) + ")");
-}
-
-double clipTime(const Clip& c, int frame, double fps, bool loop) {
-  double t = frame / fps;
-  if (loop && c.duration > 0) t = std::fmod(t, c.duration);
-  return c.start + std::min(t, c.duration);
-}
 
 PoseSide makeSide(const Skeleton& sk, std::vector<Mat4> deltas) {
   PoseSide s;
@@ -86,8 +62,8 @@ PoseFile computePose(const PoseSettings& s) {
       Character ch = loadCharacter(rig.source.file);
       if (ch.source.sha256 != rig.source.sha256)
         throw InputError(rig.source.file, "", "changed since it was segmented (hash differs)");
-      const Clip& clip = findClip(ch, rest, rig.source.file);
-      p.time = clipTime(clip, s.frame, s.fps, s.loop);
+      const Clip& clip = findCharacterClip(ch, rest, rig.source.file);
+      p.time = characterClipTime(clip, s.frame, s.fps, s.loop);
       std::vector<Mat4> d = clipDeltas(ch, clip, p.time);
       if (!s.keepRootMotion) removeRootMotion(ch.skeleton, d);
       u = unifiedFromCharacter(in, where == "source" ? Side::Source : Side::Target, d);
@@ -104,8 +80,8 @@ PoseFile computePose(const PoseSettings& s) {
         if (k < 0) throw InputError(file, "nodes", "joint '" + b.name + "' is not a unified bone");
         b.frame = uf.skeleton.bones[k].frame;
       }
-      const Clip& clip = findClip(ch, name, file);
-      p.time = clipTime(clip, s.frame, s.fps, s.loop);
+      const Clip& clip = findCharacterClip(ch, name, file);
+      p.time = characterClipTime(clip, s.frame, s.fps, s.loop);
       std::vector<Mat4> d = clipDeltas(ch, clip, p.time);
       if (!s.keepRootMotion) removeRootMotion(ch.skeleton, d);
       for (size_t i = 0; i < ch.skeleton.bones.size(); ++i) u[uf.skeleton.find(ch.skeleton.bones[i].name)] = d[i];
