@@ -1,7 +1,6 @@
 #include "blend/specks.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <vector>
 

@@ -10,6 +10,16 @@
 #include "voxelize/triangle_bvh.h"
 
 namespace charmix {
+namespace {
+
+/// The index of the q-quantile (0..1) in `n` sorted values by nearest rank (n > 0).
+size_t nearestRank(size_t n, double q) {
+  q = std::clamp(q, 0.0, 1.0);
+  const size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(n)));
+  return k == 0 ? 0 : std::min(k - 1, n - 1);
+}
+
+}  // namespace
 
 std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, bool withVertices) {
   std::vector<Vec3> out;
@@ -61,15 +71,11 @@ DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface&
   }
   st.mean = sum / static_cast<double>(d.size());
   st.farShare = static_cast<double>(far) / static_cast<double>(d.size());
-  // One sort serves every quantile (nearest rank, as quantile()).
+  // One sort serves every quantile.
   std::sort(d.begin(), d.end());
-  auto rank = [&](double q) {
-    size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(d.size())));
-    return d[k == 0 ? 0 : std::min(k - 1, d.size() - 1)];
-  };
-  st.p90 = rank(0.90);
-  st.p95 = rank(0.95);
-  st.p99 = rank(0.99);
+  st.p90 = d[nearestRank(d.size(), 0.90)];
+  st.p95 = d[nearestRank(d.size(), 0.95)];
+  st.p99 = d[nearestRank(d.size(), 0.99)];
   return st;
 }
 
@@ -83,9 +89,7 @@ ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b, int 
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
-  q = std::clamp(q, 0.0, 1.0);
-  size_t k = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
-  k = k == 0 ? 0 : std::min(k - 1, v.size() - 1);
+  const size_t k = nearestRank(v.size(), q);
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }

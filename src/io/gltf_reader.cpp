@@ -262,7 +262,6 @@ bool allowOutside() {
 // carry any file's bytes into the stage outputs).
 struct SideFiles {
   fs::path folder;  // canonical folder of the model
-  std::string model;
   std::string refused;  // the error tinygltf's message loses, reported by loadModel
 };
 
@@ -314,7 +313,6 @@ void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
   SideFiles side;
   std::error_code ec;
   side.folder = fs::weakly_canonical(fs::absolute(path, ec).parent_path(), ec);
-  side.model = path;
   loader.SetFsCallbacks({sideFileExists, sideFileExpand, sideFileRead, sideFileWrite, &side});
   std::string err, warn;
   std::string base = fs::path(path).parent_path().string();
