@@ -14,6 +14,7 @@
 #include "io/rig_json.h"
 #include "voxelize/part_mesh.h"
 #include "voxelize/voxelize.h"
+#include "voxelize/whole_solid.h"
 
 namespace charmix {
 namespace {
@@ -221,7 +222,7 @@ DeformedCharacter::DeformedCharacter(const std::string& rigPath, const std::vect
 
 const Box& DeformedCharacter::deformedBox(int part) const { return impl_->deformedBox[part]; }
 
-PartFieldSet DeformedCharacter::revoxelize() const {
+PartFieldSet DeformedCharacter::revoxelize(double overlap) const {
   const Impl& I = *impl_;
   const Skeleton& sk = I.rig.skeleton;
   Vec3 ext = I.rig.bounds.extents();
@@ -229,6 +230,10 @@ PartFieldSet DeformedCharacter::revoxelize() const {
                                                  sk.size(), 1e-6 * std::max({ext.x, ext.y, ext.z}));
   std::vector<PartBand> bands(I.partBone.size());
   VoxelizeSettings vs;
+  const double h = I.rest.info().voxelSize;
+  // The posed character's own solid: each part grows into its neighbours within it
+  // (whole_solid.h), so the parts add up to the skinned character.
+  const WholeSolid whole(I.skinned, I.character.mesh.triangles, h, std::max(overlap, 0.0) + vs.exactBand);
   tbb::parallel_for(size_t(0), I.partBone.size(), [&](size_t part) {
     const int b = I.partBone[part];
     PartMesh mesh = meshes[b];
@@ -236,6 +241,8 @@ PartFieldSet DeformedCharacter::revoxelize() const {
     const Bone& bone = sk.bones[b];
     for (Vec3& p : mesh.positions) p = bone.head + bone.frame * transformPoint(I.posedToLocal[b], p);
     bands[part] = voxelizePartMesh(bone, b, mesh, I.rest.parts()[part].voxelSize, vs);
+    if (overlap >= 0)
+      growWithinWhole(bands[part], whole, inverseAffine(I.posedToLocal[b]), overlap * bands[part].voxelSize);
   });
   return PartFieldSet::fromBands(bands, I.rest.info());
 }

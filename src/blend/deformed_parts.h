@@ -8,7 +8,9 @@
 /// bone-local -> world transform. A part that moves rigidly with its bone comes back
 /// exactly onto its rest patch; what remains is the skinning deformation near joints.
 ///  - revoxelize: those patches are closed and voxelized again (the voxelize stage's own
-///    per-part step, at the rest parts' voxel size): the quality reference.
+///    per-part step, at the rest parts' voxel size), each grown by a few voxels within
+///    the skinned character's whole solid (voxelize/whole_solid.h): the parts add up to
+///    the posed character, with no cracks between their caps. The default mode.
 ///  - advect: the rest-pose fields are kept and the query point is moved instead. Per part,
 ///    a radial basis function (phi(r) = r^3 plus an affine term) interpolates the
 ///    displacement from deformed to rest position over a subsample of the patch's vertices;
@@ -26,6 +28,7 @@
 #include "core/character.h"
 #include "core/math.h"
 #include "io/vdb_parts.h"
+#include "voxelize/whole_solid.h"
 
 namespace charmix {
 
@@ -43,8 +46,10 @@ class DeformedCharacter {
                     const PartFieldSet& rest, double padVoxels);
   ~DeformedCharacter();
 
-  /// revoxelize: the deformed parts voxelized, one grid per rest part, same names.
-  PartFieldSet revoxelize() const;
+  /// revoxelize: the deformed parts voxelized, one grid per rest part, same names, each
+  /// grown by `overlapVoxels` within the whole skinned solid (a negative value: the
+  /// closed patches as they are).
+  PartFieldSet revoxelize(double overlapVoxels = kPartOverlapVoxels) const;
 
   /// advect: sets up the per-part displacement fields (once).
   void prepareAdvection();

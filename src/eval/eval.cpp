@@ -117,7 +117,10 @@ EvalReport runEval(const EvalSettings& s) {
   if (!s.writeSkinned.empty()) checkReplaceable(s.writeSkinned, kPlyMarker, s.force);
   if (!s.a.empty()) a = loadEvalSurface(s.a);
   if (!s.b.empty()) b = loadEvalSurface(s.b);
-  if (!s.skin.character.empty()) {
+  // A skinned mesh intersects itself where a joint bends (a limb's skin pushed into the
+  // body); the surface inside its own solid is measured from nowhere.
+  const bool skinned = !s.skin.character.empty();
+  if (skinned) {
     SkinnedReference ref = skinReference(s.skin);
     r.skinnedClip = ref.clip;
     r.skinnedTime = ref.time;
@@ -197,9 +200,9 @@ EvalReport runEval(const EvalSettings& s) {
       if (s.dropPockets)
         r.distance = chamferDistance(withoutPockets(*a, &r.pocketsDroppedA),
                                      withoutPockets(*b, &r.pocketsDroppedB), s.samples,
-                                     r.farDistance);
+                                     r.farDistance, skinned);
       else
-        r.distance = chamferDistance(*a, *b, s.samples, r.farDistance);
+        r.distance = chamferDistance(*a, *b, s.samples, r.farDistance, skinned);
     }
   }
   if (corr) r.labels = scoreCorrespondence(*labels, *corr);
@@ -256,6 +259,9 @@ nlohmann::ordered_json evalReportJson(const EvalReport& r) {
       c["pocket_area_share"] = {{"a", r.shapeA->components.pocketAreaShare},
                                 {"b", r.shapeB->components.pocketAreaShare}};
     }
+    // From the skinned reference only its outer surface is measured (b's samples inside
+    // its own solid are left out): their share.
+    c["b_inside_itself_share"] = d.bInnerShare;
     c["a_to_b"] = statsJson(d.aToB, r.voxelSize);
     c["b_to_a"] = statsJson(d.bToA, r.voxelSize);
     j["chamfer"] = c;
@@ -355,6 +361,7 @@ std::string evalTable(const EvalReport& r) {
     line("b->a p99", d.bToA.p99);
     line("b->a max", d.bToA.max);
     share("b->a share beyond 3 voxels", d.bToA.farShare);
+    if (r.skinnedClip) share("b inside itself, left out", d.bInnerShare);
     line("chamfer mean", d.mean());
     line("chamfer p95", d.p95());
     line("hausdorff", d.max());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/skeleton.h"
 #include "voxelize/triangle_bvh.h"
 
 namespace charmix {
@@ -21,9 +22,11 @@ size_t nearestRank(size_t n, double q) {
 
 }  // namespace
 
-std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, bool withVertices) {
-  std::vector<Vec3> out;
-  if (withVertices) out = s.positions;
+namespace {
+
+/// Area-uniform points on `s` and the triangle each lies on.
+void samplesOn(const EvalSurface& s, int count, uint64_t seed, std::vector<Vec3>& out,
+               std::vector<int>* triangleOf) {
   std::vector<double> cdf;
   cdf.reserve(s.triangles.size());
   double total = 0;
@@ -32,7 +35,7 @@ std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, 
         length(cross(s.positions[t[1]] - s.positions[t[0]], s.positions[t[2]] - s.positions[t[0]]));
     cdf.push_back(total);
   }
-  if (!(total > 0) || count <= 0) return out;
+  if (!(total > 0) || count <= 0) return;
   // A fixed generator (not std::uniform_*_distribution, whose output differs between
   // standard libraries) so reports are reproducible everywhere.
   std::mt19937_64 rng(seed);
@@ -46,7 +49,50 @@ std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, 
     if (u + v > 1) u = 1 - u, v = 1 - v;  // fold the square onto the triangle
     const Vec3 &a = s.positions[t[0]], &b = s.positions[t[1]], &c = s.positions[t[2]];
     out.push_back(a + (b - a) * u + (c - a) * v);
+    if (triangleOf) triangleOf->push_back(static_cast<int>(f));
   }
+}
+
+}  // namespace
+
+std::vector<Vec3> sampleSurface(const EvalSurface& s, int count, uint64_t seed, bool withVertices) {
+  std::vector<Vec3> out;
+  if (withVertices) out = s.positions;
+  samplesOn(s, count, seed, out, nullptr);
+  return out;
+}
+
+std::vector<Vec3> sampleOuterSurface(const EvalSurface& s, int count, uint64_t seed,
+                                     double* innerShare) {
+  std::vector<Vec3> all;
+  std::vector<int> tri;
+  samplesOn(s, count, seed, all, &tri);
+  if (innerShare) *innerShare = 0;
+  if (all.empty()) return all;
+  Box box;
+  for (const Vec3& p : s.positions) box.extend(p);
+  // Far below any feature a frame resolves (a voxel is 1/128 of the height and more), far
+  // above the winding number's rounding.
+  const double eps = 1e-4 * length(box.extents());
+  TriangleBvh bvh(s.positions, s.triangles);
+  std::vector<uint8_t> keep(all.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, all.size()), [&](const auto& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const auto& t = s.triangles[tri[i]];
+      const Vec3 n = cross(s.positions[t[1]] - s.positions[t[0]], s.positions[t[2]] - s.positions[t[0]]);
+      const double len = length(n);
+      if (!(len > 0)) continue;
+      const Vec3 off = n * (eps / len);
+      // On the outer surface one side is outside the solid; inside the solid (a limb
+      // pushed into the body by skinning) both sides are in.
+      const double w = std::min(bvh.windingNumber(all[i] + off), bvh.windingNumber(all[i] - off));
+      keep[i] = w < 0.5;
+    }
+  });
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (keep[i]) out.push_back(all[i]);
+  if (innerShare) *innerShare = 1.0 - double(out.size()) / double(all.size());
   return out;
 }
 
@@ -80,10 +126,12 @@ DistanceStats pointDistances(const std::vector<Vec3>& points, const EvalSurface&
 }
 
 ChamferDistance chamferDistance(const EvalSurface& a, const EvalSurface& b, int samplesPerSide,
-                                double farDistance) {
+                                double farDistance, bool bOuterOnly) {
   ChamferDistance c;
   c.aToB = pointDistances(sampleSurface(a, samplesPerSide, 1), b, farDistance);
-  c.bToA = pointDistances(sampleSurface(b, samplesPerSide, 2), a, farDistance);
+  c.bToA = pointDistances(bOuterOnly ? sampleOuterSurface(b, samplesPerSide, 2, &c.bInnerShare)
+                                     : sampleSurface(b, samplesPerSide, 2),
+                          a, farDistance);
   return c;
 }
 

@@ -152,6 +152,37 @@ TEST(SurfaceDistance, SamplesAreUniformByAreaAndReproducible) {
   EXPECT_EQ(again[39999].y, p[39999].y);
 }
 
+TEST(SurfaceDistance, OuterSamplesLeaveOutSurfaceInsideTheMeshsOwnSolid) {
+  // Two closed boxes that interpenetrate, as a skinned limb pushed into a body: A =
+  // [0,2]x[0,1]x[0,1] (area 10), B = [1,3]x[.25,.75]x[.25,.75] (area 4.5). Inside the
+  // other lie B's four sides over x in [1, 2] (2) and its end at x = 1 (0.25), and the
+  // 0.5 x 0.5 window of A's end at x = 2 (0.25): 2.5 of 14.5.
+  EvalSurface s;
+  testing::boxMesh({0, 0, 0}, {2, 1, 1}, &s.positions, &s.triangles);
+  std::vector<Vec3> bp;
+  std::vector<std::array<int, 3>> bt;
+  testing::boxMesh({1, 0.25, 0.25}, {3, 0.75, 0.75}, &bp, &bt);
+  const int offset = static_cast<int>(s.positions.size());
+  s.positions.insert(s.positions.end(), bp.begin(), bp.end());
+  for (auto t : bt) s.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  double inner = -1;
+  std::vector<Vec3> p = sampleOuterSurface(s, 50000, 3, &inner);
+  EXPECT_NEAR(inner, 2.5 / 14.5, 0.01);
+  EXPECT_EQ(p.size(), static_cast<size_t>(std::lround(50000 * (1 - inner))));
+  for (const Vec3& q : p) {
+    const bool insideA = q.x > 1e-6 && q.x < 2 - 1e-6 && q.y > 1e-6 && q.y < 1 - 1e-6 &&
+                         q.z > 1e-6 && q.z < 1 - 1e-6;
+    const bool insideB = q.x > 1 + 1e-6 && q.x < 3 - 1e-6 && q.y > 0.25 + 1e-6 &&
+                         q.y < 0.75 - 1e-6 && q.z > 0.25 + 1e-6 && q.z < 0.75 - 1e-6;
+    ASSERT_FALSE(insideA || insideB) << q.x << " " << q.y << " " << q.z;
+  }
+  // A single closed box has no surface inside itself.
+  EvalSurface box;
+  testing::boxMesh({0, 0, 0}, {2, 1, 1}, &box.positions, &box.triangles);
+  EXPECT_EQ(sampleOuterSurface(box, 20000, 3, &inner).size(), 20000u);
+  EXPECT_EQ(inner, 0);
+}
+
 TEST(SurfaceDistance, QuantileIsTheNearestRank) {
   std::vector<double> v;
   for (int i = 1; i <= 100; ++i) v.push_back(101 - i);

@@ -1,1 +1,1 @@
-charmix_test(voxelize_tests part_sdf_test.cpp real_characters_test.cpp bad_input_test.cpp)
+charmix_test(voxelize_tests part_sdf_test.cpp real_characters_test.cpp bad_input_test.cpp whole_solid_test.cpp)
