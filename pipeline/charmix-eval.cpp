@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
                      {"clip", "NAME|#N", "", "the --skin clip (default: the rest pose)"},
                      {"frame", "F", "0", "the --skin frame, 0 or more"},
                      {"fps", "FPS", "30", "frames per second of --frame, as charmix-pose"},
-                     {"no-loop", "", "", "hold the clip's last key past its end instead of looping"},
+                     {"no-loop", "", "", "do not loop: a frame past the clip's end is an error (exit 2)"},
                      {"root-motion", "MODE", "keep",
                       "keep, or remove the roots' horizontal travel (as charmix-pose)"},
                      {"write-skinned", "FILE.ply", "", "write the --skin mesh"},

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
          {"clip", "SPEC", "", "source:NAME|#N, target:NAME|#N, or rig:FILE.glb[:NAME|#N]"},
          {"frame", "F", "0", "frame number, 0 or more"},
          {"fps", "FPS", "30", "frames per second (24, 25, 30, ...)"},
-         {"no-loop", "", "", "hold the last key past the clip's end instead of looping"},
+         {"no-loop", "", "", "do not loop: a frame past the clip's end is an error (exit 2)"},
          {"root-motion", "MODE", "keep", "keep, or remove the roots' horizontal travel"},
          {"force", "", "", "replace an existing file that charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});

@@ -241,6 +241,17 @@ BlendField::BlendField(const BlendSettings& s) {
       [&] { srcRead.emplace(PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts)); },
       [&] { dstRead.emplace(PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts)); });
   PartFieldSet srcParts = std::move(*srcRead), dstParts = std::move(*dstRead);
+  // Parts voxelized from another character (or an older version of this one) would be
+  // mapped through bones they do not belong to: refused, whatever their bone names.
+  auto sameCharacter = [](const PartFieldSet& parts, const std::string& partsPath, const std::string& rigPath) {
+    const RigFile rig = readRigJson(rigPath);
+    if (parts.info().sourceSha256 != rig.source.sha256)
+      throw InputError(partsPath, "source_sha256",
+                       "holds the parts of '" + parts.info().rigName + "', not of '" + rig.name +
+                           "' (" + rigPath + "): voxelize that rig again");
+  };
+  sameCharacter(srcParts, s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts, uf.sourceRig);
+  sameCharacter(dstParts, s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts, uf.targetRig);
   // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
   // coarse cell the surface crosses still sees a finite value.
   const double padVoxels = kHalfWidth + 1 + kCoarse * std::sqrt(3.0);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <functional>
 
@@ -152,9 +153,16 @@ const Clip& findCharacterClip(const Character& ch, const std::string& spec,
                    "no clip '" + spec + "' (has: " + (names.empty() ? "none" : names) + ")");
 }
 
-double characterClipTime(const Clip& c, double frame, double fps, bool loop) {
+double characterClipTime(const Clip& c, double frame, double fps, bool loop, const std::string& file) {
   double t = frame / fps;
-  if (loop && c.duration > 0) t = std::fmod(t, c.duration);
+  if (loop && c.duration > 0) return c.start + std::fmod(t, c.duration);
+  if (t > c.duration + 0.01 / fps) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "frame %g at %g fps is %.4g s, past the end of clip '%s' (%.4g s) and not looped",
+                  frame, fps, t, c.name.empty() ? ("#" + std::to_string(c.index)).c_str() : c.name.c_str(),
+                  c.duration);
+    throw InputError(file, "animations[" + std::to_string(c.index) + "]", buf);
+  }
   return c.start + std::min(t, c.duration);
 }
 

@@ -31,8 +31,11 @@ std::vector<Mat4> boneLocalMatrices(const Character& character, const Clip& clip
 const Clip& findCharacterClip(const Character& character, const std::string& spec,
                               const std::string& file);
 
-/// The clip time of `frame` at `fps`: start + frame / fps,
-/// wrapped by the duration when `loop`, else held at the last key. Seconds.
-double characterClipTime(const Clip& clip, double frame, double fps, bool loop);
+/// The clip time of `frame` at `fps`: start + frame / fps, wrapped by the duration when
+/// `loop`. Seconds. Without `loop` the frame must lie within the clip (to a hundredth of
+/// a frame): a frame past its end is a mistake in the shot, not a pose to invent.
+/// @throws InputError naming `file` and the clip (`animations[N]`) for a frame past the end
+double characterClipTime(const Clip& clip, double frame, double fps, bool loop,
+                         const std::string& file);
 
 }  // namespace charmix

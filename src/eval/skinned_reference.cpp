@@ -63,7 +63,7 @@ SkinnedReference skinReference(const SkinReferenceSettings& s) {
   const Clip* clip = nullptr;
   if (!s.clip.empty() && s.clip != "rest") {
     clip = &findCharacterClip(ch, s.clip, s.character);
-    r.time = characterClipTime(*clip, s.frame, s.fps, s.loop);
+    r.time = characterClipTime(*clip, s.frame, s.fps, s.loop, s.character);
     r.clip = clip->name.empty() ? "#" + std::to_string(clip->index) : clip->name;
   } else {
     r.clip = "rest";

@@ -18,7 +18,7 @@ struct SkinReferenceSettings {
   std::string clip;       ///< "NAME" or "#INDEX"; "" the rest pose (no clip)
   double frame = 0;       ///< frame number, 0 or more (fractions allowed)
   double fps = 30;        ///< frames per second; charmix-pose's default
-  bool loop = true;       ///< wrap past the clip's end (charmix-pose's default), else hold
+  bool loop = true;       ///< wrap past the clip's end (charmix-pose's default); false: a frame past it is refused
   /// Keep the roots' horizontal travel (charmix-pose's default, --root-motion keep); false
   /// removes it as --root-motion remove does: each root bone's subtree moved back so the
   /// root's head keeps its rest x and z.

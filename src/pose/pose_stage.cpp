@@ -12,6 +12,7 @@
 #include "io/rig_json.h"
 #include "io/unified_json.h"
 #include "pose/pose_transfer.h"
+#include "unify/unify.h"
 
 namespace charmix {
 namespace {
@@ -63,10 +64,22 @@ PoseFile computePose(const PoseSettings& s) {
       if (ch.source.sha256 != rig.source.sha256)
         throw InputError(rig.source.file, "", "changed since it was segmented (hash differs)");
       const Clip& clip = findCharacterClip(ch, rest, rig.source.file);
-      p.time = characterClipTime(clip, s.frame, s.fps, s.loop);
+      p.time = characterClipTime(clip, s.frame, s.fps, s.loop, rig.source.file);
       std::vector<Mat4> d = clipDeltas(ch, clip, p.time);
       if (!s.keepRootMotion) removeRootMotion(ch.skeleton, d);
-      u = unifiedFromCharacter(in, where == "source" ? Side::Source : Side::Target, d);
+      // Exact at the end where the unified skeleton is this character, then sized for
+      // the unified skeleton of this file, as every delta in a pose file is.
+      const bool src = where == "source";
+      UnifySettings us;
+      us.correspondencePath = uf.correspondence;
+      us.sourceRig = uf.sourceRig;
+      us.targetRig = uf.targetRig;
+      us.t = src ? 0 : 1;
+      const UnifiedSkeleton atEnd = uf.skeleton.t == us.t ? uf.skeleton : makeUnified(us).skeleton;
+      u = unifiedFromCharacterExact(atEnd, rig.skeleton, src ? Side::Source : Side::Target, d);
+      const double ratio = (in.sourceHeight + (in.targetHeight - in.sourceHeight) * uf.skeleton.t) /
+                           (src ? in.sourceHeight : in.targetHeight);
+      for (Mat4& m : u) m = scaledTranslation(m, ratio);
       (where == "source" ? ownSource : ownTarget) = std::move(d);
     } else if (where == "rig") {
       // A clip made on the exported unified rig: its joints are the unified bones by name.
@@ -81,7 +94,7 @@ PoseFile computePose(const PoseSettings& s) {
         b.frame = uf.skeleton.bones[k].frame;
       }
       const Clip& clip = findCharacterClip(ch, name, file);
-      p.time = characterClipTime(clip, s.frame, s.fps, s.loop);
+      p.time = characterClipTime(clip, s.frame, s.fps, s.loop, file);
       std::vector<Mat4> d = clipDeltas(ch, clip, p.time);
       if (!s.keepRootMotion) removeRootMotion(ch.skeleton, d);
       for (size_t i = 0; i < ch.skeleton.bones.size(); ++i) u[uf.skeleton.find(ch.skeleton.bones[i].name)] = d[i];

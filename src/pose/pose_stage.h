@@ -17,7 +17,7 @@ struct PoseSettings {
   std::string clip;
   int frame = 0;
   double fps = 30;
-  bool loop = true;
+  bool loop = true;  ///< wrap past the clip's end; false: a frame past it is refused
   bool keepRootMotion = true;
   std::string outputPath;
   bool force = false;

@@ -32,6 +32,24 @@ std::vector<Mat4> unifiedFromCharacter(const TransferInput& in, Side side,
   return out;
 }
 
+std::vector<Mat4> unifiedFromCharacterExact(const UnifiedSkeleton& U, const Skeleton& C, Side side,
+                                            const std::vector<Mat4>& d) {
+  const std::vector<Mat4> restU = restTransforms(asSkeleton(U));
+  const std::vector<Mat4> restC = restTransforms(C);
+  const std::vector<Mat4> posedC = posedTransforms(C, d);
+  std::vector<Mat4> posed(U.bones.size()), out(U.bones.size());
+  for (size_t k = 0; k < U.bones.size(); ++k) {  // parents first
+    const BoneRef& r = refOf(U.bones[k], side);
+    const int parent = U.bones[k].parent;
+    // The bone's rest transform relative to its parent's: posed, the parent's posed
+    // transform times it times the delta.
+    const Mat4 base = parent >= 0 ? posed[parent] * inverseAffine(restU[parent]) * restU[k] : restU[k];
+    posed[k] = r.empty() ? base : posedC[r.bone] * inverseAffine(restC[r.bone]) * restU[k];
+    out[k] = inverseAffine(base) * posed[k];
+  }
+  return out;
+}
+
 std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
                                        const std::vector<Mat4>& u) {
   const UnifiedSkeleton& U = *in.unified;

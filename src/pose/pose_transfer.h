@@ -32,6 +32,16 @@ enum class Side { Source, Target };
 std::vector<Mat4> unifiedFromCharacter(const TransferInput& in, Side side,
                                        const std::vector<Mat4>& characterDeltas);
 
+/// Unified deltas under which the unified skeleton, with the geometry it has where it is
+/// this character (`atEnd`: made at t = 0 for the source, 1 for the target), is posed
+/// exactly as `characterDeltas` pose the character, in world space, bone by bone: each
+/// unified bone with a piece of the character follows that bone rigidly (P_b R_b^-1 R_k),
+/// whatever lies between them in either hierarchy (bones absorbed into a root run, void
+/// bones, satellites, a single bone split into pieces, frames that differ); a bone the
+/// character lacks follows its unified parent. Translations are sized for `atEnd`.
+std::vector<Mat4> unifiedFromCharacterExact(const UnifiedSkeleton& atEnd, const Skeleton& character,
+                                            Side side, const std::vector<Mat4>& characterDeltas);
+
 /// A character's deltas from the unified deltas.
 std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
                                        const std::vector<Mat4>& unifiedDeltas);

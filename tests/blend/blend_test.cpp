@@ -1,6 +1,8 @@
 // The blend stage end to end on real characters: endpoint fidelity, orientation, errors.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -395,6 +397,48 @@ TEST(BlendBadInput, MissingPoseUnknownModeAndBadFlags) {
   EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --mode magic", nullptr, &err), 2);
   EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " -o " + p.dir.file("x.vdb") + " --t 2", nullptr, &err), 2);
   EXPECT_FALSE(std::ifstream(p.dir.file("x.vdb")).good());
+}
+
+
+TEST(BlendBadInput, PartsOfAnotherCharacterOrAPoseOfAnotherSkeletonExitTwo) {
+  auto& hc = horseCow();
+  auto& km = knightMannequin();
+  blendRest(hc, 0.5);
+  blendRest(km, 0.5);
+  const std::string bin = std::string(CHARMIX_BIN_DIR) + "/charmix-blend ";
+  const std::string pose = hc.dir.file("p" + std::to_string(0.5) + ".json");
+  const std::string out = hc.dir.file("x.vdb");
+  auto parts = [](const std::string& rig) { return rig.substr(0, rig.size() - 8) + "parts.vdb"; };
+  std::string err;
+  // The cow's parts given as the horse's: refused by the character they come from.
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " --source-parts " + parts(hc.targetRig) + " -o " + out,
+                                nullptr, &err),
+            2);
+  EXPECT_NE(err.find(parts(hc.targetRig)), std::string::npos) << err;
+  EXPECT_NE(err.find("source_sha256"), std::string::npos) << err;
+  // The knight's parts, another pair's character altogether.
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + pose + " --target-parts " + parts(km.sourceRig) + " -o " + out,
+                                nullptr, &err),
+            2);
+  EXPECT_NE(err.find("source_sha256"), std::string::npos) << err;
+  // A pose made on the knight -> mannequin skeleton, pointed at the horse -> cow one.
+  const std::string other = hc.dir.file("other_pose.json");
+  {
+    std::ifstream in(km.dir.file("p" + std::to_string(0.5) + ".json"));
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string j = text.str();
+    const std::string key = "\"unified\": \"";
+    const size_t at = j.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = j.find('"', at + key.size());
+    j.replace(at + key.size(), end - at - key.size(), hc.dir.file("u" + std::to_string(0.5) + ".json"));
+    std::ofstream(other) << j;
+  }
+  EXPECT_EQ(testing::runCommand(bin + "--pose " + other + " -o " + out, nullptr, &err), 2);
+  EXPECT_NE(err.find("other_pose.json"), std::string::npos) << err;
+  EXPECT_NE(err.find("unified_bones"), std::string::npos) << err;
+  EXPECT_FALSE(std::ifstream(out).good());
 }
 
 }  // namespace

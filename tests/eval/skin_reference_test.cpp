@@ -80,11 +80,22 @@ TEST(SkinReference, OneBoneTurnedNinetyDegreesMatchesTheRotation) {
   s.frame = 12;
   s.clip = "#0";
   EXPECT_LT(maxDeviation(ch, skinReference(s).surface.positions, M_PI / 4), 1e-6);
-  // Looping as charmix-pose: frame 72 at 24 fps wraps the 2 s clip to 1 s; held, it is 2 s.
+  // Looping as charmix-pose: frame 72 at 24 fps wraps the 2 s clip to 1 s. Not looped,
+  // the clip's last frame is its end and a frame past it is refused, naming the clip.
   s.frame = 72;
   EXPECT_DOUBLE_EQ(skinReference(s).time, 1.0);
   s.loop = false;
+  s.frame = 48;
   EXPECT_DOUBLE_EQ(skinReference(s).time, 2.0);
+  s.frame = 49;
+  try {
+    skinReference(s);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("animations[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("past the end"), std::string::npos) << e.what();
+  }
+  s.frame = 72;
   // The rest pose: no clip.
   s.clip = "";
   SkinnedReference rest = skinReference(s);

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include <cstdio>
 #include <tiny_gltf.h>
 
 #include <cmath>
@@ -279,6 +281,72 @@ TEST(Pose, ClipAnimatedOnTheExportedRigDrivesBothCharacters) {
     }
 }
 
+// At its own end (t = 0 for the source, 1 for the target) the unified skeleton posed by a
+// character's clip is that character posed, bone by bone, in world space: every unified
+// bone standing for a bone or a piece of one moves with it as glTF skinning moves a point
+// fixed to that joint (J(time) J(rest)^-1, straight from the node graph). The pairs hold
+// the pair kinds on both sides: chains against single bones split into pieces (fox ->
+// CesiumMan's torso, the knight's spine), a root run absorbed into one bone (the fox's
+// _rootJoint, b_Root_00, b_Hip_01), void bones, a forest of roots (the spider).
+TEST(PoseTransfer, AtItsOwnEndTheUnifiedSkeletonIsTheCharacterPosed) {
+  struct Case {
+    const char* source;
+    const char* target;
+    const char* clip;
+    int frame;
+  };
+  const Case cases[] = {
+      {"fox/Fox.glb", "cesium_man/CesiumMan.glb", "source:Run", 7},
+      {"fox/Fox.glb", "cesium_man/CesiumMan.glb", "target:#0", 20},
+      {"quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb", "target:Running_A", 9},
+      {"luanti_spider/gltf_spider_animated.gltf", "quaternius_horse/Horse.gltf", "source:ArmatureAction", 40},
+      {"cesium_man/CesiumMan.glb", "quaternius_knight/KnightCharacter.gltf", "target:Run", 5},
+  };
+  for (const Case& c : cases) {
+    std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(c.source, c.target);
+    const bool fromSource = std::string(c.clip).rfind("source:", 0) == 0;
+    // As a shot poses: on the unified skeleton at t = 0.5, the deltas sized for it.
+    PoseSettings ps;
+    ps.unifiedPath = unifiedAt(*p, 0.5);
+    ps.clip = c.clip;
+    ps.frame = c.frame;
+    ps.keepRootMotion = true;
+    const PoseFile pose = computePose(ps);
+    UnifySettings us;
+    us.correspondencePath = p->correspondence;
+    us.t = fromSource ? 0 : 1;
+    const UnifiedSkeleton U = makeUnified(us).skeleton;
+    const RigFile srcRig = readRigJson(p->sourceRig), dstRig = readRigJson(p->targetRig);
+    const RigFile& rig = fromSource ? srcRig : dstRig;
+    const double hs = srcRig.height, hd = dstRig.height;
+    const double ratio = (fromSource ? hs : hd) / (hs + (hd - hs) * pose.t);
+    std::vector<Mat4> deltas = pose.unifiedSide.deltas;
+    for (Mat4& m : deltas) m = scaledTranslation(m, ratio);
+    const std::vector<Mat4> posedU = posedTransforms(asSkeleton(U), deltas);
+
+    const Character ch = loadCharacter(rig.source.file);
+    const std::string name = std::string(c.clip).substr(7);
+    const Clip& clip = findCharacterClip(ch, name, rig.source.file);
+    const std::vector<Mat4> now = boneWorldMatrices(ch, clip, pose.time);
+    const std::vector<Mat4> rest = boneWorldMatrices(ch, Clip{}, 0);
+    int checked = 0;
+    double worst = 0;
+    for (size_t k = 0; k < U.bones.size(); ++k) {
+      const UnifiedBone& ub = U.bones[k];
+      const BoneRef& r = fromSource ? ub.source : ub.target;
+      if (r.empty()) continue;
+      const Mat4 moves = now[r.bone] * inverseAffine(rest[r.bone]);
+      worst = std::max({worst, length(posedU[k].translation() - transformPoint(moves, ub.head)),
+                        length(transformPoint(posedU[k], Vec3{0, ub.length, 0}) - transformPoint(moves, ub.tail))});
+      ++checked;
+    }
+    std::printf("[ own end ] %s -> %s %s frame %d: %d bones, worst %.2e of the height\n", c.source, c.target,
+                c.clip, c.frame, checked, worst / rig.height);
+    EXPECT_GT(checked, 4);
+    EXPECT_LT(worst, 1e-5 * rig.height) << c.source << " -> " << c.target << " " << c.clip;
+  }
+}
+
 TEST(PoseBadInput, MissingClipAndBadSpecExitTwo) {
   auto& p = foxToMan();
   std::string u = unifiedAt(p, 0.5);
@@ -290,7 +358,14 @@ TEST(PoseBadInput, MissingClipAndBadSpecExitTwo) {
   EXPECT_EQ(testing::runCommand(bin + " --clip elsewhere:Run", nullptr, &err), 2);
   EXPECT_EQ(testing::runCommand(bin + " --clip source:Run --fps 0", nullptr, &err), 2);
   EXPECT_EQ(testing::runCommand(bin + " --clip source:Run --root-motion drop", nullptr, &err), 2);
+  // Not looped, a frame past the clip's end (the fox's Run is 1.16 s: 35 frames at 30 fps)
+  // names the character's file and the clip.
+  EXPECT_EQ(testing::runCommand(bin + " --clip source:Run --frame 36 --no-loop", nullptr, &err), 2);
+  EXPECT_NE(err.find("Fox.glb"), std::string::npos) << err;
+  EXPECT_NE(err.find("animations[2]"), std::string::npos) << err;
   EXPECT_FALSE(std::ifstream(d.file("p.json")).good());
+  EXPECT_EQ(testing::runCommand(bin + " --clip source:Run --frame 34 --no-loop", nullptr, &err), 0) << err;
+  std::remove(d.file("p.json").c_str());
   EXPECT_EQ(testing::runCommand(bin + " --clip source:Run --frame 3 --root-motion remove", nullptr, &err), 0) << err;
 }
 
