@@ -230,6 +230,12 @@ PartFieldSet DeformedCharacter::revoxelize(double overlap) const {
                                                  sk.size(), 1e-6 * std::max({ext.x, ext.y, ext.z}));
   std::vector<PartBand> bands(I.partBone.size());
   VoxelizeSettings vs;
+  // The blend reads a part no farther from its surface than the padding it asked for (a
+  // coarse cell's reach and the band); beyond it, a part's background plus the distance
+  // to its stored region is still a lower bound, which is all the culling needs. The
+  // rest parts' extension (up to 32 voxels) would be most of the cost here.
+  vs.minExtension = vs.maxExtension =
+      std::max(static_cast<int>(std::ceil(I.pad)), static_cast<int>(std::ceil(overlap)) + vs.exactBand);
   const double h = I.rest.info().voxelSize;
   // The posed character's own solid: each part grows into its neighbours within it
   // (whole_solid.h), so the parts add up to the skinned character.

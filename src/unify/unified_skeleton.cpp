@@ -110,6 +110,36 @@ Mat3 dampedTrack(const Mat3& parentFrame, Vec3 dir) {
   return Mat3::fromCols(x, dir, cross(x, dir));
 }
 
+/// A unified bone's frame at t: each side's own bone frame turned onto the bone's
+/// direction (a piece has its whole bone's frame), rolled about that direction from the
+/// source's (t = 0) to the target's (t = 1); a virtual bone has its one side's. At either
+/// end the frame is that character's, so a part's box, lerped axis by axis between the
+/// two characters' bone frames, means the same there, and a pose carried in that frame
+/// is the character's own. (Tracked from the unified parent instead, a bone that hangs
+/// from a virtual bone or from another bone than on its own character came out rolled
+/// about its axis at its own end: a horse's upper forelegs under a spider's leg bases
+/// stood across their own boxes at t = 1.)
+Mat3 frameAt(const UnifiedBone& k, Vec3 dir, const Skeleton& S, const Skeleton& D, double t,
+             const Mat3& parentFrame, double noLength) {
+  const bool hasS = !k.source.empty(), hasD = !k.target.empty();
+  const Mat3 fs = hasS ? S.bones[k.source.bone].frame : Mat3{};
+  const Mat3 fd = hasD ? D.bones[k.target.bone].frame : Mat3{};
+  if (!(length(dir) > noLength)) {  // no direction of its own: the sides' frames, slerped
+    if (!hasS && !hasD) return parentFrame;
+    if (!hasD) return fs;
+    if (!hasS) return fd;
+    return toMat3(slerp(toQuat(fs), toQuat(fd), t));
+  }
+  dir = normalize(dir);
+  if (!hasD) return dampedTrack(fs, dir);
+  if (!hasS) return dampedTrack(fd, dir);
+  const Mat3 a = dampedTrack(fs, dir), b = dampedTrack(fd, dir);
+  const double roll = std::atan2(dot(cross(a.col(0), b.col(0)), dir), dot(a.col(0), b.col(0)));
+  const double half = 0.5 * roll * t;
+  const Quat q{dir.x * std::sin(half), dir.y * std::sin(half), dir.z * std::sin(half), std::cos(half)};
+  return toMat3(q) * a;
+}
+
 }  // namespace
 
 UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& src,
@@ -285,11 +315,8 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
   // of the other character that hangs (through void bones of that character) from the
   // first, hangs from that void bone: both hierarchies then hold (the llama's Neck below
   // its void Shoulders, the Quaternius knight's Neck below its Torso through it), where
-  // hanging from the Torso piece beside the Shoulders broke the llama's. Its frame is
-  // still tracked from the bone it hung from, so that at the first side's end it is that
-  // character's frame (tracked through the void bone's direction, its roll would turn).
-  std::vector<int> frameFrom(made.size());
-  for (size_t i = 0; i < made.size(); ++i) frameFrom[i] = made[i].parent;
+  // hanging from the Torso piece beside the Shoulders broke the llama's. Its frame comes
+  // from the two characters' own bone frames (frameAt), whatever it hangs from.
   auto throughVoids = [&](int from, int to, bool sourceOnly) {
     for (int v = from; v >= 0; v = made[v].parent) {
       if (v == to) return true;
@@ -326,12 +353,10 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     throw InputError(file, "pairs", "the pairs do not form a hierarchy (a parent cycle)");
 
   UnifiedSkeleton U;
-  std::vector<int> frameParent;  // per unified bone: the bone its frame is tracked from
   U.t = t;
   for (int i : order) {
     UnifiedBone k = made[i];
     k.parent = k.parent >= 0 ? newIndex[k.parent] : -1;
-    frameParent.push_back(frameFrom[i] >= 0 ? newIndex[frameFrom[i]] : -1);
     U.bones.push_back(k);
   }
 
@@ -502,23 +527,7 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       }
     }
     k.length = length(k.tail - k.head);
-    Mat3 base = parent ? parent->frame : Mat3{};
-    k.frame = length(frameDir) > noLength ? dampedTrack(base, normalize(frameDir)) : base;
-    if (frameParent[i] != k.parent && frameParent[i] >= 0 && length(frameDir) > noLength) {
-      // Hung from a void bone of one character: tracked through it, the frame is that
-      // character's at its end; tracked from the bone it hung from, the other's at the
-      // other end. The two differ only in roll about the bone; it turns from one to the
-      // other as the void bone grows.
-      const Mat3 direct = dampedTrack(U.bones[frameParent[i]].frame, normalize(frameDir));
-      const Vec3 y = k.frame.col(1);
-      const double roll = std::atan2(dot(cross(direct.col(0), k.frame.col(0)), y),
-                                     dot(direct.col(0), k.frame.col(0)));
-      const double grown = parent->source.empty() ? t : 1 - t;
-      const double half = 0.5 * roll * grown;
-      const Quat q{y.x * std::sin(half), y.y * std::sin(half), y.z * std::sin(half),
-                   std::cos(half)};
-      k.frame = toMat3(q) * direct;
-    }
+    k.frame = frameAt(k, frameDir, S, D, t, parent ? parent->frame : Mat3{}, noLength);
   }
   return U;
 }
