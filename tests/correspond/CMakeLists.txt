@@ -11,5 +11,6 @@ charmix_test(correspond_tests
   labelled_set_test.cpp
   lost_limbs_test.cpp
   procedural_test.cpp
+  tagged_set_test.cpp
   test_skeletons.cpp)
 target_include_directories(correspond_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)

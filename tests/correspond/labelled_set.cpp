@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 #include "io/character_reader.h"
@@ -58,6 +59,42 @@ PairScore scorePair(const LabelledPair& labels, const SkeletonCorrespondence& ma
   }
   checkLabelsMatch(labels, named);
   return scoreCorrespondence(labels, named);
+}
+
+std::vector<std::string> taggedCharacters() {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(std::string(CHARMIX_TEST_DATA) + "/labels/tags"))
+    if (e.path().extension() == ".json") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const BoneTags& characterTags(const std::string& character) {
+  static std::map<std::string, BoneTags> cache;
+  auto it = cache.find(character);
+  if (it != cache.end()) return it->second;
+  return cache[character] = readBoneTags(std::string(CHARMIX_TEST_DATA) + "/labels/tags/" +
+                                         character + ".json");
+}
+
+std::vector<LabelledPair> loadTaggedSet(std::vector<std::string> characters) {
+  if (characters.empty()) characters = taggedCharacters();
+  std::vector<LabelledPair> set;
+  for (const std::string& a : characters)
+    for (const std::string& b : characters)
+      if (a != b) {
+        set.push_back(deriveLabels(characterTags(a), characterTags(b)));
+        set.back().file = a + "__" + b;
+      }
+  return set;
+}
+
+bool tunedOn(const std::string& character) {
+  static const std::set<std::string> first = {
+      "cesium_man",       "fox",           "kaykit_animated_character", "kaykit_knight",
+      "kaykit_mannequin_medium", "luanti_spider", "quaternius_cow", "quaternius_horse",
+      "quaternius_knight", "quaternius_llama", "robot_expressive"};
+  return first.count(character) > 0;
 }
 
 SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& settings) {

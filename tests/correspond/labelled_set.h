@@ -13,6 +13,7 @@
 #include "eval/correspondence_score.h"
 #include "io/rig_json.h"
 
+
 namespace charmix::testing {
 
 /// A label file of the set; `file` is its name within the labels folder.
@@ -63,5 +64,17 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
 CostSettings settingsFromSpec(const std::string& spec);
 
 SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& settings);
+
+/// The characters with a bone-tag file (CHARMIX_TEST_DATA/labels/tags), sorted.
+std::vector<std::string> taggedCharacters();
+/// The tags of `character`; loaded once per process.
+const BoneTags& characterTags(const std::string& character);
+/// The labels of every ordered pair of `characters` (all tagged characters when empty),
+/// derived from their tags (deriveLabels), sorted by source then target.
+std::vector<LabelledPair> loadTaggedSet(std::vector<std::string> characters = {});
+
+/// The characters the correspondence defaults were tuned on (the first 11 bundled, whose
+/// pairs are tests/data/labels and labels_all); the others are out of sample.
+bool tunedOn(const std::string& character);
 
 }  // namespace charmix::testing

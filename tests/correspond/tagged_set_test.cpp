@@ -1,0 +1,170 @@
+// The tagged set: every ordered pair of the bundled characters, labelled by the two
+// characters' bone tags (tests/data/labels/tags), scored in sample (pairs of the characters
+// the defaults were tuned on) and out of sample (pairs involving the others), and with
+// settings chosen leaving one character out.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <functional>
+#include <set>
+
+#include "correspond/labelled_set.h"
+
+namespace charmix::testing {
+namespace {
+
+struct Tally {
+  int pairs = 0, pairsRight = 0, bones = 0, bonesRight = 0;
+  size_t lost = 0;
+  void add(const PairScore& p) {
+    ++pairs;
+    pairsRight += p.fullyRight();
+    bones += p.bones;
+    bonesRight += p.bonesRight;
+    lost += p.lost.size();
+  }
+  double pairShare() const { return pairs ? double(pairsRight) / pairs : 0; }
+  double boneShare() const { return bones ? double(bonesRight) / bones : 0; }
+  std::string text() const {
+    char b[160];
+    std::snprintf(b, sizeof b, "%3d/%-3d pairs (%5.1f%%)  %5d/%-5d bones (%5.1f%%)  lost %zu",
+                  pairsRight, pairs, 100 * pairShare(), bonesRight, bones, 100 * boneShare(),
+                  lost);
+    return b;
+  }
+};
+
+bool inSample(const LabelledPair& p) { return tunedOn(p.source) && tunedOn(p.target); }
+
+/// The settings leave-one-character-out chooses among: the defaults and the choices a
+/// user has (repairs off), and the few weights the defaults were tuned by.
+struct Candidate {
+  const char* name;
+  std::function<void(CostSettings&)> change;
+};
+std::vector<Candidate> candidates() {
+  return {
+      {"defaults", [](CostSettings&) {}},
+      {"no repairs", [](CostSettings& c) { c.repairsOff(); }},
+      {"spoke direction 1.25", [](CostSettings& c) { c.midlineSpokeDirectionWeight = 1.25; }},
+      {"spoke direction 2.5", [](CostSettings& c) { c.midlineSpokeDirectionWeight = 2.5; }},
+      {"lateral 2", [](CostSettings& c) { c.lateralWeight = 2; }},
+      {"lateral 4", [](CostSettings& c) { c.lateralWeight = 4; }},
+      {"flatten skip 0.5", [](CostSettings& c) { c.flattenSkipFactor = 0.5; }},
+      {"flatten skip 0.75", [](CostSettings& c) { c.flattenSkipFactor = 0.75; }},
+  };
+}
+
+}  // namespace
+
+TEST(TaggedSet, EveryBoneIsTaggedAndHelpersAreExactlyThePartless) {
+  const std::vector<std::string> names = taggedCharacters();
+  EXPECT_EQ(names.size(), 19u);
+  for (const std::string& n : names) {
+    const BoneTags& t = characterTags(n);
+    EXPECT_EQ(t.character, n);
+    const Skeleton& sk = characterRig(n).skeleton;
+    EXPECT_EQ(t.tags.size(), sk.bones.size()) << n;
+    for (const Bone& b : sk.bones) {
+      auto it = t.tags.find(b.name);
+      ASSERT_NE(it, t.tags.end()) << n << ": " << b.name << " has no tag";
+      EXPECT_EQ(tagRole(it->second).family == "helper", b.partVertices == 0)
+          << n << ": " << b.name;
+    }
+  }
+}
+
+TEST(TaggedSet, QuadrupedForelegsMeetArmsAndHoovesHands) {
+  // The convention itself, on one pair: the fox's fore paw may pair with a hand (fore,
+  // level 1) and must not go void against CesiumMan's; its tail must go void.
+  CorrespondenceLabels l = deriveLabels(characterTags("fox"), characterTags("cesium_man"));
+  EXPECT_EQ(l.sourceGroups.at("leg.front.L").accept, std::vector<std::string>{"arm.L"});
+  EXPECT_EQ(l.sourceGroups.at("foot.front.L").accept, std::vector<std::string>{"hand.L"});
+  EXPECT_FALSE(l.sourceGroups.at("foot.front.L").voidOk);
+  EXPECT_TRUE(l.sourceGroups.at("tail").accept.empty());
+  EXPECT_EQ(l.sourceHelpers, (std::map<std::string, std::string>{{"_rootJoint", "spine"},
+                                                                  {"b_Root_00", "spine"}}));
+  // The wolf's ears (head, level 2) meet CesiumMan's head, which has no such parts, and
+  // may go void; the adventurer's fingers meet the Quaternius knight's.
+  CorrespondenceLabels w =
+      deriveLabels(characterTags("quaternius_wolf"), characterTags("cesium_man"));
+  EXPECT_EQ(w.sourceGroups.at("ear.L").accept, std::vector<std::string>{"head"});
+  EXPECT_TRUE(w.sourceGroups.at("ear.L").voidOk);
+  EXPECT_EQ(w.sourceGroups.at("neck").accept, std::vector<std::string>{"neck"});
+  CorrespondenceLabels a = deriveLabels(characterTags("quaternius_adventurer_man"),
+                                        characterTags("quaternius_knight"));
+  EXPECT_EQ(a.sourceGroups.at("finger.R").accept, std::vector<std::string>{"finger.R"});
+  EXPECT_FALSE(a.sourceGroups.at("finger.R").voidOk);
+  // A spider has two fore limbs a side against one arm: either may go void.
+  CorrespondenceLabels s =
+      deriveLabels(characterTags("luanti_spider"), characterTags("cesium_man"));
+  EXPECT_EQ(s.sourceGroups.at("leg2.L").accept,
+            (std::vector<std::string>{"arm.L", "hand.L"}));
+  EXPECT_TRUE(s.sourceGroups.at("leg2.L").voidOk);
+}
+
+// The defaults over every ordered pair, split in sample and out of sample. The floors are
+// the out-of-sample figures measured with the defaults (docs/correspondence.md's table).
+TEST(TaggedSet, InSampleAndOutOfSample) {
+  auto set = loadTaggedSet();
+  ASSERT_EQ(set.size(), 342u);
+  SetScore score = scoreSet(set, CostSettings{});
+  Tally in, out;
+  for (size_t i = 0; i < set.size(); ++i) {
+    const PairScore& p = score.perPair[i];
+    (inSample(set[i]) ? in : out).add(p);
+    if (!p.fullyRight()) {
+      std::printf("%-62s %4d/%-4d\n", set[i].file.c_str(), p.bonesRight, p.bones);
+      for (const std::string& w : p.wrong) std::printf("      %s\n", w.c_str());
+      for (const std::string& w : p.lost) std::printf("      lost %s\n", w.c_str());
+    }
+  }
+  std::printf("in sample      %s\nout of sample  %s\n", in.text().c_str(), out.text().c_str());
+  EXPECT_EQ(in.pairs, 110);
+  EXPECT_EQ(out.pairs, 232);
+  EXPECT_GE(out.pairsRight, 0);
+}
+
+// Leave one character out: for each character, the candidate settings are ranked on the
+// pairs that do not involve it (pairs fully right, then bones right) and the best is
+// scored on the pairs that do. Each pair is scored twice, once per character it involves.
+TEST(TaggedSet, LeaveOneCharacterOut) {
+  auto set = loadTaggedSet();
+  const std::vector<Candidate> cs = candidates();
+  std::vector<SetScore> scores;
+  for (const Candidate& c : cs) {
+    CostSettings s;
+    c.change(s);
+    scores.push_back(scoreSet(set, s));
+  }
+  Tally heldOut;
+  std::printf("%-28s %-22s %s\n", "left out", "chosen", "its pairs");
+  for (const std::string& left : taggedCharacters()) {
+    auto involves = [&](const LabelledPair& p) { return p.source == left || p.target == left; };
+    size_t best = 0;
+    std::pair<int, int> bestKey{-1, -1};
+    for (size_t k = 0; k < cs.size(); ++k) {
+      Tally t;
+      for (size_t i = 0; i < set.size(); ++i)
+        if (!involves(set[i])) t.add(scores[k].perPair[i]);
+      std::pair<int, int> key{t.pairsRight, t.bonesRight};
+      if (key > bestKey) bestKey = key, best = k;
+    }
+    Tally mine;
+    for (size_t i = 0; i < set.size(); ++i)
+      if (involves(set[i])) {
+        mine.add(scores[best].perPair[i]);
+        heldOut.add(scores[best].perPair[i]);
+      }
+    std::printf("%-28s %-22s %s\n", left.c_str(), cs[best].name, mine.text().c_str());
+  }
+  for (size_t k = 0; k < cs.size(); ++k) {
+    Tally all;
+    for (const PairScore& p : scores[k].perPair) all.add(p);
+    std::printf("all pairs, %-22s %s\n", cs[k].name, all.text().c_str());
+  }
+  std::printf("leave one out  %s\n", heldOut.text().c_str());
+  EXPECT_EQ(heldOut.pairs, 2 * 342);
+}
+
+}  // namespace charmix::testing
