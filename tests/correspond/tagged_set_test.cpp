@@ -52,6 +52,9 @@ std::vector<Candidate> candidates() {
       {"lateral 4", [](CostSettings& c) { c.lateralWeight = 4; }},
       {"flatten skip 0.5", [](CostSettings& c) { c.flattenSkipFactor = 0.5; }},
       {"flatten skip 0.75", [](CostSettings& c) { c.flattenSkipFactor = 0.75; }},
+      {"body share 0.6", [](CostSettings& c) { c.normalise.bodyShare = 0.6; }},
+      {"body share 0.9", [](CostSettings& c) { c.normalise.bodyShare = 0.9; }},
+      {"body share off", [](CostSettings& c) { c.normalise.bodyShare = 0; }},
   };
 }
 
