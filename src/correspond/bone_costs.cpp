@@ -89,14 +89,6 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     if (height <= 0) height = 1;
   }
   Vec3 origin = ref >= 0 ? sk.bones[ref].head : Vec3{};
-  if (ns.centreAtSkeletonBox) {
-    Box box;
-    for (const Bone& b : sk.bones) {
-      box.extend(b.head);
-      box.extend(b.tail);
-    }
-    if (!box.empty()) origin = box.center();
-  }
   const Mat3 rootFrame = ref >= 0 ? sk.bones[ref].frame : Mat3{};
   for (int i = 0; i < c.bones; ++i) {
     const Bone& b = sk.bones[i];

@@ -114,10 +114,6 @@ struct NormaliseSettings {
   /// of three bones and a neck of one put the head at the same level. Measured: 12/21
   /// (89.4%) against 13/21 (90.8%) for the paper's plain level, so off by default.
   bool levelCountsForks = false;
-  /// Centre positions at the middle of the box around all heads and tails instead of
-  /// the body root's head (rigs put that joint anywhere from the floor to the belly).
-  /// Measured: 11/21 (88.0%), so off (DESIGN.md's root head stays).
-  bool centreAtSkeletonBox = false;
   /// Divide by the largest extent of the skeleton's heads and tails instead of the rest
   /// height: the spider is 0.3 as tall as it is wide, so by height its legs are 0.7 long
   /// and voiding them dwarfs every other cost. Measured: 13/21 (91.1%) against 13/21
@@ -339,13 +335,6 @@ struct CostSettings {
   /// almost nothing is grouped; Algorithm 1's plain assignment is what pairs them.
   bool chainsMayStayVoid = false;
 
-  /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
-  /// paper groups chains under a pair of corresponding bones; the virtual roots are no
-  /// such pair, and their void "chains" are detached IK targets, which it pairs with
-  /// whatever void root is left (the spider's leg IK roots with the fox's helper roots
-  /// _rootJoint/b_Root_00 or the mannequin's and horse's floor bone `root`). Measured:
-  /// off 13/21 (93.6%), on 13/21 (93.0%).
-  bool groupForestRoots = false;
   /// Two branches may pair while all their children go to void (Xu et al. forbid it:
   /// their children's assignment must hold a real pair). Measured: on 12/21 (83.8%),
   /// off 13/21 (90.8%). Subtrees a user forced wholly to void are exempt either way.

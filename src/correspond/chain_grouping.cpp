@@ -35,8 +35,9 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
                                       const std::vector<int>& keepVoidSource,
                                       const std::vector<int>& keepVoidTarget,
                                       const ChainGroupingOptions& options) {
-  // isVoid marks bones still free to group; the virtual roots are a 1-to-1 pair so that
-  // void roots of a forest can be grouped too (options.groupForestRoots).
+  // isVoid marks bones still free to group. The virtual roots are no pair of
+  // corresponding bones, and the void "chains" under them are detached IK targets: they
+  // are not grouped (grouping them measured worse: docs/correspondence.md).
   std::vector<char> voidS(src.bones + 1, 1), voidD(dst.bones + 1, 1);
   voidS[src.bones] = voidD[dst.bones] = 0;
   for (auto [s, d] : initial) voidS[s] = voidD[d] = 0;
@@ -58,7 +59,7 @@ std::vector<BonePair> groupVoidChains(const CorrSkeleton& src, const CorrSkeleto
   }
   for (size_t w = 0; w < work.size(); ++w) {  // grows: Algorithm 1 line 17 adds pairs
     auto [s, d] = work[w];
-    if (s == src.bones && !options.groupForestRoots) continue;
+    if (s == src.bones) continue;
     auto sc = voidChains(src, s, freeS);
     auto dc = voidChains(dst, d, freeD);
     if (sc.empty() || dc.empty()) continue;

@@ -30,8 +30,6 @@ struct ChainGroupingOptions {
   /// A void run from a root of the skeleton down to a paired bone joins that pair at
   /// its top (helper joints above the body: the fox's _rootJoint).
   bool absorbRootRuns = false;
-  /// Also group the void roots of the two forests as chains under the virtual roots.
-  bool groupForestRoots = false;
   /// When set, a void chain may stay void: the chains under a pair are assigned with
   /// void (a chain pair only where its cost is below both chains' void costs, given by
   /// `chainVoidCost(top, fromSource)`) instead of Algorithm 1's plain assignment.

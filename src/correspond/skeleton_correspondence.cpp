@@ -186,7 +186,6 @@ SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, cons
   grouping.absorbInteriorRuns = settings.absorbInteriorRuns;
   grouping.absorbRootRuns = settings.absorbRootRuns;
   grouping.absorbForkRuns = settings.absorbForkRuns;
-  grouping.groupForestRoots = settings.groupForestRoots;
   grouping.fixedPairs = constraints.pairs;
   grouping.opposedSpokesStayVoid = settings.opposedSpokesStayApart;
   grouping.bodySpokesStayVoid = settings.bodySpokesStayVoid;

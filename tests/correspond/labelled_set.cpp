@@ -155,6 +155,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"dir", [](CostSettings& c, double x) { c.parentDirection = x != 0; }},
       {"leafBranch", [](CostSettings& c, double x) { c.leafBranchPair = x != 0; }},
       {"absorbRoot", [](CostSettings& c, double x) { c.absorbRootRuns = x != 0; }},
+      {"bodyShare", [](CostSettings& c, double x) { c.normalise.bodyShare = x; }},
       {"allVoid", [](CostSettings& c, double x) { c.pairWithAllChildrenVoid = x != 0; }},
       {"extent", [](CostSettings& c, double x) { c.normalise.scaleByLargestExtent = x != 0; }},
       {"branchEq1", [](CostSettings& c, double x) { c.branchPairsPayEqOne = x != 0; }},

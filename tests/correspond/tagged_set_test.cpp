@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <set>
 
@@ -54,6 +55,7 @@ std::vector<Candidate> candidates() {
       {"flatten skip 0.75", [](CostSettings& c) { c.flattenSkipFactor = 0.75; }},
       {"body share 0.6", [](CostSettings& c) { c.normalise.bodyShare = 0.6; }},
       {"body share 0.9", [](CostSettings& c) { c.normalise.bodyShare = 0.9; }},
+      {"pair with all children void", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
       {"body share off", [](CostSettings& c) { c.normalise.bodyShare = 0; }},
   };
 }
@@ -111,7 +113,10 @@ TEST(TaggedSet, QuadrupedForelegsMeetArmsAndHoovesHands) {
 TEST(TaggedSet, InSampleAndOutOfSample) {
   auto set = loadTaggedSet();
   ASSERT_EQ(set.size(), 342u);
-  SetScore score = scoreSet(set, CostSettings{});
+  // CHARMIX_SETTINGS: other settings to score ("name=value;...", settingsFromSpec; the
+  // floors below then do not apply).
+  const char* spec = std::getenv("CHARMIX_SETTINGS");
+  SetScore score = scoreSet(set, settingsFromSpec(spec ? spec : ""));
   Tally in, out;
   for (size_t i = 0; i < set.size(); ++i) {
     const PairScore& p = score.perPair[i];
@@ -125,12 +130,19 @@ TEST(TaggedSet, InSampleAndOutOfSample) {
   std::printf("in sample      %s\nout of sample  %s\n", in.text().c_str(), out.text().c_str());
   EXPECT_EQ(in.pairs, 110);
   EXPECT_EQ(out.pairs, 232);
-  EXPECT_GE(out.pairsRight, 0);
+  if (spec) return;
+  // Floors at the out-of-sample figures measured with the defaults: no pair of the eight
+  // new characters fully right yet, 65.5% of their bones, 320 parts lost.
+  EXPECT_GE(out.bonesRight, 8097);
+  EXPECT_LE(out.lost, 320u);
 }
 
 // Leave one character out: for each character, the candidate settings are ranked on the
 // pairs that do not involve it (pairs fully right, then bones right) and the best is
-// scored on the pairs that do. Each pair is scored twice, once per character it involves.
+// scored on the pairs that do (out of sample) beside its score on the pairs it was
+// chosen on (in sample). Each pair is scored twice, once per character it involves.
+// With CHARMIX_TABLE=FILE the table is also written there as Markdown (docs/
+// correspondence.md holds a copy).
 TEST(TaggedSet, LeaveOneCharacterOut) {
   auto set = loadTaggedSet();
   const std::vector<Candidate> cs = candidates();
@@ -140,34 +152,55 @@ TEST(TaggedSet, LeaveOneCharacterOut) {
     c.change(s);
     scores.push_back(scoreSet(set, s));
   }
-  Tally heldOut;
-  std::printf("%-28s %-22s %s\n", "left out", "chosen", "its pairs");
+  Tally heldOut, chosenOn, defaultsIn, defaultsOut;
+  for (size_t i = 0; i < set.size(); ++i)
+    (inSample(set[i]) ? defaultsIn : defaultsOut).add(scores[0].perPair[i]);
+  std::string md =
+      "| left out | settings chosen | in sample (pairs without it) | out of sample (its pairs) |\n"
+      "|---|---|---|---|\n";
   for (const std::string& left : taggedCharacters()) {
     auto involves = [&](const LabelledPair& p) { return p.source == left || p.target == left; };
     size_t best = 0;
     std::pair<int, int> bestKey{-1, -1};
+    Tally bestTrain;
     for (size_t k = 0; k < cs.size(); ++k) {
-      Tally t;
+      Tally train;
       for (size_t i = 0; i < set.size(); ++i)
-        if (!involves(set[i])) t.add(scores[k].perPair[i]);
-      std::pair<int, int> key{t.pairsRight, t.bonesRight};
-      if (key > bestKey) bestKey = key, best = k;
+        if (!involves(set[i])) train.add(scores[k].perPair[i]);
+      std::pair<int, int> key{train.pairsRight, train.bonesRight};
+      if (key > bestKey) bestKey = key, best = k, bestTrain = train;
     }
     Tally mine;
     for (size_t i = 0; i < set.size(); ++i)
-      if (involves(set[i])) {
-        mine.add(scores[best].perPair[i]);
-        heldOut.add(scores[best].perPair[i]);
-      }
-    std::printf("%-28s %-22s %s\n", left.c_str(), cs[best].name, mine.text().c_str());
+      if (involves(set[i])) mine.add(scores[best].perPair[i]);
+    heldOut.pairs += mine.pairs, heldOut.pairsRight += mine.pairsRight;
+    heldOut.bones += mine.bones, heldOut.bonesRight += mine.bonesRight, heldOut.lost += mine.lost;
+    chosenOn.pairs += bestTrain.pairs, chosenOn.pairsRight += bestTrain.pairsRight;
+    chosenOn.bones += bestTrain.bones, chosenOn.bonesRight += bestTrain.bonesRight;
+    chosenOn.lost += bestTrain.lost;
+    md += "| " + left + " | " + cs[best].name + " | " + bestTrain.text() + " | " + mine.text() +
+          " |\n";
   }
+  md += "| **all, leave one out** | | " + chosenOn.text() + " | " + heldOut.text() + " |\n";
+  md += "| **defaults** | defaults | " + defaultsIn.text() + " (the first 11 characters) | " +
+        defaultsOut.text() + " (pairs with the 8 new) |\n";
+  std::printf("%s", md.c_str());
   for (size_t k = 0; k < cs.size(); ++k) {
     Tally all;
     for (const PairScore& p : scores[k].perPair) all.add(p);
-    std::printf("all pairs, %-22s %s\n", cs[k].name, all.text().c_str());
+    std::printf("all pairs, %-28s %s\n", cs[k].name, all.text().c_str());
   }
-  std::printf("leave one out  %s\n", heldOut.text().c_str());
+  if (const char* file = std::getenv("CHARMIX_TABLE")) {
+    FILE* f = std::fopen(file, "w");
+    ASSERT_NE(f, nullptr) << file;
+    std::fputs(md.c_str(), f);
+    std::fclose(f);
+  }
   EXPECT_EQ(heldOut.pairs, 2 * 342);
+  // Floors at the leave-one-out figures measured (docs/correspondence.md).
+  EXPECT_GE(heldOut.pairsRight, 26);
+  EXPECT_GE(heldOut.bonesRight, 24462);
+  EXPECT_LE(heldOut.lost, 786u);
 }
 
 }  // namespace charmix::testing
