@@ -64,9 +64,9 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       int next = -1;
       for (int ch : sk.bones[ref].children)
         if (next < 0 || subtree[ch] > subtree[next]) next = ch;
-      // A part-less bone whose geometry splits between children (the Quaternius bipeds'
-      // `Body`, holding the hips and both legs) is where the body branches: descending to
-      // the largest child would leave the legs outside the body tree, as satellites.
+      // A part-less bone whose geometry splits between children (one holding the hips and
+      // both legs beside them) is where the body branches: descending to the largest child
+      // would leave the legs outside the body tree, as satellites.
       if (geometry[next] == 0 || geometry[next] < ns.bodyShare * geometry[ref]) break;
       ref = next;
     }

@@ -99,13 +99,12 @@ struct NormaliseSettings {
   /// pairs (90.8%), off 9/21 (82.4%): a floor root puts a biped's legs above the centre.
   bool skipHelperRoots = true;
   /// The descent stops at a part-less bone whose largest child holds less than this share
-  /// of its subtree's part vertices: there the body branches (the Quaternius bipeds'
-  /// `Body`, holding the hips and both legs), and descending further would leave the legs
+  /// of its subtree's part vertices: there the body branches (a part-less bone holding
+  /// the hips and both legs beside them), and descending further would leave the legs
   /// outside the body tree, as satellites. A floor bone's IK feet or a glTF armature joint
-  /// hold a sliver beside the body; a pelvis-less rig's legs a sixth or more each.
-  /// Measured (tagged set, docs/correspondence.md): 0.75 leaves the 11 first characters'
-  /// pairs as they were and loses 320 parts out of sample against 420 without it (1);
-  /// 0.9 loses 259 but 14 in-sample pairs (tests/data/labels) fall to 14/21.
+  /// hold a sliver beside the body; legs beside the hips a sixth or more each. Measured in
+  /// docs/correspondence.md: 0.75 leaves the first set's pairs as they were and loses
+  /// fewer parts out of sample (320 against 420 without it) but keeps fewer bones right.
   double bodyShare = 0.75;
   /// Count hierarchy levels from that body root (bones above it get negative levels).
   /// Measured: on 13/21 (90.8%), off 11/21 (86.8%).

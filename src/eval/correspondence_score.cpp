@@ -156,7 +156,7 @@ std::map<std::string, LabelGroup> deriveSide(const BoneTags& mine, const BoneTag
       if (l == r.level || meetingLevel(mineL, l) == r.level || meetingLevel(theirL, r.level) == l)
         g.accept.push_back(other);
     }
-    // The spider's abdomen is the body's back half: a tail may take it, and it a tail.
+    // An eight-legged body's abdomen is its back half: a tail may take it, and it a tail.
     if (tag == "abdomen" || tag == "tail")
       for (const char* other : {"tail", "abdomen"})
         if (tag != other && theirs.tags.size() &&

@@ -47,7 +47,7 @@ inline constexpr const char* kBoneTagsFormat = "charmix.bone-tags/1";
 /// README). Tags: "spine", "abdomen", "neck", "head", head parts ("jaw", "ear.L"),
 /// "tail", "fin" (unpaired), limbs by side ("arm.L", "hand.L", "finger.L", "leg.L",
 /// "foot.L", "leg.front.L", "foot.front.L", "leg.back.L", "foot.back.L", "wing.L",
-/// "fin.L", a spider's "leg1.L".."leg4.L"), "prop" (a carried object) and "helper" or
+/// "fin.L", an eight-legged body's "leg1.L".."leg4.L"), "prop" (a carried object) and "helper" or
 /// "helper:PART" (a bone without geometry; PART the tag of the part it moves, if any).
 struct BoneTags {
   std::string file;       ///< the tag file, for messages
@@ -62,7 +62,7 @@ BoneTags readBoneTags(const std::string& path);
 /// Where a tag sits in a body: its family ("fore.L", "hind.R", "head", "trunk", "tail",
 /// "fin", "prop", "helper"), its level within the family (0 a limb or neck, 1 its end: a
 /// hand, a foot, a head; 2 what the end carries: fingers, toes, a jaw, ears) and whether
-/// it is known. A spider's legs 1-2 are fore limbs, 3-4 hind limbs; wings and paired fins
+/// it is known. Eight legs: legs 1-2 are fore limbs, 3-4 hind limbs; wings and paired fins
 /// are fore limbs.
 struct TagRole {
   std::string family;
@@ -75,7 +75,7 @@ TagRole tagRole(const std::string& tag);
 /// tests/data/labels/tags/README.md: a body part pairs with the parts of the other
 /// character in the same family and level; without one, with the nearest level of the
 /// family (a hand with an arm), and then it may also go to void; a family the other lacks
-/// must go to void; more limbs of a family than the other has (a spider's legs) may go to
+/// must go to void; more limbs of a family than the other has (eight legs against four) may go to
 /// void; helpers are not scored; props may go to void.
 CorrespondenceLabels deriveLabels(const BoneTags& a, const BoneTags& b);
 
