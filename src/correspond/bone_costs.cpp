@@ -64,7 +64,10 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
       int next = -1;
       for (int ch : sk.bones[ref].children)
         if (next < 0 || subtree[ch] > subtree[next]) next = ch;
-      if (geometry[next] == 0) break;
+      // A part-less bone whose geometry splits between children (one holding the hips and
+      // both legs beside them) is where the body branches: descending to the largest child
+      // would leave the legs outside the body tree, as satellites.
+      if (geometry[next] == 0 || geometry[next] < ns.bodyShare * geometry[ref]) break;
       ref = next;
     }
   }
@@ -86,14 +89,6 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     if (height <= 0) height = 1;
   }
   Vec3 origin = ref >= 0 ? sk.bones[ref].head : Vec3{};
-  if (ns.centreAtSkeletonBox) {
-    Box box;
-    for (const Bone& b : sk.bones) {
-      box.extend(b.head);
-      box.extend(b.tail);
-    }
-    if (!box.empty()) origin = box.center();
-  }
   const Mat3 rootFrame = ref >= 0 ? sk.bones[ref].frame : Mat3{};
   for (int i = 0; i < c.bones; ++i) {
     const Bone& b = sk.bones[i];

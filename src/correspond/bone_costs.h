@@ -98,6 +98,14 @@ struct NormaliseSettings {
   /// to the first bone that is a body part. Off: the root itself. Measured: on 13/21
   /// pairs (90.8%), off 9/21 (82.4%): a floor root puts a biped's legs above the centre.
   bool skipHelperRoots = true;
+  /// The descent stops at a part-less bone whose largest child holds less than this share
+  /// of its subtree's part vertices: there the body branches (a part-less bone holding
+  /// the hips and both legs beside them), and descending further would leave the legs
+  /// outside the body tree, as satellites. A floor bone's IK feet or a glTF armature joint
+  /// hold a sliver beside the body; legs beside the hips a sixth or more each. Measured in
+  /// docs/correspondence.md: 0.75 leaves the first set's pairs as they were and loses
+  /// fewer parts out of sample (320 against 420 without it) but keeps fewer bones right.
+  double bodyShare = 0.75;
   /// Count hierarchy levels from that body root (bones above it get negative levels).
   /// Measured: on 13/21 (90.8%), off 11/21 (86.8%).
   bool levelsFromBodyRoot = true;
@@ -105,10 +113,6 @@ struct NormaliseSettings {
   /// of three bones and a neck of one put the head at the same level. Measured: 12/21
   /// (89.4%) against 13/21 (90.8%) for the paper's plain level, so off by default.
   bool levelCountsForks = false;
-  /// Centre positions at the middle of the box around all heads and tails instead of
-  /// the body root's head (rigs put that joint anywhere from the floor to the belly).
-  /// Measured: 11/21 (88.0%), so off (DESIGN.md's root head stays).
-  bool centreAtSkeletonBox = false;
   /// Divide by the largest extent of the skeleton's heads and tails instead of the rest
   /// height: the spider is 0.3 as tall as it is wide, so by height its legs are 0.7 long
   /// and voiding them dwarfs every other cost. Measured: 13/21 (91.1%) against 13/21
@@ -330,13 +334,6 @@ struct CostSettings {
   /// almost nothing is grouped; Algorithm 1's plain assignment is what pairs them.
   bool chainsMayStayVoid = false;
 
-  /// Post-processing: Algorithm 1 also groups void roots under the virtual roots. The
-  /// paper groups chains under a pair of corresponding bones; the virtual roots are no
-  /// such pair, and their void "chains" are detached IK targets, which it pairs with
-  /// whatever void root is left (the spider's leg IK roots with the fox's helper roots
-  /// _rootJoint/b_Root_00 or the mannequin's and horse's floor bone `root`). Measured:
-  /// off 13/21 (93.6%), on 13/21 (93.0%).
-  bool groupForestRoots = false;
   /// Two branches may pair while all their children go to void (Xu et al. forbid it:
   /// their children's assignment must hold a real pair). Measured: on 12/21 (83.8%),
   /// off 13/21 (90.8%). Subtrees a user forced wholly to void are exempt either way.
