@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
                      {"normalise", "", "",
                       "then centre each surface at its bounding box and scale it to unit height"},
                      {"drop-pockets", "", "",
-                      "distances between outer surfaces: leave out sealed inner pockets"},
+                      "distances between outer surfaces: leave out sealed inner pockets (a --skin reference: its surface inside itself)"},
                      {"correspondence", "FILE", "", "correspondence.json to score"},
                      {"labels", "FILE", "", "label file (charmix.correspondence-labels/1)"},
                      {"alpha-a", "EXR", "", "rendered frame"},

@@ -198,9 +198,12 @@ EvalReport runEval(const EvalSettings& s) {
       countSolids(*r.shapeB);
       r.farDistance = EvalReport::kFarVoxels * r.voxelSize;
       if (s.dropPockets)
+        // Not from a skinned reference: a game mesh's inside-out shell (a mirrored bone of a
+        // skeleton) has a negative volume like a pocket, and its outer surface is taken by
+        // the winding number instead.
         r.distance = chamferDistance(withoutPockets(*a, &r.pocketsDroppedA),
-                                     withoutPockets(*b, &r.pocketsDroppedB), s.samples,
-                                     r.farDistance, skinned);
+                                     skinned ? *b : withoutPockets(*b, &r.pocketsDroppedB),
+                                     s.samples, r.farDistance, skinned);
       else
         r.distance = chamferDistance(*a, *b, s.samples, r.farDistance, skinned);
     }
