@@ -10,6 +10,11 @@
 
 #include "blend/blend.h"
 #include "core/pose.h"
+#include "eval/eval_surface.h"
+#include "eval/skinned_reference.h"
+#include "eval/surface_distance.h"
+#include "eval/surface_measures.h"
+#include "voxelize/voxelize.h"
 #include "io/character_reader.h"
 #include "io/rig_json.h"
 #include "pose/pose_stage.h"
@@ -106,6 +111,74 @@ TEST(BlendModes, PosedEndpointsFollowTheSkinnedCharacters) {
               maxOf(worst["advect"]), maxOf(worst["revoxelize"]));
   EXPECT_LE(maxOf(worst["revoxelize"]), maxOf(worst["rigid"]));
   EXPECT_LE(maxOf(worst["advect"]), maxOf(worst["rigid"]));
+}
+
+// The default mode's first and last frames are the characters themselves, measured the
+// strong way against a reference outside the unified rig: the character skinned by the
+// same frame of its own clip (charmix-eval --skin), over outer surfaces, distances as p90,
+// p99 and the share beyond 3 voxels both ways. Posed as a shot poses (on the unified
+// skeleton at t = 0.5), blended at the posing character's end. The pairs hold a chain
+// against a split bone, a part-less root run (the wolf's Body), a limb hung from a
+// virtual bone (the horse's forelegs under the spider's leg bases) and an 8-bone tail.
+TEST(BlendModes, RevoxelizedEndpointsAreTheSkinnedCharacters) {
+  struct Case {
+    const char* source;
+    const char* target;
+    const char* clip;  // source:... is measured at t = 0, target:... at t = 1
+    int frame;
+  };
+  const Case cases[] = {
+      {"fox/Fox.glb", "cesium_man/CesiumMan.glb", "source:Run", 5},
+      {"cesium_man/CesiumMan.glb", "quaternius_wolf/Wolf.gltf", "target:Death", 16},
+      {"luanti_spider/gltf_spider_animated.gltf", "quaternius_horse/Horse.gltf", "target:WalkSlow", 0},
+      {"quaternius_horse/Horse.gltf", "kaykit_mannequin_medium/Rig_Medium_MovementBasic.glb", "source:Walk", 10},
+  };
+  for (const Case& c : cases) {
+    std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(c.source, c.target);
+    for (const std::string& rig : {p->sourceRig, p->targetRig}) {
+      VoxelizeSettings v;
+      v.rigPath = rig;
+      v.outputPath = v.rigPath.substr(0, v.rigPath.size() - 8) + "parts.vdb";
+      v.force = true;
+      runVoxelize(v);
+    }
+    const bool atSource = std::string(c.clip).rfind("source:", 0) == 0;
+    UnifySettings us;
+    us.correspondencePath = p->correspondence;
+    us.t = 0.5;
+    us.outputPath = p->dir.file("u.json");
+    us.force = true;
+    runUnify(us);
+    PoseSettings ps;
+    ps.unifiedPath = us.outputPath;
+    ps.clip = c.clip;
+    ps.frame = c.frame;
+    ps.outputPath = p->dir.file("p.json");
+    ps.force = true;
+    runPose(ps);
+    BlendSettings bs;
+    bs.posePath = ps.outputPath;
+    bs.t = atSource ? 0 : 1;
+    bs.outputPath = p->dir.file("f.vdb");
+    bs.force = true;
+    runBlend(bs);
+    EvalSurface blended = withoutPockets(loadEvalSurface(bs.outputPath));
+    SkinReferenceSettings sk;
+    sk.character = readRigJson(atSource ? p->sourceRig : p->targetRig).source.file;
+    sk.clip = std::string(c.clip).substr(7);
+    sk.frame = c.frame;
+    const EvalSurface ref = skinReference(sk).surface;
+    const double h = blended.voxelSize;
+    const ChamferDistance d = chamferDistance(blended, ref, 20000, 3 * h, true);
+    std::printf("[ endpoint ] %s -> %s %s frame %d t=%d: p90 %.2f / %.2f, p99 %.2f / %.2f voxels, "
+                "beyond 3 voxels %.2f %% / %.2f %%\n",
+                c.source, c.target, c.clip, c.frame, atSource ? 0 : 1, d.aToB.p90 / h, d.bToA.p90 / h,
+                d.aToB.p99 / h, d.bToA.p99 / h, 100 * d.aToB.farShare, 100 * d.bToA.farShare);
+    EXPECT_LE(d.p90() / h, 0.5) << c.source << " -> " << c.target;
+    EXPECT_LE(d.p99() / h, 1.5) << c.source << " -> " << c.target;
+    EXPECT_LE(d.aToB.farShare, 0.005) << c.source << " -> " << c.target;
+    EXPECT_LE(d.bToA.farShare, 0.005) << c.source << " -> " << c.target;
+  }
 }
 
 }  // namespace
