@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
          {"partition", "NAME", "", "submit: Slurm partition (default: the cluster's)"},
          {"retries", "N", "2", "submit: extra attempts of a failed job's commands"},
          {"cpus-per-task", "N", "1", "submit: --cpus-per-task of every job"},
+         {"output-root", "DIR", "", "also allow the shot's output under DIR (default: only renders/ and build/)"},
          {"quiet", "", "", "print only errors"}});
     if (!cli.parse(int(rest.size()), rest.data())) return 0;
     const std::string verb = cli.positional()[0];
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
       throw ConfigError("--dry-run and --wait conflict: nothing is submitted to wait for");
     const bool quiet = cli.flag("quiet");
 
-    Shot shot = loadShot(cli.positional()[1], overrides);
+    Shot shot = loadShot(cli.positional()[1], overrides, cli.value("output-root"));
     // A compare shot's frames are its grids: the output pattern as PNG.
     const std::string framesAt =
         shot.compare.enabled ? shot.output.substr(0, shot.output.size() - 4) + ".png" : shot.output;

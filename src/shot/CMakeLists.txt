@@ -3,6 +3,7 @@
 find_package(yaml-cpp CONFIG REQUIRED)
 target_sources(charmix PRIVATE
   t_curve.cpp
+  plan_text.cpp
   shot_file.cpp
   shot_plan.cpp
   ninja_plan.cpp

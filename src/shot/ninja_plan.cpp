@@ -7,47 +7,20 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "shot/plan_text.h"
 
 namespace fs = std::filesystem;
 
 namespace charmix {
 namespace {
 
-// A path in a ninja build line: '$', ' ' and ':' need '$' escapes.
-std::string ninjaPath(const std::string& p) {
-  std::string s;
-  for (char c : p) {
-    if (c == '$' || c == ' ' || c == ':') s += '$';
-    s += c;
-  }
-  return s;
-}
-
-// A shell line inside a ninja command or a make recipe, where '$' itself is doubled.
-std::string dollarsDoubled(const std::string& line) {
-  std::string s;
-  for (char c : line) s += c == '$' ? std::string("$$") : std::string(1, c);
-  return s;
-}
-
 std::string command(const std::vector<std::string>& argv) {
-  return dollarsDoubled(shellCommand(argv));
+  return ninjaValue(shellCommand(argv));
 }
 
 std::string list(const std::vector<std::string>& paths) {
   std::string s;
   for (const std::string& p : paths) s += " " + ninjaPath(p);
-  return s;
-}
-
-// A path in a Makefile target or prerequisite list.
-std::string makePath(const std::string& p) {
-  std::string s;
-  for (char c : p) {
-    if (c == ' ' || c == ':' || c == '#') s += '\\';
-    if (c == '$') s += '$';
-    s += c;
-  }
   return s;
 }
 
@@ -64,6 +37,13 @@ Plan planShot(const Shot& shot, const PlanSettings& ps) {
   plan.video = g.video;
   plan.contactSheet = g.contactSheet;
   const std::string shotExe = (fs::path(ps.binDir) / "charmix-shot").string();
+  // The shot's own path and the --set values reach the re-plan edge and the comments.
+  const std::string shotAbs = fs::absolute(ps.shotPath).lexically_normal().string();
+  if (std::string why = unplannablePath(shotAbs); !why.empty())
+    throw InputError(visibleText(ps.shotPath), "", "its path " + why);
+  for (const std::string& o : ps.overrides)
+    if (std::string why = unplannableWord(o); !why.empty())
+      throw InputError(visibleText(ps.shotPath), "--set " + visibleText(o), "the value " + why);
 
   std::ostringstream o;
   o << "# Planned by charmix-shot from " << ps.shotPath << " (shot '" << shot.name
@@ -79,12 +59,12 @@ Plan planShot(const Shot& shot, const PlanSettings& ps) {
   o << "rule plan\n  command = " << command(replan) << "\n  description = re-plan " << shot.name
     << "\n  generator = 1\n\n"
     << "build " << ninjaPath(plan.ninjaPath) << ": plan "
-    << ninjaPath(fs::absolute(ps.shotPath).lexically_normal().string()) << " | "
+    << ninjaPath(shotAbs) << " | "
     << ninjaPath(shotExe) << "\n\n";
   for (const PlanStep& e : g.steps) {
     o << "build" << list(e.outputs) << ": stage" << list(e.inputs);
     if (!e.implicit.empty()) o << " |" << list(e.implicit);
-    o << "\n  cmd = " << command(e.argv) << "\n  desc = " << e.description << "\n";
+    o << "\n  cmd = " << command(e.argv) << "\n  desc = " << ninjaValue(e.description) << "\n";
   }
   o << "\nbuild frames: phony" << list(g.frames) << "\nbuild video: phony " << ninjaPath(g.video)
     << "\nbuild contact_sheet: phony " << ninjaPath(g.contactSheet)
@@ -108,7 +88,7 @@ Plan planShot(const Shot& shot, const PlanSettings& ps) {
     // Named after the edge's first output, so re-planning another frame range keeps the stamps.
     std::string id = e.outputs[0];
     for (char& c : id)
-      if (c == '/' || c == ' ' || c == ':' || c == '#' || c == '$') c = '_';
+      if (!isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
     const std::string stamp = B + "/commands/" + id + ".cmd";
     const std::string cmd = command(e.argv);
     plan.commandStamps.push_back({stamp, cmd + "\n"});
@@ -116,10 +96,13 @@ Plan planShot(const Shot& shot, const PlanSettings& ps) {
     m << (e.outputs.size() > 1 ? " &:" : ":");
     for (const std::string& in : e.inputs) m << " " << makePath(in);
     for (const std::string& in : e.implicit) m << " " << makePath(in);
-    m << " " << makePath(stamp) << "\n\t@echo '" << e.description << "'\n";
+    m << " " << makePath(stamp) << "\n\t@" << makeRecipe(shellCommand({"echo", e.description}))
+      << "\n";
+    std::vector<std::string> mkdir{"mkdir", "-p"};
     const std::vector<std::string> dirs = outputFolders(e);
-    if (!dirs.empty()) m << "\t@mkdir -p " << command(dirs) << "\n";
-    m << "\t" << cmd << "\n";
+    mkdir.insert(mkdir.end(), dirs.begin(), dirs.end());
+    if (!dirs.empty()) m << "\t@" << makeRecipe(shellCommand(mkdir)) << "\n";
+    m << "\t" << makeRecipe(shellCommand(e.argv)) << "\n";
   }
   plan.makefile = m.str();
   return plan;

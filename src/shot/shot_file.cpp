@@ -9,6 +9,9 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/frame_budget.h"
+#include "io/file_bytes.h"
+#include "shot/plan_text.h"
 
 namespace fs = std::filesystem;
 
@@ -29,7 +32,7 @@ class Reader {
       if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) fromSet = true;
     if (fromSet) where = " (from --set)";
     else if (n.IsDefined() && n.Mark().line >= 0) where = " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw InputError(file_, key + where, problem);
+    throw InputError(file_, visibleText(key) + where, visibleText(problem));
   }
 
   static std::string show(const YAML::Node& n) {
@@ -113,6 +116,9 @@ class Reader {
     p = fs::absolute(p).lexically_normal();
     std::error_code ec;
     if (!fs::is_regular_file(p, ec)) fail(n, key, "no such file: " + given + " (looked for " + p.string() + ")");
+    // The absolute path is an input of the plan's edges and a word of its commands.
+    if (std::string why = unplannablePath(p.string()); !why.empty())
+      fail(n, key, "the path " + p.string() + " " + why);
     return p.string();
   }
 
@@ -228,6 +234,7 @@ void readAnimation(const Reader& r, const YAML::Node& n, Shot* shot) {
     } else {
       shot->clip = spec;
     }
+    if (std::string why = unplannableWord(shot->clip); !why.empty()) r.fail(c, "animation.clip", "'" + spec + "' " + why);
   }
   if (n["loop"]) shot->loop = r.boolean(n["loop"], "animation.loop");
   if (n["fps"]) shot->fps = r.number(n["fps"], "animation.fps", 1, 1000);
@@ -327,12 +334,33 @@ std::string Shot::framePath(int frame, const std::string& extension) const {
   return p;
 }
 
-Shot loadShot(const std::string& path, const std::vector<std::string>& overrides) {
+std::string outsideOutputRoots(const std::string& output, const std::string& outputRoot) {
+  const fs::path norm = fs::path(output).lexically_normal();
+  if (norm.is_relative() && norm.begin() != norm.end()) {
+    const std::string first = norm.begin()->string();
+    if ((first == "renders" || first == "build") && std::next(norm.begin()) != norm.end())
+      return "";
+  }
+  std::string roots = "the project's renders/ and build/ folders";
+  if (!outputRoot.empty()) {
+    std::error_code ec;
+    const fs::path root = fs::absolute(outputRoot, ec).lexically_normal();
+    const fs::path abs = fs::absolute(norm, ec).lexically_normal();
+    const fs::path rel = abs.lexically_relative(root);
+    if (!rel.empty() && *rel.begin() != ".." && rel != ".") return "";
+    roots += " and --output-root " + root.string();
+  }
+  return "'" + output + "' is outside " + roots +
+         (outputRoot.empty() ? " (pass --output-root DIR to write under DIR)" : "");
+}
+
+Shot loadShot(const std::string& path, const std::vector<std::string>& overrides,
+              const std::string& outputRoot) {
   YAML::Node root;
+  // Through the capped reader: a FIFO or a device named as the shot is refused, not read.
+  const std::vector<unsigned char> bytes = readFileBytes(path);
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path, "", "cannot open the shot file");
+    root = YAML::Load(std::string(bytes.begin(), bytes.end()));
   } catch (const YAML::ParserException& e) {
     throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
   }
@@ -386,6 +414,10 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   shot.frameEnd = r.integer(fr["end"], "frames.end", 0, 1000000);
   if (shot.frameEnd < shot.frameStart)
     r.fail(fr["end"], "frames.end", std::to_string(shot.frameEnd) + " is before frames.start " + std::to_string(shot.frameStart));
+  if (shot.frameEnd - shot.frameStart + 1 > kMaxShotFrames)
+    r.fail(fr["end"], "frames.end",
+           std::to_string(shot.frameEnd - shot.frameStart + 1) + " frames are more than the " +
+               std::to_string(kMaxShotFrames) + " a shot may plan (split it into shots)");
 
   if (root["t"]) readT(r, root["t"], &shot);
   else shot.t = TCurve::constant(0.5);
@@ -417,6 +449,8 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
         r.fail(n["material"], "render.material", "expected clay or parts, got '" + shot.material + "'");
     }
     if (n["preview"]) shot.preview = r.boolean(n["preview"], "render.preview");
+    if (std::string why = frameOverBudget(shot.width, shot.height, shot.spp); !why.empty())
+      r.fail(n, why.find(" spp ") != std::string::npos ? "render.spp" : "render.width", why);
   }
   if (root["compare"]) {
     readCompare(r, root["compare"], &shot);
@@ -435,8 +469,11 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
       r.fail(root["output"], "output", "needs one run of '#' for the frame number, like renders/shot/beauty.####.exr");
     if (shot.output.size() < 4 || shot.output.compare(shot.output.size() - 4, 4, ".exr") != 0)
       r.fail(root["output"], "output", "must end in .exr");
-    if (shot.output.find('$') != std::string::npos || shot.output.find('\n') != std::string::npos)
-      r.fail(root["output"], "output", "may not contain '$' or a newline");
+    if (shot.output.find('$') != std::string::npos) r.fail(root["output"], "output", "may not contain '$'");
+    if (std::string why = unplannablePath(shot.output); !why.empty())
+      r.fail(root["output"], "output", "'" + shot.output + "' " + why);
+    if (std::string why = outsideOutputRoots(shot.output, outputRoot); !why.empty())
+      r.fail(root["output"], "output", why);
   }
   return shot;
 }

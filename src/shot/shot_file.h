@@ -76,8 +76,18 @@ struct Shot {
 };
 
 /// Reads and validates a shot. `overrides` are "key.path=VALUE" strings (--set), VALUE read
-/// as YAML and validated like the file. @throws InputError (exit 2) naming the file, key path
-/// and line.
-Shot loadShot(const std::string& path, const std::vector<std::string>& overrides = {});
+/// as YAML and validated like the file. The frames (and the video and contact sheet beside
+/// them) must stay under the run folder's renders/ or build/, or under `outputRoot` (a
+/// folder the user named, absolute or relative to the run folder). Every path and clip must
+/// be one the plan's back ends can carry (plan_text.h). @throws InputError (exit 2) naming
+/// the file, key path and line.
+Shot loadShot(const std::string& path, const std::vector<std::string>& overrides = {},
+              const std::string& outputRoot = "");
+
+/// Why `output` (a frame pattern, relative to the run folder or absolute) would be written
+/// outside renders/, build/ and `outputRoot` (empty: none), or empty when it stays inside.
+/// Lexical: `..` is resolved against the path itself, symbolic links are followed as the
+/// user laid them out.
+std::string outsideOutputRoots(const std::string& output, const std::string& outputRoot);
 
 }  // namespace charmix

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
+#include "shot/plan_text.h"
 
 namespace fs = std::filesystem;
 
@@ -27,8 +28,8 @@ std::vector<std::string> characterFiles(const std::string& character) {
   }
   if (p.extension() != ".gltf") return files;
   try {
-    std::ifstream in(character);
-    nlohmann::json j = nlohmann::json::parse(in);
+    const std::vector<unsigned char> bytes = readFileBytes(character);
+    nlohmann::json j = nlohmann::json::parse(bytes.begin(), bytes.end());
     for (const char* arr : {"buffers", "images"})
       if (j.contains(arr))
         for (const auto& b : j[arr])
@@ -402,6 +403,21 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
   words.insert(words.end(), {"-o", plan.contactSheet});
   add(StepKind::Assembly, "contact-sheet", "contact_sheet", {plan.contactSheet}, sheetFrames,
       {(scripts / "contact-sheet").string()}, words, "contact sheet " + plan.contactSheet);
+
+  // Every string of every step goes into build.ninja, the Makefile and the job scripts.
+  // loadShot() refuses a shot's own strings naming their keys; what is left to catch here
+  // comes from where charmix is installed (the executables' and scripts' folders).
+  for (const PlanStep& s : plan.steps) {
+    for (const auto* files : {&s.outputs, &s.inputs, &s.implicit})
+      for (const std::string& f : *files)
+        if (std::string why = unplannablePath(f); !why.empty())
+          throw InputError(shot.file, s.id, "the file '" + visibleText(f) + "' " + why);
+    for (const std::string& w : s.argv)
+      if (std::string why = unplannableWord(w); !why.empty())
+        throw InputError(shot.file, s.id, "the command word '" + visibleText(w) + "' " + why);
+    if (std::string why = unplannableWord(s.description); !why.empty())
+      throw InputError(shot.file, s.id, "the description " + why);
+  }
   return plan;
 }
 

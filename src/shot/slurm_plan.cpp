@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "shot/plan_text.h"
 
 namespace fs = std::filesystem;
 
@@ -48,13 +49,13 @@ std::string header(const std::string& jobName, const std::string& logName, const
                    const std::string& extra) {
   std::ostringstream o;
   o << "#!/usr/bin/env bash\n"
-    << "#SBATCH --job-name=" << jobName << "\n"
-    << "#SBATCH --chdir=" << ss.runDir << "\n"
-    << "#SBATCH --output=" << logName << "\n"
+    << "#SBATCH --job-name=" << sbatchValue(jobName) << "\n"
+    << "#SBATCH --chdir=" << sbatchValue(ss.runDir) << "\n"
+    << "#SBATCH --output=" << sbatchValue(logName) << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << ss.cpusPerTask << "\n"
     << "#SBATCH --kill-on-invalid-dep=yes\n";
-  if (!ss.partition.empty()) o << "#SBATCH --partition=" << ss.partition << "\n";
+  if (!ss.partition.empty()) o << "#SBATCH --partition=" << sbatchValue(ss.partition) << "\n";
   o << extra;
   return o.str();
 }
@@ -78,7 +79,14 @@ std::string retryLoop(int retries, const std::string& what) {
 
 SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
   if (ss.runDir.empty() || fs::path(ss.runDir).is_relative())
-    throw ConfigError("slurm: the run folder must be an absolute path, got '" + ss.runDir + "'");
+    throw ConfigError("slurm: the run folder must be an absolute path, got '" +
+                      visibleText(ss.runDir) + "'");
+  // The run folder reaches every script's #SBATCH lines and, through --output, Slurm's
+  // file-name patterns ('%' there is a pattern).
+  if (std::string why = unplannablePath(ss.runDir); !why.empty())
+    throw ConfigError("slurm: the run folder '" + visibleText(ss.runDir) + "' " + why);
+  if (std::string why = unplannableWord(ss.partition); !why.empty())
+    throw ConfigError("--partition: " + why);
   SlurmPlan sp;
   sp.dir = g.buildDir + "/slurm";
   sp.logDir = sp.dir + "/logs";
