@@ -5,15 +5,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <cctype>
+#include <mutex>
+#include <random>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "core/errors.h"
+#include "io/vdb_file_id.h"
 
 namespace charmix {
 
@@ -24,11 +26,40 @@ std::vector<unsigned char> readFileBytes(const std::string& path) {
 
 namespace {
 
+/// This machine's name as it goes into temporary names: letters, digits, '-' and '_' only
+/// (no '.', which separates the name's fields).
+const std::string& hostTag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (::gethostname(name, sizeof name - 1) != 0 || name[0] == '\0') std::strcpy(name, "host");
+    std::string t = name;
+    for (char& c : t)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
+    return t;
+  }();
+  return tag;
+}
+
+/// 16 hex digits no other writer draws: a second writer on another machine of a shared
+/// folder, or one whose pid matches after a restart, never picks this writer's name.
+std::string randomTag() {
+  static std::mutex m;
+  static std::random_device rd;
+  std::lock_guard<std::mutex> lock(m);
+  const uint64_t r = (uint64_t(rd()) << 32) ^ uint64_t(rd());
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(r));
+  return hex;
+}
+
 /// Removes temporaries of `p` left by writers that were killed (SIGKILL, power loss): the
-/// siblings ".STEM.tmpPID-N.EXT" whose PID no longer runs. A live writer's are kept.
+/// siblings ".STEM.tmp.HOST.PID.RANDOM.EXT" written on this machine by a PID that no
+/// longer runs. A live writer's are kept, and so are every other machine's: their PIDs
+/// say nothing here.
 void removeStaleTemps(const std::filesystem::path& p) {
   namespace fs = std::filesystem;
-  const std::string prefix = "." + p.stem().string() + ".tmp", ext = p.extension().string();
+  const std::string prefix = "." + p.stem().string() + ".tmp." + hostTag() + ".",
+                    ext = p.extension().string();
   std::error_code ec;
   fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
@@ -36,12 +67,14 @@ void removeStaleTemps(const std::filesystem::path& p) {
     if (name.size() <= prefix.size() + ext.size() || name.rfind(prefix, 0) != 0 ||
         name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
       continue;
+    // PID.RANDOM between the prefix and the extension.
     const std::string mid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
-    const size_t dash = mid.find('-');
-    if (dash == 0 || dash == std::string::npos ||
-        mid.find_first_not_of("0123456789-") != std::string::npos)
+    const size_t dot = mid.find('.');
+    if (dot == 0 || dot == std::string::npos || mid.size() - dot - 1 != 16 ||
+        mid.find_first_not_of("0123456789") < dot ||
+        mid.find_first_not_of("0123456789abcdef", dot + 1) != std::string::npos)
       continue;
-    const long pid = std::strtol(mid.substr(0, dash).c_str(), nullptr, 10);
+    const long pid = std::strtol(mid.substr(0, dot).c_str(), nullptr, 10);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
       std::error_code rm;
       fs::remove(it->path(), rm);
@@ -105,21 +138,21 @@ FileView::FileView(const std::string& path) {
 }
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
-  static std::atomic<int> counter{0};
   // A hidden sibling that keeps the extension, for libraries that pick the format by it.
   std::filesystem::path p(path_);
   removeStaleTemps(p);
-  temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                              std::to_string(counter++) + p.extension().string()))
+  temp_ = (p.parent_path() / ("." + p.stem().string() + ".tmp." + hostTag() + "." +
+                              std::to_string(::getpid()) + "." + randomTag() +
+                              p.extension().string()))
               .string();
 }
 
 AtomicFile::~AtomicFile() {
-  if (!committed_) std::remove(temp_.c_str());
+  if (!committed_) std::remove(temp_.c_str());  // this writer's own name: nobody else's
 }
 
 void AtomicFile::write(const std::string& data) {
-  int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError(path_, std::string("cannot create: ") + std::strerror(errno));
   size_t off = 0;
   while (off < data.size()) {
@@ -132,8 +165,12 @@ void AtomicFile::write(const std::string& data) {
     }
     off += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    throw IoError(path_, std::string("flush failed: ") + std::strerror(errno));
+  if (::fsync(fd) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw IoError(path_, std::string("flush failed: ") + std::strerror(e));
+  }
+  if (::close(fd) != 0) throw IoError(path_, std::string("close failed: ") + std::strerror(errno));
 }
 
 void AtomicFile::commit() {
@@ -177,16 +214,58 @@ std::string resolvePath(const std::string& stored, const std::string& referencin
   return fs::exists(s, ec) ? stored : beside.lexically_normal().string();
 }
 
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string e = std::filesystem::path(path).extension().string();
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+bool startsWith(const std::string& s, const char* magic, size_t n) {
+  return s.size() >= n && std::memcmp(s.data(), magic, n) == 0;
+}
+
+}  // namespace
+
+bool writtenByCharmix(const std::string& path, const std::string& marker) {
+  const InputFile file(path);
+  const std::string ext = lowerExtension(path);
+  // A charmix VDB carries a hash of its own bytes as its id (vdb_file_id.h): proof, where a
+  // word inside the file is not. A damaged one (kMismatch) was still charmix's.
+  if (ext == ".vdb") {
+    const VdbFileId id = checkVdbFileId(file.fd(), path);
+    return id == VdbFileId::kMatches || id == VdbFileId::kMismatch;
+  }
+  std::string head(4096, '\0');
+  ssize_t n;
+  while ((n = ::pread(file.fd(), head.data(), head.size(), 0)) < 0 && errno == EINTR) {}
+  head.resize(n > 0 ? size_t(n) : 0);
+  // Binary formats: the format's magic, then the tag charmix's writer puts in its header.
+  if (ext == ".exr")
+    return startsWith(head, "\x76\x2f\x31\x01", 4) &&
+           head.find(std::string("charmix:version\0string", 23)) != std::string::npos;
+  if (ext == ".png")
+    return startsWith(head, "\x89PNG\r\n\x1a\n", 8) &&
+           head.find(std::string(kPngSoftwareText, sizeof kPngSoftwareText - 1)) !=
+               std::string::npos;
+  if (ext == ".glb")
+    return startsWith(head, "glTF", 4) && head.find("\"generator\":\"charmix") != std::string::npos;
+  // Text formats: the format tag (a JSON "format" value, a PLY comment).
+  return head.find(marker) != std::string::npos;
+}
+
 void checkReplaceable(const std::string& path, const std::string& marker, bool force) {
   std::error_code ec;
   if (force || !std::filesystem::exists(path, ec)) return;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
-  std::ifstream in(path, std::ios::binary);
-  std::string head(4096, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
-  if (head.find(marker) == std::string::npos)
-    throw IoError(path, "exists and was not written by charmix; pass --force to replace it");
+  bool ours = false;
+  try {
+    ours = writtenByCharmix(path, marker);
+  } catch (const InputError&) {
+    ours = false;  // a device, a FIFO, an unreadable file: not one charmix wrote
+  }
+  if (!ours) throw IoError(path, "exists and was not written by charmix; pass --force to replace it");
 }
 
 }  // namespace charmix

@@ -53,9 +53,11 @@ class FileView {
 };
 
 /// A file being written: `tempPath()` is a unique hidden sibling of `path` with the same
-/// extension (write it yourself, or with write()); commit() renames it over `path`; the
-/// destructor removes the temporary if not committed, so a failed or interrupted writer
-/// leaves the old file or none.
+/// extension, ".STEM.tmp.HOST.PID.RANDOM.EXT" (write it yourself, or with write());
+/// commit() fsyncs it and renames it over `path`; the destructor removes the temporary if
+/// not committed, so a failed or interrupted writer leaves the old file or none. Creating
+/// one removes temporaries of `path` that a dead process of this machine left; other
+/// machines' (on a shared folder) and live writers' are never touched.
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);
@@ -65,7 +67,8 @@ class AtomicFile {
 
   const std::string& path() const { return path_; }
   const std::string& tempPath() const { return temp_; }
-  /// Writes `data` to the temporary file (replacing what it held).
+  /// Writes `data` to the temporary file (replacing what it held), checking every write,
+  /// the fsync and the close. @throws IoError.
   void write(const std::string& data);
   /// Renames the temporary into place. @throws IoError.
   void commit();
@@ -87,9 +90,19 @@ std::string pathForFile(const std::string& target, const std::string& referencin
 /// hand relative to it.
 std::string resolvePath(const std::string& stored, const std::string& referencingFile);
 
+/// The `tEXt` chunk every PNG charmix writes carries ("Software", NUL, "charmix").
+inline constexpr char kPngSoftwareText[] = "tEXtSoftware\0charmix";
+
+/// Whether the existing file at `path` was written by charmix, by its format (the
+/// extension): a `.vdb` whose id is the hash charmix derives from its bytes; an `.exr`
+/// with charmix's `charmix:version` header attribute; a `.png` with its kPngSoftwareText
+/// chunk; a `.glb` whose generator is charmix; any other file (JSON, PLY) with `marker`
+/// (its charmix format tag) in its first 4 KiB. @throws InputError when it cannot be read.
+bool writtenByCharmix(const std::string& path, const std::string& marker);
+
 /// Refuses to replace a file a user made: an existing `path` may be replaced only when
-/// `force` is set or its first `probeBytes` bytes contain `marker` (a charmix format tag).
-/// @throws IoError naming the file otherwise.
+/// `force` is set or writtenByCharmix(path, marker). @throws IoError naming the file
+/// otherwise.
 void checkReplaceable(const std::string& path, const std::string& marker, bool force);
 
 }  // namespace charmix

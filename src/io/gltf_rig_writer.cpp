@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <sstream>
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
@@ -124,10 +125,14 @@ void writeRigGlb(const std::string& path, const RigExport& rig) {
   m.scenes.push_back(scene);
   m.defaultScene = 0;
 
-  AtomicFile out(path);
+  // Into memory first: TinyGLTF's file writer does not check its writes, so a full disk
+  // left a cut .glb behind; AtomicFile::write() checks each one.
+  std::ostringstream bytes;
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&m, out.tempPath(), true, true, false, true))
+  if (!writer.WriteGltfSceneToStream(&m, bytes, false, true))
     throw IoError(path, "cannot write glTF");
+  AtomicFile out(path);
+  out.write(bytes.str());
   out.commit();
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "core/version.h"
 #include "io/file_bytes.h"
 
 // libpng rather than OpenImageIO here: OpenImageIO drags some 250 shared libraries into
@@ -28,6 +29,13 @@ void writeImage8(const std::string& path, const Rgb8Image& img) {
     png_init_io(png, f);
     png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    // Marks the file as charmix's (kPngSoftwareText), so a re-run may replace it.
+    std::string software = std::string("charmix ") + kVersion;
+    png_text text{};
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = const_cast<char*>("Software");
+    text.text = software.data();
+    png_set_text(png, info, &text, 1);
     png_write_info(png, info);
     for (int y = 0; y < img.height; ++y)
       png_write_row(png, const_cast<png_bytep>(&img.pixels[size_t(y) * img.width * 3]));

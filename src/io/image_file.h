@@ -13,7 +13,8 @@ struct Rgb8Image {
   std::vector<uint8_t> pixels;  ///< width * height * 3, rows top to bottom, sRGB
 };
 
-/// Writes atomically (temporary sibling with the same extension, then rename).
+/// Writes atomically (temporary sibling with the same extension, then rename), with a
+/// `Software` text chunk naming charmix (file_bytes.h's kPngSoftwareText).
 /// @throws IoError.
 void writeImage8(const std::string& path, const Rgb8Image& image);
 

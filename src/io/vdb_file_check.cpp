@@ -157,4 +157,13 @@ void checkVdbFile(const std::string& path) {
                      "file id (truncated or modified after it was written)");
 }
 
+void verifyWrittenVdb(const std::string& tempPath, const std::string& path) {
+  try {
+    checkVdbFile(tempPath);
+  } catch (const InputError& e) {
+    throw IoError(path, std::string("the file written does not read back whole (a full disk or a "
+                                    "file size limit?): ") + e.what());
+  }
+}
+
 }  // namespace charmix

@@ -24,4 +24,10 @@ namespace charmix {
 /// in a format version older than 218.
 void checkVdbFile(const std::string& path);
 
+/// Checks a VDB file charmix has just written to `tempPath` (for `path`) before it is
+/// renamed into place: OpenVDB writes through a std::ofstream whose failures it does not
+/// report, so a full disk or a file size limit left a cut file that was then committed.
+/// @throws IoError naming `path` when the bytes do not hold the whole file.
+void verifyWrittenVdb(const std::string& tempPath, const std::string& path);
+
 }  // namespace charmix

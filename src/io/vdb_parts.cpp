@@ -168,6 +168,7 @@ void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
   stampVdbFileId(out.tempPath());  // same grids, same bytes
+  verifyWrittenVdb(out.tempPath(), path);
   out.commit();
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/errors.h"
 #include "io/file_bytes.h"
+#include "io/vdb_file_check.h"
 #include "io/vdb_file_id.h"
 #include "core/version.h"
 
@@ -74,6 +75,7 @@ void writeSurface(const std::string& path, const SurfaceBand& band,
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
   stampVdbFileId(out.tempPath());  // same grids, same bytes
+  verifyWrittenVdb(out.tempPath(), path);
   out.commit();
 }
 

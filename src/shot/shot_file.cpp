@@ -32,7 +32,7 @@ class Reader {
       if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) fromSet = true;
     if (fromSet) where = " (from --set)";
     else if (n.IsDefined() && n.Mark().line >= 0) where = " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw InputError(file_, visibleText(key) + where, visibleText(problem));
+    throw InputError(visibleText(file_), visibleText(key) + where, visibleText(problem));
   }
 
   static std::string show(const YAML::Node& n) {

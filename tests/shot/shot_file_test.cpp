@@ -70,7 +70,7 @@ TEST_F(ShotFile, ReadsEveryKey) {
             "voxel: {resolution: 64}\nblend: {mode: rigid, voxel_size: 0.01}\n"
             "camera: {position: [0, 1, 5], look_at: [0, 1, 0], fov: 40}\n"
             "render: {width: 320, height: 180, spp: 4, material: clay, preview: true}\n"
-            "output: out/f.##.exr\n"));
+            "output: renders/out/f.##.exr\n"));
   EXPECT_EQ(s.correspondence, dir.file("corr.json"));
   EXPECT_EQ(s.clip, "rig:" + dir.file("anim.glb") + ":Run");
   EXPECT_EQ(s.clipFile, dir.file("anim.glb"));
@@ -85,8 +85,8 @@ TEST_F(ShotFile, ReadsEveryKey) {
   EXPECT_EQ(s.width, 320);
   EXPECT_EQ(s.material, "clay");
   EXPECT_TRUE(s.preview);
-  EXPECT_EQ(s.framePath(7), "out/f.07.exr");
-  EXPECT_EQ(s.framePath(7, ".png"), "out/f.07.png");
+  EXPECT_EQ(s.framePath(7), "renders/out/f.07.exr");
+  EXPECT_EQ(s.framePath(7, ".png"), "renders/out/f.07.png");
 }
 
 TEST_F(ShotFile, SetOverridesAreValidatedLikeTheFile) {
