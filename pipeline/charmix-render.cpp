@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
          {"sky-intensity", "S", "1", "sky (or environment) strength"},
          {"environment", "HDR", "", "lat-long HDR environment image for the sky"},
          {"no-ground", "", "", "no ground plane (no shadow catcher, no bounce)"},
+         {"force", "", "", "replace existing files that charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
     if (!cli.given("output")) throw ConfigError("-o FRAME.exr is required");
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     s.output = cli.value("output");
     s.preview = cli.value("preview");
     s.report = cli.value("report");
+    s.force = cli.flag("force");
     RenderOptions& o = s.options;
     if (cli.given("width")) o.width = cli.integer("width", 1, 16384);
     if (cli.given("height")) o.height = cli.integer("height", 1, 16384);

@@ -35,6 +35,7 @@ Correspondence toCorrespondence(const SkeletonCorrespondence& match, const RigFi
 CorrespondResult runCorrespond(const CorrespondSettings& s) {
   if (s.output.empty()) throw ConfigError("-o correspondence.json is required");
   checkReplaceable(s.output, kCorrespondenceFormat, s.force);
+  if (!s.image.empty()) checkReplaceable(s.image, "", s.force);
   if (!s.suggestEdits.empty() && !s.force && fs::exists(s.suggestEdits))
     throw IoError(s.suggestEdits, "exists; pass --force to replace it");
   RigFile src = readRigJson(s.sourceRig);

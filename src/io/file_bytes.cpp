@@ -8,6 +8,7 @@
 #include <cctype>
 #include <mutex>
 #include <random>
+#include <set>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -52,27 +53,34 @@ std::string randomTag() {
   return hex;
 }
 
-/// Removes temporaries of `p` left by writers that were killed (SIGKILL, power loss): the
-/// siblings ".STEM.tmp.HOST.PID.RANDOM.EXT" written on this machine by a PID that no
-/// longer runs. A live writer's are kept, and so are every other machine's: their PIDs
+/// Removes the temporaries in `p`'s folder left by writers that were killed (SIGKILL,
+/// power loss): the files ".STEM.tmp.HOST.PID.RANDOM.EXT" written on this machine by a PID
+/// that no longer runs; once per folder and process. A live writer's are kept, and so are every other machine's: their PIDs
 /// say nothing here.
 void removeStaleTemps(const std::filesystem::path& p) {
   namespace fs = std::filesystem;
-  const std::string prefix = "." + p.stem().string() + ".tmp." + hostTag() + ".",
-                    ext = p.extension().string();
-  std::error_code ec;
+  // Once per folder and name per process: a planner writing thousands of command stamps
+  // into one folder scanned it once per stamp (quadratic in the frames).
   fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  {
+    static std::mutex m;
+    static std::set<std::string> done;
+    std::lock_guard<std::mutex> lock(m);
+    if (!done.insert(dir.string()).second) return;
+  }
+  const std::string tag = ".tmp." + hostTag() + ".";
+  std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    // ".STEM" TAG "PID.RANDOM" ".EXT" (or no extension)
     const std::string name = it->path().filename().string();
-    if (name.size() <= prefix.size() + ext.size() || name.rfind(prefix, 0) != 0 ||
-        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
-      continue;
-    // PID.RANDOM between the prefix and the extension.
-    const std::string mid = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    const size_t at = name.find(tag);
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    std::string mid = name.substr(at + tag.size());
     const size_t dot = mid.find('.');
-    if (dot == 0 || dot == std::string::npos || mid.size() - dot - 1 != 16 ||
+    if (dot == 0 || dot == std::string::npos || mid.size() < dot + 17 ||
+        (mid.size() > dot + 17 && mid[dot + 17] != '.') ||
         mid.find_first_not_of("0123456789") < dot ||
-        mid.find_first_not_of("0123456789abcdef", dot + 1) != std::string::npos)
+        mid.substr(dot + 1, 16).find_first_not_of("0123456789abcdef") != std::string::npos)
       continue;
     const long pid = std::strtol(mid.substr(0, dot).c_str(), nullptr, 10);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
@@ -151,7 +159,7 @@ AtomicFile::~AtomicFile() {
   if (!committed_) std::remove(temp_.c_str());  // this writer's own name: nobody else's
 }
 
-void AtomicFile::write(const std::string& data) {
+void AtomicFile::write(const std::string& data, bool sync) {
   int fd = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError(path_, std::string("cannot create: ") + std::strerror(errno));
   size_t off = 0;
@@ -165,23 +173,26 @@ void AtomicFile::write(const std::string& data) {
     }
     off += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0) {
+  if (sync && ::fsync(fd) != 0) {
     const int e = errno;
     ::close(fd);
     throw IoError(path_, std::string("flush failed: ") + std::strerror(e));
   }
   if (::close(fd) != 0) throw IoError(path_, std::string("close failed: ") + std::strerror(errno));
+  synced_ = true;
 }
 
 void AtomicFile::commit() {
   // Libraries (OpenVDB, OpenImageIO) close without fsync: flush before the rename, so
-  // the new name never points at blocks still in flight.
-  int fd = ::open(temp_.c_str(), O_RDONLY);
-  if (fd < 0) throw IoError(path_, std::string("cannot reopen: ") + std::strerror(errno));
-  const bool synced = ::fsync(fd) == 0;
-  const int err = errno;
-  ::close(fd);
-  if (!synced) throw IoError(path_, std::string("flush failed: ") + std::strerror(err));
+  // the new name never points at blocks still in flight. write() has already.
+  if (!synced_) {
+    int fd = ::open(temp_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw IoError(path_, std::string("cannot reopen: ") + std::strerror(errno));
+    const bool synced = ::fsync(fd) == 0;
+    const int err = errno;
+    ::close(fd);
+    if (!synced) throw IoError(path_, std::string("flush failed: ") + std::strerror(err));
+  }
   if (std::rename(temp_.c_str(), path_.c_str()) != 0)
     throw IoError(path_, std::string("cannot move into place: ") + std::strerror(errno));
   committed_ = true;
@@ -251,7 +262,11 @@ bool writtenByCharmix(const std::string& path, const std::string& marker) {
                std::string::npos;
   if (ext == ".glb")
     return startsWith(head, "glTF", 4) && head.find("\"generator\":\"charmix") != std::string::npos;
-  // Text formats: the format tag (a JSON "format" value, a PLY comment).
+  // Text formats: the format tag (a JSON "format" value, a PLY comment), in a file of that
+  // format. No tag, no proof.
+  if (marker.empty()) return false;
+  if (ext == ".ply" && !startsWith(head, "ply", 3)) return false;
+  if (ext == ".json" && head.find_first_not_of(" \t\r\n") != head.find('{')) return false;
   return head.find(marker) != std::string::npos;
 }
 

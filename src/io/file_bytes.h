@@ -68,14 +68,17 @@ class AtomicFile {
   const std::string& path() const { return path_; }
   const std::string& tempPath() const { return temp_; }
   /// Writes `data` to the temporary file (replacing what it held), checking every write,
-  /// the fsync and the close. @throws IoError.
-  void write(const std::string& data);
+  /// the fsync and the close. `sync` false skips the fsync here and in commit(), for small
+  /// files that are cheaper to remake than to make durable (a planner's command stamps).
+  /// @throws IoError.
+  void write(const std::string& data, bool sync = true);
   /// Renames the temporary into place. @throws IoError.
   void commit();
 
  private:
   std::string path_, temp_;
   bool committed_ = false;
+  bool synced_ = false;  ///< write() wrote and closed the temporary (and fsynced it if asked)
 };
 
 /// Writes `data` to `path` atomically. @throws IoError.

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "core/frame_budget.h"
 #include "core/version.h"
 #include "io/exr_file.h"
 #include "io/file_bytes.h"
@@ -111,6 +112,8 @@ void validateSettings(const RenderSettings& s) {
   if (o.width > 16384 || o.height > 16384) throw ConfigError("image size: at most 16384 per side");
   if (o.samplesPerPixel < 1 || o.samplesPerPixel > 4096)
     throw ConfigError("spp " + std::to_string(o.samplesPerPixel) + ": must be in [1, 4096]");
+  if (std::string why = frameOverBudget(o.width, o.height, o.samplesPerPixel); !why.empty())
+    throw ConfigError((why.find(" spp ") != std::string::npos ? "--spp: " : "--width x --height: ") + why);
   const CameraSpec& c = s.camera;
   if (!(c.fov > 0 && c.fov < 180)) throw ConfigError("camera fov: must be in (0, 180) degrees");
   if (c.mode == CameraSpec::Mode::Pinhole && !(length(c.lookAt - c.position) > 0))
@@ -130,6 +133,10 @@ RenderResult runRender(const RenderSettings& s) {
     checkWritableFolder(result.previewPath);
   }
   if (!s.report.empty()) checkWritableFolder(s.report);
+  // Before the work, not after: a file charmix did not write is never replaced unasked.
+  checkReplaceable(result.outputPath, "", s.force);
+  if (!result.previewPath.empty()) checkReplaceable(result.previewPath, "", s.force);
+  if (!s.report.empty()) checkReplaceable(s.report, "charmix.render-report/1", s.force);
 
   RenderMesh mesh = loadRenderMesh(s.input);
   result.triangles = static_cast<int>(mesh.triangles.size());

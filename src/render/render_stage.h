@@ -33,6 +33,7 @@ struct RenderSettings {
   int frame = 0;        ///< written to the header; drives the turntable angle
   double t = 0;         ///< header metadata: the interpolation step of this frame
   std::string source, target;  ///< header metadata: the characters' names
+  bool force = false;   ///< replace outputs charmix did not write
 };
 
 struct RenderResult {
@@ -45,7 +46,8 @@ struct RenderResult {
 /// `pattern` with its last run of '#' replaced by `frame`, zero-padded to the run's length.
 std::string expandFramePattern(const std::string& pattern, int frame);
 
-/// Checks the settings before any work. @throws ConfigError naming the setting.
+/// Checks the settings before any work, the frame's pixels and samples against
+/// core/frame_budget.h before anything is allocated. @throws ConfigError naming the setting.
 void validateSettings(const RenderSettings& settings);
 
 /// Runs the stage. Fails before rendering when the output folder is not writable; writes

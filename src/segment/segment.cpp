@@ -25,6 +25,7 @@ SegmentResult runSegment(const SegmentSettings& s) {
   r.meshPath = (fs::path(s.outputDir) / "rest.ply").string();
   checkReplaceable(r.rigPath, kRigFormat, s.force);
   checkReplaceable(r.meshPath, kPlyMarker, s.force);
+  if (s.preview) checkReplaceable((fs::path(s.outputDir) / "parts.png").string(), "", s.force);
 
   PlyMesh ply;
   ply.positions = ch.mesh.positions;

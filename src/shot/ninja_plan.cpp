@@ -119,8 +119,13 @@ Plan writePlan(const Shot& shot, const PlanSettings& settings) {
   for (const auto& [path, cmd] : plan.commandStamps) {
     std::ifstream in(path, std::ios::binary);
     std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (!in.is_open() || old != cmd)
-      writeFileAtomic(path, cmd);  // unchanged: keep its time, make skips the edge
+    if (!in.is_open() || old != cmd) {  // unchanged: keep its time, make skips the edge
+      // Not synced: a stamp lost in a crash only re-runs its edge, and a fsync per stamp
+      // was most of planning a long shot.
+      AtomicFile f(path);
+      f.write(cmd, false);
+      f.commit();
+    }
   }
   writeFileAtomic(plan.makefilePath, plan.makefile);
   writeFileAtomic(plan.ninjaPath, plan.ninja);
