@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 
@@ -396,6 +397,18 @@ VoxelizeResult runVoxelize(const VoxelizeSettings& s) {
   double largest = std::max({ext.x, ext.y, ext.z});
   if (!(largest > 0)) throw InputError(s.rigPath, "rest.bounds", "the rest mesh has no extent");
   const double h = largest / s.resolution;
+  // Each part's index-to-world map is h times its bone's frame; OpenVDB refuses a map whose
+  // determinant is under 3e-15 (ArithmeticError, "nearly singular"); the frames are
+  // rotations (the rig reader checks), so a character that small is refused here.
+  constexpr double kMinMapDeterminant = 1e-14;
+  if (h * h * h < kMinMapDeterminant) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "the rest mesh's largest extent %.3g gives voxels of %.3g at --resolution %d, "
+                  "smaller than the %.3g a level set's transform can hold (scale the character up)",
+                  largest, h, s.resolution, std::cbrt(kMinMapDeterminant));
+    throw InputError(s.rigPath, "rest.bounds", why);
+  }
 
   std::vector<PartMesh> parts =
       buildPartMeshes(ply.positions, ply.triangles, rig.labels, sk.size(), 1e-6 * largest);

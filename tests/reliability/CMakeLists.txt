@@ -6,4 +6,5 @@ charmix_test(reliability_tests
   determinism_test.cpp
   atomic_output_test.cpp
   truncated_vdb_test.cpp
+  degenerate_character_test.cpp
   fuzz_regression_test.cpp)

@@ -27,7 +27,7 @@ Run runBounded(const std::string& commandLine, int timeoutSeconds, const std::st
 }
 
 std::vector<std::string> tempLeftovers(const std::string& dir) {
-  static const std::regex temp(R"(\..*\.tmp[0-9]+-[0-9]+(\.[A-Za-z0-9]+)?)");
+  static const std::regex temp(R"(\..*\.tmp\.[A-Za-z0-9_-]+\.[0-9]+\.[0-9a-f]{16}(\.[A-Za-z0-9]+)?)");
   std::vector<std::string> found;
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
