@@ -3,7 +3,9 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "core/errors.h"
@@ -21,7 +23,14 @@ void writeImage8(const std::string& path, const Rgb8Image& img) {
   AtomicFile out(path);
   FILE* f = std::fopen(out.tempPath().c_str(), "wb");
   if (!f) throw IoError(path, "cannot create");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  // libpng's own handlers print to stderr; the message goes into the one error line instead.
+  std::string failure;
+  auto onError = [](png_structp p, png_const_charp msg) {
+    *static_cast<std::string*>(png_get_error_ptr(p)) = msg;
+    png_longjmp(p, 1);
+  };
+  auto onWarning = [](png_structp, png_const_charp) {};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &failure, onError, onWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   bool ok = png && info;
   if (ok && setjmp(png_jmpbuf(png))) ok = false;
@@ -42,8 +51,10 @@ void writeImage8(const std::string& path, const Rgb8Image& img) {
     png_write_end(png, nullptr);
   }
   png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
-  if (std::fclose(f) != 0) ok = false;
-  if (!ok) throw IoError(path, "PNG write failed");
+  const int writeErr = errno;
+  if (std::fclose(f) != 0 && failure.empty()) failure = std::strerror(errno);
+  if (!ok || !failure.empty())
+    throw IoError(path, "PNG write failed: " + (failure.empty() ? std::string(std::strerror(writeErr)) : failure));
   out.commit();
 }
 

@@ -82,27 +82,30 @@ size_t hashOutsideUuid(int fd, Hash& hash, unsigned char* header, const Fail& fa
 
 }  // namespace
 
-void stampVdbFileId(const std::string& path) {
-  int fd = ::open(path.c_str(), O_RDWR);
-  if (fd < 0) throw IoError(path, std::string("cannot reopen: ") + std::strerror(errno));
+void stampVdbFileId(const std::string& path, const std::string& name) {
+  const std::string& shown = name.empty() ? path : name;
+  int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) throw IoError(shown, std::string("cannot reopen: ") + std::strerror(errno));
   struct Closer {  // closes on every way out, an exception included
     int& fd;
     ~Closer() {
       if (fd >= 0) ::close(fd);
     }
   } closer{fd};
-  auto fail = [&](const std::string& why) { throw IoError(path, why); };
+  auto fail = [&](const std::string& why) { throw IoError(shown, why); };
   ContentHash h;
   unsigned char header[kUuidOffset + kUuidSize];
   const size_t headerHave = hashOutsideUuid(fd, h, header, fail);
-  if (!hasUuidHeader(header, headerHave)) fail("not an OpenVDB file with a UUID header");
+  if (!hasUuidHeader(header, headerHave))
+    fail("the file written is not an OpenVDB file with a UUID header (a full disk or a file "
+         "size limit?)");
   const std::string uuid = asUuid(h.hexDigest());
   const ssize_t n = ::pwrite(fd, uuid.data(), kUuidSize, static_cast<off_t>(kUuidOffset));
   const int err = errno;
   const int closed = ::close(fd);
   fd = -1;
   if (closed != 0 || n != static_cast<ssize_t>(kUuidSize))
-    throw IoError(path, std::string("cannot rewrite the file id: ") + std::strerror(err));
+    throw IoError(shown, std::string("cannot rewrite the file id: ") + std::strerror(err));
 }
 
 VdbFileId checkVdbFileId(int fd, const std::string& path) {

@@ -12,7 +12,8 @@ namespace charmix {
 /// field after magic, file version, library version and the grid-offsets flag) with a
 /// name-based one: the content hash (core/content_hash.h) of every other byte of the
 /// file, laid out as a version-8 UUID. @throws IoError when the file is not an OpenVDB file or cannot be rewritten.
-void stampVdbFileId(const std::string& path);
+/// `name` is the file errors name (the destination of a temporary), `path` when empty.
+void stampVdbFileId(const std::string& path, const std::string& name = "");
 
 /// What the UUID field of an OpenVDB file's bytes says about the rest of them.
 enum class VdbFileId {

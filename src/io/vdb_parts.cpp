@@ -167,7 +167,7 @@ void PartGridWriter::write(const std::string& path, const PartsFileInfo& info) {
   } catch (const std::exception& e) {
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
-  stampVdbFileId(out.tempPath());  // same grids, same bytes
+  stampVdbFileId(out.tempPath(), path);  // same grids, same bytes
   verifyWrittenVdb(out.tempPath(), path);
   out.commit();
 }

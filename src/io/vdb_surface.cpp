@@ -74,7 +74,7 @@ void writeSurface(const std::string& path, const SurfaceBand& band,
   } catch (const std::exception& e) {
     throw IoError(path, std::string("cannot write: ") + e.what());
   }
-  stampVdbFileId(out.tempPath());  // same grids, same bytes
+  stampVdbFileId(out.tempPath(), path);  // same grids, same bytes
   verifyWrittenVdb(out.tempPath(), path);
   out.commit();
 }

@@ -7,4 +7,5 @@ charmix_test(reliability_tests
   atomic_output_test.cpp
   truncated_vdb_test.cpp
   degenerate_character_test.cpp
+  full_disk_test.cpp
   fuzz_regression_test.cpp)
