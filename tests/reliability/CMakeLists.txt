@@ -8,4 +8,5 @@ charmix_test(reliability_tests
   truncated_vdb_test.cpp
   degenerate_character_test.cpp
   full_disk_test.cpp
+  foreign_file_test.cpp
   fuzz_regression_test.cpp)

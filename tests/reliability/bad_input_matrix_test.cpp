@@ -5,6 +5,8 @@
 // output and no temporary left behind, within a time bound; never a signal or a hang.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -319,6 +321,12 @@ std::vector<Case> cases() {
   c.push_back({"render_config_truncated", ren + "--config {D}/scene.yaml {D}/frame.vdb",
                [](const std::string& D) { testing::writeText(D + "/scene.yaml", "version: 1\nimage: {width: 3"); }, 2, "scene.yaml",
                ""});
+  c.push_back({"render_pixels_over_budget",
+               "{BIN}/charmix-render --width 16384 --height 16384 -o {D}/out/frame.exr {D}/frame.vdb", nullptr, 2, "",
+               "--width x --height"});
+  c.push_back({"render_samples_over_budget",
+               "{BIN}/charmix-render --width 7680 --height 4320 --spp 4096 -o {D}/out/frame.exr {D}/frame.vdb", nullptr,
+               2, "", "--spp"});
   c.push_back({"render_zero_width", "{BIN}/charmix-render --width 0 -o {D}/out/frame.exr {D}/frame.vdb", nullptr, 2, "",
                "--width"});
 
@@ -340,6 +348,38 @@ std::vector<Case> cases() {
   c.push_back({"shot_nan_t", shot,
                [=](const std::string& D) { writeShot(D, replaced(goodShot, "[2, 1.0,", "[2, .nan,")); }, 2, "shot.yaml",
                "t.keys"});
+  // Strings a build file cannot carry, outputs outside the project, caps.
+  c.push_back({"shot_newline_in_clip", shot,
+               [=](const std::string& D) {
+                 writeShot(D, goodShot + "animation: {clip: \"source:#0\\n  cmd = touch PWNED #\"}\n");
+               },
+               2, "shot.yaml", "animation.clip"});
+  c.push_back({"shot_semicolon_in_character_path", shot,
+               [=](const std::string& D) {
+                 fs::copy_file(D + "/src.gltf", D + "/a;touch PWNED.gltf");
+                 writeShot(D, replaced(goodShot, "src.gltf", "'a;touch PWNED.gltf'"));
+               },
+               2, "shot.yaml", "source"});
+  c.push_back({"shot_output_outside_project", shot,
+               [=](const std::string& D) { writeShot(D, goodShot + "output: ../../x/beauty.####.exr\n"); }, 2,
+               "shot.yaml", "output"});
+  c.push_back({"shot_absolute_output", shot,
+               [=](const std::string& D) { writeShot(D, goodShot + "output: /tmp/charmix-x/beauty.####.exr\n"); }, 2,
+               "shot.yaml", "output"});
+  c.push_back({"shot_frames_over_cap", shot,
+               [=](const std::string& D) { writeShot(D, replaced(goodShot, "end: 2}", "end: 1000000}")); }, 2,
+               "shot.yaml", "frames.end"});
+  c.push_back({"shot_render_over_budget", shot,
+               [=](const std::string& D) {
+                 writeShot(D, replaced(goodShot, "width: 32, height: 18", "width: 16384, height: 16384"));
+               },
+               2, "shot.yaml", "render.width"});
+  c.push_back({"shot_fifo", shot,
+               [](const std::string& D) {
+                 fs::remove(D + "/shot.yaml");
+                 ::mkfifo((D + "/shot.yaml").c_str(), 0644);
+               },
+               2, "shot.yaml", ""});
   for (Case& k : c)
     if (k.name.rfind("shot_", 0) == 0) k.outputs = "build";
   return c;

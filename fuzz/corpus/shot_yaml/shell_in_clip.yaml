@@ -1,0 +1,6 @@
+version: 1
+name: hostile
+source: a.glb
+target: b.glb
+frames: {start: 0, end: 2}
+animation: {clip: "source:$(touch PWNED);`touch PWNED`"}
