@@ -120,6 +120,7 @@ void writeExr(const std::string& path, const ExrFrame& f) {
 
 ExrFrame readExr(const std::string& path) {
   ExrFrame f;
+  { const InputFile check(path); }  // a regular file within the input cap, before OpenEXR opens it
   try {
     Imf::InputFile in(path.c_str());
     const Imf::Header& hd = in.header();

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "io/file_bytes.h"
 
 namespace charmix {
 namespace {
@@ -86,10 +87,10 @@ class Reader {
 
 void applySceneConfig(const std::string& file, RenderSettings& s) {
   YAML::Node root;
+  // Through the capped reader: a FIFO or a device is refused, not read.
+  const std::vector<unsigned char> bytes = readFileBytes(file);
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw InputError(file, "", "cannot open");
+    root = YAML::Load(std::string(bytes.begin(), bytes.end()));
   } catch (const YAML::ParserException& e) {
     throw InputError(file, "", "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
                                    ": " + e.msg);

@@ -22,6 +22,7 @@ struct RgbImage {
 
 RgbImage readExrRgb(const std::string& path) {
   RgbImage img;
+  { const InputFile check(path); }  // a regular file within the input cap, before OpenEXR opens it
   try {
     Imf::RgbaInputFile in(path.c_str());  // any of RGB(A), Y(A), luminance-chroma
     const Imath::Box2i dw = in.dataWindow();

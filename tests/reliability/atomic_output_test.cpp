@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -133,6 +134,36 @@ void killLoop(const KillCase& k, int kills, unsigned seed) {
   EXPECT_TRUE(left.empty()) << left.size() << " temporaries left, e.g. " << left.front();
   std::printf("[ kill loop ] %s: %d runs (%.2f s each), %d killed: %d absent, %d old, %d new\n",
               k.name.c_str(), kills, full, killed, absent, keptOld, complete);
+}
+
+// Temporaries on a shared folder: only one this machine's dead writer left is removed; a
+// live writer's, and any written on another machine (whose pid says nothing here), stay.
+TEST(AtomicOutputs, AWriterRemovesOnlyTemporariesOfThisMachinesDeadWriters) {
+  const std::string& base = testing::baseChain();
+  TempDir d;
+  const std::string dir = d.file("c");
+  testing::copyTree(base, dir);
+  char name[256] = {};
+  ::gethostname(name, sizeof name - 1);
+  std::string host = name;
+  for (char& c : host)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '_';
+  // A pid that ran and ended: a reaped child's.
+  const pid_t dead = spawn({"/bin/true"});
+  reap(dead);
+  const std::string live = dir + "/src/.parts.tmp." + host + "." + std::to_string(::getpid()) +
+                           ".0123456789abcdef.vdb";
+  const std::string other = dir + "/src/.parts.tmp.another-host." + std::to_string(dead) +
+                            ".0123456789abcdef.vdb";
+  const std::string stale = dir + "/src/.parts.tmp." + host + "." + std::to_string(dead) +
+                            ".fedcba9876543210.vdb";
+  for (const std::string& f : {live, other, stale}) std::ofstream(f) << "partial";
+  ASSERT_EQ(reap(spawn({testing::exe("voxelize"), dir + "/src/rig.json", "-o",
+                        dir + "/src/parts.vdb", "--resolution", "32", "--quiet"})),
+            0);
+  EXPECT_TRUE(fs::exists(live)) << "a live writer's temporary was removed";
+  EXPECT_TRUE(fs::exists(other)) << "another machine's temporary was removed";
+  EXPECT_FALSE(fs::exists(stale)) << "this machine's dead writer's temporary was kept";
 }
 
 TEST(AtomicOutputs, VoxelizeKilledLeavesOldFileOrNone) {
