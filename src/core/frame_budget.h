@@ -19,20 +19,23 @@ inline constexpr uint64_t kMaxFrameSamples = uint64_t(1) << 36;
 /// The most frames one shot may plan (each frame is three edges and three command stamps).
 inline constexpr int kMaxShotFrames = 100000;
 
-/// Why a `width` x `height` frame at `spp` samples per pixel is over budget (naming the
-/// budget), or empty when it is not. Sizes below 1 are the caller's to refuse.
-inline std::string frameOverBudget(int width, int height, int spp) {
+/// Why a `width` x `height` frame has more pixels than kMaxFramePixels, or empty.
+inline std::string framePixelsOverBudget(int width, int height) {
   const uint64_t pixels = uint64_t(width > 0 ? width : 0) * uint64_t(height > 0 ? height : 0);
-  if (pixels > kMaxFramePixels)
-    return std::to_string(width) + " x " + std::to_string(height) + " is " +
-           std::to_string(pixels) + " pixels, more than the " + std::to_string(kMaxFramePixels) +
-           " a frame may have";
-  const uint64_t samples = pixels * uint64_t(spp > 0 ? spp : 0);
-  if (samples > kMaxFrameSamples)
-    return std::to_string(width) + " x " + std::to_string(height) + " at " + std::to_string(spp) +
-           " spp is " + std::to_string(samples) + " samples, more than the " +
-           std::to_string(kMaxFrameSamples) + " a frame may trace";
-  return "";
+  if (pixels <= kMaxFramePixels) return "";
+  return std::to_string(width) + " x " + std::to_string(height) + " is " + std::to_string(pixels) +
+         " pixels, more than the " + std::to_string(kMaxFramePixels) + " a frame may have";
+}
+
+/// Why a `width` x `height` frame at `spp` samples per pixel traces more than
+/// kMaxFrameSamples, or empty.
+inline std::string frameSamplesOverBudget(int width, int height, int spp) {
+  const uint64_t samples = uint64_t(width > 0 ? width : 0) * uint64_t(height > 0 ? height : 0) *
+                           uint64_t(spp > 0 ? spp : 0);
+  if (samples <= kMaxFrameSamples) return "";
+  return std::to_string(width) + " x " + std::to_string(height) + " at " + std::to_string(spp) +
+         " spp is " + std::to_string(samples) + " samples, more than the " +
+         std::to_string(kMaxFrameSamples) + " a frame may trace";
 }
 
 }  // namespace charmix

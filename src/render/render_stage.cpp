@@ -112,8 +112,10 @@ void validateSettings(const RenderSettings& s) {
   if (o.width > 16384 || o.height > 16384) throw ConfigError("image size: at most 16384 per side");
   if (o.samplesPerPixel < 1 || o.samplesPerPixel > 4096)
     throw ConfigError("spp " + std::to_string(o.samplesPerPixel) + ": must be in [1, 4096]");
-  if (std::string why = frameOverBudget(o.width, o.height, o.samplesPerPixel); !why.empty())
-    throw ConfigError((why.find(" spp ") != std::string::npos ? "--spp: " : "--width x --height: ") + why);
+  if (std::string why = framePixelsOverBudget(o.width, o.height); !why.empty())
+    throw ConfigError("--width x --height: " + why);
+  if (std::string why = frameSamplesOverBudget(o.width, o.height, o.samplesPerPixel); !why.empty())
+    throw ConfigError("--spp: " + why);
   const CameraSpec& c = s.camera;
   if (!(c.fov > 0 && c.fov < 180)) throw ConfigError("camera fov: must be in (0, 180) degrees");
   if (c.mode == CameraSpec::Mode::Pinhole && !(length(c.lookAt - c.position) > 0))

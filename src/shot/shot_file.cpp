@@ -362,7 +362,8 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   try {
     root = YAML::Load(std::string(bytes.begin(), bytes.end()));
   } catch (const YAML::ParserException& e) {
-    throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+    throw InputError(visibleText(path), "line " + std::to_string(e.mark.line + 1),
+                     "YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) throw InputError(path, "", "a shot is a YAML map starting with 'version: 1'");
   std::set<std::string> overridden;
@@ -449,8 +450,10 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
         r.fail(n["material"], "render.material", "expected clay or parts, got '" + shot.material + "'");
     }
     if (n["preview"]) shot.preview = r.boolean(n["preview"], "render.preview");
-    if (std::string why = frameOverBudget(shot.width, shot.height, shot.spp); !why.empty())
-      r.fail(n, why.find(" spp ") != std::string::npos ? "render.spp" : "render.width", why);
+    if (std::string why = framePixelsOverBudget(shot.width, shot.height); !why.empty())
+      r.fail(n, "render.width", why);
+    if (std::string why = frameSamplesOverBudget(shot.width, shot.height, shot.spp); !why.empty())
+      r.fail(n, "render.spp", why);
   }
   if (root["compare"]) {
     readCompare(r, root["compare"], &shot);
