@@ -76,13 +76,12 @@ std::string makePath(const std::string& p) {
 
 std::string makeRecipe(const std::string& shellLine) { return ninjaValue(shellLine); }
 
-std::string sbatchValue(const std::string& v) {
-  std::string s;
-  for (char c : v) {
-    if (c == ' ' || c == '"' || c == '\\' || c == '#' || c == '\'') s += '\\';
-    s += c;
-  }
-  return s;
+std::string unsbatchableValue(const std::string& value) {
+  if (std::string why = unplannableWord(value); !why.empty()) return why;
+  if (value.find('"') != std::string::npos) return "holds '\"', which an #SBATCH line cannot quote";
+  return "";
 }
+
+std::string sbatchValue(const std::string& v) { return "\"" + v + "\""; }
 
 }  // namespace charmix

@@ -36,8 +36,11 @@ std::string ninjaValue(const std::string& value);
 std::string makePath(const std::string& path);
 /// A shell line as a make recipe line: `$` doubled (make expands recipes before the shell).
 std::string makeRecipe(const std::string& shellLine);
-/// An `#SBATCH --option=VALUE` value: space, quotes, `\` and `#` escaped with a backslash
-/// (sbatch splits these lines at spaces, reads quotes and backslashes, and ends them at `#`).
+/// Why `value` cannot be an `#SBATCH --option=VALUE` value (a control character or a `"`),
+/// or empty when it can.
+std::string unsbatchableValue(const std::string& value);
+/// An `#SBATCH --option=VALUE` value, in double quotes: sbatch splits these lines at spaces
+/// and ends them at `#` outside quotes, and does not read backslash escapes.
 std::string sbatchValue(const std::string& value);
 
 }  // namespace charmix

@@ -83,9 +83,9 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
                       visibleText(ss.runDir) + "'");
   // The run folder reaches every script's #SBATCH lines and, through --output, Slurm's
   // file-name patterns ('%' there is a pattern).
-  if (std::string why = unplannablePath(ss.runDir); !why.empty())
-    throw ConfigError("slurm: the run folder '" + visibleText(ss.runDir) + "' " + why);
-  if (std::string why = unplannableWord(ss.partition); !why.empty())
+  for (const std::string& why : {unplannablePath(ss.runDir), unsbatchableValue(ss.runDir)})
+    if (!why.empty()) throw ConfigError("slurm: the run folder '" + visibleText(ss.runDir) + "' " + why);
+  if (std::string why = unsbatchableValue(ss.partition); !why.empty())
     throw ConfigError("--partition: " + why);
   SlurmPlan sp;
   sp.dir = g.buildDir + "/slurm";

@@ -123,9 +123,13 @@ TEST_F(HostileShot, EveryStringIsRefusedAtPlanningOrReachesTheStagesIntact) {
       const bool path = place != Place::Clip;
       // '$' is refused in the output pattern, and a second run of '#' there is a second
       // frame number.
+      // and the working folder sits in the job scripts' #SBATCH lines, where sbatch reads
+      // double quotes but no escape for one.
+      const bool slurmRefused = place == Place::WorkingFolder && !pl.refusedInPath &&
+                                pl.text.find('"') != std::string::npos;
       const bool expectRefused =
-          path ? pl.refusedInPath || (place == Place::Output &&
-                                      pl.text.find_first_of("$#") != std::string::npos)
+          path ? pl.refusedInPath || slurmRefused ||
+                     (place == Place::Output && pl.text.find_first_of("$#") != std::string::npos)
                : pl.refusedInWord;
       Plan p;
       SlurmPlan sp;
@@ -147,7 +151,10 @@ TEST_F(HostileShot, EveryStringIsRefusedAtPlanningOrReachesTheStagesIntact) {
                           : place == Place::Output   ? "output"
                           : place == Place::Clip     ? "animation.clip"
                                                      : "source";
-        EXPECT_NE(error.find(std::string(": ") + key + " (line "), std::string::npos) << error;
+        if (slurmRefused)
+          EXPECT_NE(error.find("slurm: the run folder"), std::string::npos) << error;
+        else
+          EXPECT_NE(error.find(std::string(": ") + key + " (line "), std::string::npos) << error;
         EXPECT_FALSE(fs::exists(run + "/build")) << "a refused shot wrote its plan";
         continue;
       }
@@ -185,20 +192,20 @@ TEST_F(HostileShot, EveryStringIsRefusedAtPlanningOrReachesTheStagesIntact) {
         std::string calls = "\n" + readText(dir.file("calls.log"));
         EXPECT_NE(calls.find("\n" + word + "\n"), std::string::npos) << calls;
       }
-      // The generated text: in the job scripts' #SBATCH lines no space is left bare (sbatch
-      // splits them at spaces), and the working folder's line is escaped.
+      // The generated text: every #SBATCH value is in double quotes (sbatch splits these
+      // lines at spaces and ends them at '#' outside quotes), the working folder's whole.
       for (const SlurmJob& j : sp.jobs) {
         std::istringstream in(j.script);
         std::string line;
         while (std::getline(in, line))
-          if (line.rfind("#SBATCH ", 0) == 0)
-            for (size_t i = 8; i < line.size(); ++i)
-              if (line[i] == ' ') EXPECT_EQ(line[i - 1], '\\') << line;
+          if (line.rfind("#SBATCH --", 0) == 0 && line.find('=') != std::string::npos &&
+              line.rfind("#SBATCH --array", 0) != 0 && line.rfind("#SBATCH --cpus", 0) != 0 &&
+              line.rfind("#SBATCH --kill", 0) != 0 && line.rfind("#SBATCH --ntasks", 0) != 0)
+            EXPECT_TRUE(line[line.find('=') + 1] == '"' && line.back() == '"') << line;
       }
       const bool spaces = std::string(pl.name) == "spaces";
-      if (place == Place::WorkingFolder && spaces)
-        EXPECT_NE(sp.jobs[0].script.find("#SBATCH --chdir=" + dir.path() + "/wa\\ b\\ \\ c"),
-                  std::string::npos)
+      if (place == Place::WorkingFolder)
+        EXPECT_NE(sp.jobs[0].script.find("#SBATCH --chdir=\"" + run + "\"\n"), std::string::npos)
             << sp.jobs[0].script;
       // In build.ninja and the Makefile the payload's spaces are escaped on the build lines.
       if (place == Place::SourceFile && spaces) {

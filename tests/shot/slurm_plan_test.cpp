@@ -61,9 +61,9 @@ TEST_F(SlurmPlanTest, OneJobPerCharacterAndPairStepAndOneArrayForTheFrames) {
   EXPECT_EQ(frames.arrayTasks, 5);
   EXPECT_NE(frames.script.find("#SBATCH --array=0-4\n"), std::string::npos);
   EXPECT_NE(frames.script.find("frame=$((3 + SLURM_ARRAY_TASK_ID))"), std::string::npos);
-  EXPECT_NE(frames.script.find("#SBATCH --chdir=" + dir.path() + "\n"), std::string::npos);
+  EXPECT_NE(frames.script.find("#SBATCH --chdir=\"" + dir.path() + "\"\n"), std::string::npos);
   EXPECT_NE(
-      frames.script.find("#SBATCH --output=" + dir.path() + "/build/p/slurm/logs/frames.%A_%a.out"),
+      frames.script.find("#SBATCH --output=\"" + dir.path() + "/build/p/slurm/logs/frames.%A_%a.out\""),
       std::string::npos);
   for (const SlurmJob& j : p.jobs) EXPECT_EQ(j.arrayTasks > 0, j.name == "frames") << j.name;
 }
