@@ -12,9 +12,9 @@ file(GLOB _core CONFIGURE_DEPENDS ${_src}/core/*.cpp)
 add_library(charmix_fuzz_readers STATIC ${_core}
   ${_src}/io/file_bytes.cpp ${_src}/io/json_fields.cpp ${_src}/io/gltf_reader.cpp
   ${_src}/io/rignet_reader.cpp ${_src}/io/rig_json.cpp ${_src}/io/correspondence_json.cpp
-  ${_src}/io/unified_json.cpp ${_src}/io/pose_json.cpp
+  ${_src}/io/unified_json.cpp ${_src}/io/pose_json.cpp ${_src}/io/vdb_file_id.cpp
   ${_src}/unify/unified_skeleton.cpp
-  ${_src}/shot/shot_file.cpp ${_src}/shot/t_curve.cpp)
+  ${_src}/shot/shot_file.cpp ${_src}/shot/plan_text.cpp ${_src}/shot/t_curve.cpp)
 target_include_directories(charmix_fuzz_readers PUBLIC ${_src})
 target_compile_options(charmix_fuzz_readers PUBLIC
   -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
