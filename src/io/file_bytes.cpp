@@ -55,12 +55,12 @@ std::string randomTag() {
 
 /// Removes the temporaries in `p`'s folder left by writers that were killed (SIGKILL,
 /// power loss): the files ".STEM.tmp.HOST.PID.RANDOM.EXT" written on this machine by a PID
-/// that no longer runs; once per folder and process. A live writer's are kept, and so are every other machine's: their PIDs
-/// say nothing here.
+/// that no longer runs. A live writer's are kept, and so are every other machine's: their
+/// PIDs say nothing here.
 void removeStaleTemps(const std::filesystem::path& p) {
   namespace fs = std::filesystem;
-  // Once per folder and name per process: a planner writing thousands of command stamps
-  // into one folder scanned it once per stamp (quadratic in the frames).
+  // Once per folder and process: a planner writing thousands of command stamps into one
+  // folder scanned it once per stamp (quadratic in the frames).
   fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
   {
     static std::mutex m;
