@@ -32,7 +32,7 @@ void writeImage8(const std::string& path, const Rgb8Image& img) {
   auto onWarning = [](png_structp, png_const_charp) {};
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &failure, onError, onWarning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
-  bool ok = png && info;
+  volatile bool ok = png && info;  // read again after png_longjmp lands in setjmp
   if (ok && setjmp(png_jmpbuf(png))) ok = false;
   if (ok) {
     png_init_io(png, f);

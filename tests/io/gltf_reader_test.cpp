@@ -236,7 +236,7 @@ TEST(GltfReader, BufferUrisMustNameRegularFilesInsideTheModelsFolder) {
 TEST(FileView, RefusesDevicesAndFifos) {
   TempDir dir;
   ASSERT_EQ(::mkfifo(dir.file("fifo").c_str(), 0600), 0);
-  for (const std::string path : {std::string("/dev/zero"), dir.file("fifo")})
+  for (const std::string& path : {std::string("/dev/zero"), dir.file("fifo")})
     EXPECT_THROW(readFileBytes(path), InputError) << path;
 }
 

@@ -197,16 +197,19 @@ TEST_F(HostileShot, EveryStringIsRefusedAtPlanningOrReachesTheStagesIntact) {
       for (const SlurmJob& j : sp.jobs) {
         std::istringstream in(j.script);
         std::string line;
-        while (std::getline(in, line))
+        while (std::getline(in, line)) {
           if (line.rfind("#SBATCH --", 0) == 0 && line.find('=') != std::string::npos &&
               line.rfind("#SBATCH --array", 0) != 0 && line.rfind("#SBATCH --cpus", 0) != 0 &&
-              line.rfind("#SBATCH --kill", 0) != 0 && line.rfind("#SBATCH --ntasks", 0) != 0)
+              line.rfind("#SBATCH --kill", 0) != 0 && line.rfind("#SBATCH --ntasks", 0) != 0) {
             EXPECT_TRUE(line[line.find('=') + 1] == '"' && line.back() == '"') << line;
+          }
+        }
       }
       const bool spaces = std::string(pl.name) == "spaces";
-      if (place == Place::WorkingFolder)
+      if (place == Place::WorkingFolder) {
         EXPECT_NE(sp.jobs[0].script.find("#SBATCH --chdir=\"" + run + "\"\n"), std::string::npos)
             << sp.jobs[0].script;
+      }
       // In build.ninja and the Makefile the payload's spaces are escaped on the build lines.
       if (place == Place::SourceFile && spaces) {
         EXPECT_NE(p.ninja.find("a$ b$ $ c&&touch$ PWNED.glb"), std::string::npos) << p.ninja;
