@@ -57,34 +57,45 @@ std::vector<Vec3> outerSkinned(const Character& ch, const std::vector<Mat4>& pos
   return out;
 }
 
+/// Both characters' parts.vdb beside their rig.json.
+void voxelizeBoth(const testing::SegmentedPair& p) {
+  for (const std::string& rig : {p.sourceRig, p.targetRig}) {
+    VoxelizeSettings v;
+    v.rigPath = rig;
+    v.outputPath = v.rigPath.substr(0, v.rigPath.size() - 8) + "parts.vdb";
+    v.force = true;
+    runVoxelize(v);
+  }
+}
+
+/// The pair's unified skeleton at t, posed by `clip` at `frame` (files u.json, p.json).
+PoseFile poseOn(testing::SegmentedPair& p, double t, const char* clip, int frame, PoseSettings* used) {
+  UnifySettings us;
+  us.correspondencePath = p.correspondence;
+  us.t = t;
+  us.outputPath = p.dir.file("u.json");
+  us.force = true;
+  runUnify(us);
+  PoseSettings& ps = *used;
+  ps.unifiedPath = us.outputPath;
+  ps.clip = clip;
+  ps.frame = frame;
+  ps.outputPath = p.dir.file("p.json");
+  ps.force = true;
+  return runPose(ps);
+}
+
 TEST(BlendModes, PosedEndpointsFollowTheSkinnedCharacters) {
   std::map<std::string, std::vector<double>> worst;  // mode -> p95 per case and end
   for (const PosedCase& c : kCases) {
     // Owned here: each case's folder is removed when the case is done.
     std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(c.source, c.target);
-    for (const std::string& rig : {p->sourceRig, p->targetRig}) {
-      VoxelizeSettings v;
-      v.rigPath = rig;
-      v.outputPath = v.rigPath.substr(0, v.rigPath.size() - 8) + "parts.vdb";
-      v.force = true;
-      runVoxelize(v);
-    }
+    voxelizeBoth(*p);
     Character src = loadCharacter(readRigJson(p->sourceRig).source.file);
     Character dst = loadCharacter(readRigJson(p->targetRig).source.file);
     for (double t : {0.0, 1.0}) {
-      UnifySettings us;
-      us.correspondencePath = p->correspondence;
-      us.t = t;
-      us.outputPath = p->dir.file("u.json");
-      us.force = true;
-      runUnify(us);
       PoseSettings ps;
-      ps.unifiedPath = us.outputPath;
-      ps.clip = c.clip;
-      ps.frame = c.frame;
-      ps.outputPath = p->dir.file("p.json");
-      ps.force = true;
-      PoseFile pose = runPose(ps);
+      PoseFile pose = poseOn(*p, t, c.clip, c.frame, &ps);
       std::vector<Vec3> ref = t == 0 ? outerSkinned(src, pose.source.world) : outerSkinned(dst, pose.target.world);
       for (const char* mode : {"rigid", "advect", "revoxelize"}) {
         BlendSettings bs;
@@ -135,27 +146,10 @@ TEST(BlendModes, RevoxelizedEndpointsAreTheSkinnedCharacters) {
   };
   for (const Case& c : cases) {
     std::unique_ptr<testing::SegmentedPair> p = testing::makeSegmentedPair(c.source, c.target);
-    for (const std::string& rig : {p->sourceRig, p->targetRig}) {
-      VoxelizeSettings v;
-      v.rigPath = rig;
-      v.outputPath = v.rigPath.substr(0, v.rigPath.size() - 8) + "parts.vdb";
-      v.force = true;
-      runVoxelize(v);
-    }
+    voxelizeBoth(*p);
     const bool atSource = std::string(c.clip).rfind("source:", 0) == 0;
-    UnifySettings us;
-    us.correspondencePath = p->correspondence;
-    us.t = 0.5;
-    us.outputPath = p->dir.file("u.json");
-    us.force = true;
-    runUnify(us);
     PoseSettings ps;
-    ps.unifiedPath = us.outputPath;
-    ps.clip = c.clip;
-    ps.frame = c.frame;
-    ps.outputPath = p->dir.file("p.json");
-    ps.force = true;
-    runPose(ps);
+    poseOn(*p, 0.5, c.clip, c.frame, &ps);
     BlendSettings bs;
     bs.posePath = ps.outputPath;
     bs.t = atSource ? 0 : 1;
