@@ -29,14 +29,16 @@ int main(int argc, char** argv) {
     CommandLine cli(
         "charmix-render",
         "Renders a level set (.vdb: grid 'surface' or the first level set) or a mesh (.ply,\n"
-        "optionally labelled by part) to a multi-channel EXR: RGBA (premultiplied), Z, N.x N.y\n"
-        "N.z, partid, shadow. Settings come from --config YAML, then these flags override.\n"
+        "optionally labelled by part) to a multi-part EXR (beauty RGBA, depth, normal, shadow,\n"
+        "partid, CryptoBone Cryptomatte; docs/exr.md) and its plain RGBA copy NAME.rgba.exr.\n"
+        "Settings come from --config YAML, then these flags override.\n"
         "Without a camera the character is framed automatically.",
         {"INPUT"},
         {{"output", "FRAME.exr", "", "output EXR (required); '####' becomes the frame number"},
          {"config", "YAML", "", "camera, lights, image and material (see scene_config.h)"},
          {"report", "JSON", "", "also write inputs, settings, timings and counts"},
          {"preview", "PNG", "", "also write an sRGB preview composited over a backdrop"},
+         {"bones", "JSON", "", "unified.json or rig.json: bone names of the part labels (Cryptomatte)"},
          {"width", "N", "960", "image width, pixels"},
          {"height", "N", "540", "image height, pixels"},
          {"spp", "N", "16", "samples per pixel (4, 16, 64 stratify best)"},
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
     s.output = cli.value("output");
     s.preview = cli.value("preview");
     s.report = cli.value("report");
+    s.bones = cli.value("bones");
     RenderOptions& o = s.options;
     if (cli.given("width")) o.width = cli.integer("width", 1, 16384);
     if (cli.given("height")) o.height = cli.integer("height", 1, 16384);

@@ -1,22 +1,8 @@
 /// @file exr_file.h
-/// @brief The one multi-channel EXR frame format charmix writes (and reads back for tests
-/// and tools), through OpenEXR.
-///
-/// Channels (all width * height, rows top to bottom):
-///   R G B A   half, linear, premultiplied by A; A is the character's coverage only
-///   Z         float, distance from the camera centre along the ray, world units;
-///             +infinity where A == 0
-///   N.x N.y N.z  half, world-space unit surface normal; 0 where A == 0
-///   partid    float holding an integer: the part (bone index) seen, -1 where A == 0 or
-///             the surface has no labels
-///   shadow    half, ground shadow-catcher: the fraction of sun and sky light the character
-///             takes from the ground plane in this pixel, premultiplied by the ground's
-///             coverage (composite as `rgb + (1 - A) * backdrop * (1 - shadow)`)
-/// ZIP compression. Header attributes: `worldToCamera` and `worldToNDC` (OpenEXR standard
-/// attributes, Imath row-vector convention, camera space left-handed: +x right, +y up,
-/// +z viewing direction; NDC (0,0) top-left, (1,1) bottom-right after the divide),
-/// `charmix:frame` (int), `charmix:t` (float), `charmix:source`, `charmix:target`,
-/// `charmix:version` (strings), `Software`.
+/// @brief The EXR frames charmix writes (and reads back for tests and tools), through
+/// OpenEXR: per frame a multi-part file holding the beauty and every pass, and a plain
+/// RGBA copy of the beauty beside it. Layers, spaces, units and the Cryptomatte of the
+/// parts are described in docs/exr.md.
 #pragma once
 
 #include <string>
@@ -26,13 +12,24 @@
 
 namespace charmix {
 
+/// Cryptomatte ranks kept per pixel (the specification's suggested default: 3 layers).
+inline constexpr int kPartRanks = 6;
+/// The Cryptomatte layer of the parts (its channels are kPartLayer + "00.R" ...).
+inline constexpr const char* kPartLayer = "CryptoBone";
+
 struct ExrFrame {
   int width = 0, height = 0;
-  std::vector<float> rgba;    ///< width * height * 4
-  std::vector<float> depth;   ///< width * height (channel Z)
-  std::vector<float> normal;  ///< width * height * 3 (channels N.x N.y N.z)
-  std::vector<float> partId;  ///< width * height (channel partid)
-  std::vector<float> shadow;  ///< width * height (channel shadow)
+  std::vector<float> rgba;    ///< width * height * 4, linear, premultiplied by A
+  std::vector<float> depth;   ///< width * height: camera-space depth (depth.Z), +inf if none
+  std::vector<float> normal;  ///< width * height * 3: world-space unit normal (normal.X/Y/Z)
+  std::vector<float> partId;  ///< width * height: part index of the nearest hit, -1 if none
+  std::vector<float> shadow;  ///< width * height: ground shadow catcher (shadow.Y)
+  /// width * height * kPartRanks * 2: (part index, coverage) by decreasing coverage;
+  /// unused ranks are (-1, 0). Written as Cryptomatte ids of partNames.
+  std::vector<float> partCoverage;
+  /// Name of each part index (the unified bone names); a missing or empty name is
+  /// written as "part<index>".
+  std::vector<std::string> partNames;
   Mat4 worldToCamera;         ///< column-vector convention (p_cam = M * p_world)
   Mat4 worldToNdc;            ///< column-vector, homogeneous: divide x, y by w
   int frame = 0;
@@ -40,15 +37,22 @@ struct ExrFrame {
   std::string source, target, version;
 };
 
-/// The channel names in the order `writeExr` lays them out.
+/// The name under which part `index` appears in the Cryptomatte manifest.
+std::string exrPartName(const ExrFrame& frame, int index);
+
+/// The full channel names of the multi-part file, part by part in file order.
 const std::vector<std::string>& exrChannelNames();
 
-/// Writes atomically: a temporary `.exr` sibling, renamed into place once closed.
-/// @throws IoError naming `path` (exit 4); nothing is left behind on failure.
+/// The plain RGBA copy written beside `path`: `NAME.exr` -> `NAME.rgba.exr`.
+std::string exrRgbaPath(const std::string& path);
+
+/// Writes `path` (multi-part: beauty and passes) and exrRgbaPath(path) (beauty only),
+/// each atomically: a temporary sibling, renamed into place once closed.
+/// @throws IoError naming the file (exit 4); nothing is left behind on failure.
 void writeExr(const std::string& path, const ExrFrame& frame);
 
-/// Reads a frame written by writeExr. @throws InputError naming the file and the
-/// missing channel.
+/// Reads a multi-part frame written by writeExr. @throws InputError naming the file and
+/// the missing channel or attribute.
 ExrFrame readExr(const std::string& path);
 
 }  // namespace charmix

@@ -5,6 +5,7 @@ find_package(yaml-cpp CONFIG REQUIRED)
 target_sources(charmix PRIVATE
   camera.cpp
   level_set_mesh.cpp
+  part_names.cpp
   ray_scene.cpp
   render_mesh.cpp
   render_stage.cpp

@@ -14,6 +14,7 @@
 #include "io/file_bytes.h"
 #include "io/image_file.h"
 #include "render/camera.h"
+#include "render/part_names.h"
 #include "render/render_mesh.h"
 #include "render/renderer.h"
 
@@ -131,6 +132,8 @@ RenderResult runRender(const RenderSettings& s) {
   }
   if (!s.report.empty()) checkWritableFolder(s.report);
 
+  std::vector<std::string> partNames;
+  if (!s.bones.empty()) partNames = readPartNames(s.bones);
   RenderMesh mesh = loadRenderMesh(s.input);
   result.triangles = static_cast<int>(mesh.triangles.size());
   Camera camera = placeCamera(s.camera, mesh, s);
@@ -148,6 +151,8 @@ RenderResult runRender(const RenderSettings& s) {
   f.normal = std::move(img.normal);
   f.partId = std::move(img.partId);
   f.shadow = std::move(img.shadow);
+  f.partCoverage = std::move(img.partCoverage);
+  f.partNames = std::move(partNames);
   f.worldToCamera = worldToCamera(camera);
   f.worldToNdc = worldToNdc(camera, img.width, img.height);
   f.frame = s.frame;

@@ -27,6 +27,7 @@ struct RenderSettings {
   std::string output;   ///< .exr; a run of '#' is replaced by the zero-padded frame number
   std::string preview;  ///< optional .png: the frame composited over a backdrop, sRGB
   std::string report;   ///< optional .json: inputs, settings, timings and counts
+  std::string bones;    ///< optional unified.json or rig.json naming the input's part labels
   CameraSpec camera;
   Lighting lighting;
   RenderOptions options;

@@ -158,6 +158,8 @@ class FrameRenderer {
     img.normal.assign(n * 3, 0.f);
     img.partId.assign(n, -1.f);
     img.shadow.assign(n, 0.f);
+    img.partCoverage.assign(n * 2 * kPartRanks, 0.f);
+    for (size_t i = 0; i < img.partCoverage.size(); i += 2) img.partCoverage[i] = -1.f;
     const int ts = std::max(1, opt_.tileSize);
     const int tilesX = (img.width + ts - 1) / ts, tilesY = (img.height + ts - 1) / ts;
     std::atomic<uint64_t> rays{0}, traced{0};
@@ -193,10 +195,15 @@ class FrameRenderer {
     std::vector<Ray> streamRays;  // the primary rays sent to Embree ...
     std::vector<Hit> streamHits;  // ... their hits ...
     std::vector<int> primarySlot;  // ... and the sample each came from
+    std::vector<int> labels;       // the part each labelled character sample hit
+    std::vector<std::pair<int, int>> counts;  // (samples, part) per part seen
     explicit Scratch(int spp)
         : primary(spp), secondary(2 * spp), hits(spp), blocked(new bool[2 * spp]), state(spp),
           sunOrder(spp), skyOrder(spp), slot(2 * spp), streamRays(spp), streamHits(spp),
-          primarySlot(spp) {}
+          primarySlot(spp) {
+      labels.reserve(spp);
+      counts.reserve(spp);
+    }
   };
 
   Vec3 albedo(int label) const {
@@ -246,6 +253,7 @@ class FrameRenderer {
     for (int k = 0; k < np; ++k) s.hits[s.primarySlot[k]] = s.streamHits[k];
 
     int nearest = -1, hitsCount = 0;
+    s.labels.clear();
     for (int i = 0; i < spp; ++i) {
       const Ray& r = s.primary[i];
       Vec3 d{r.dir[0], r.dir[1], r.dir[2]};
@@ -263,7 +271,9 @@ class FrameRenderer {
         // Seen from behind (open meshes, inverted winding): shade the side we look at.
         if (dot(ng, d) > 0) ng = -ng, n = -n;
         p += ng * epsilon_;
-        st.albedo = albedo(label(tri, h.u, h.v));
+        const int part = label(tri, h.u, h.v);
+        st.albedo = albedo(part);
+        if (part >= 0) s.labels.push_back(part);
       } else if (light_.ground && d.y < 0 && eye.y > groundY_) {
         st.kind = SampleState::Ground;
         p = eye + d * ((groundY_ - eye.y) / d.y);
@@ -333,15 +343,38 @@ class FrameRenderer {
       const Hit& h = s.hits[nearest];
       const auto& tri = mesh_.triangles[h.prim];
       Vec3 n = shadingNormal(tri, h.u, h.v, geometricNormal(tri));
-      img.depth[idx] = h.t;  // primary directions are unit: t is the camera distance
+      // Camera-space depth: the unit ray's distance t projected on the viewing axis.
+      const Ray& r = s.primary[nearest];
+      img.depth[idx] = float(h.t * dot(Vec3{r.dir[0], r.dir[1], r.dir[2]}, view_.forward));
       img.normal[idx * 3 + 0] = float(n.x);
       img.normal[idx * 3 + 1] = float(n.y);
       img.normal[idx * 3 + 2] = float(n.z);
       img.partId[idx] = float(mesh_.labels.empty() ? -1 : label(tri, h.u, h.v));
     }
+    rankParts(s, &img.partCoverage[idx * 2 * kPartRanks]);
         uint64_t queries = 0;
     for (int i = 0; i < spp; ++i) queries += s.state[i].kind != SampleState::Miss ? 2 : 0;
     return {uint64_t(spp) + queries, uint64_t(np) + uint64_t(m)};
+  }
+
+  // Cryptomatte's ranking filter with the box filter of the beauty: each part's share of
+  // the pixel's samples, largest first (ties to the lower index, so frames are repeatable).
+  void rankParts(Scratch& s, float* out) const {
+    if (s.labels.empty()) return;
+    std::sort(s.labels.begin(), s.labels.end());
+    s.counts.clear();
+    for (size_t i = 0; i < s.labels.size();) {
+      size_t j = i;
+      while (j < s.labels.size() && s.labels[j] == s.labels[i]) ++j;
+      s.counts.push_back({-int(j - i), s.labels[i]});
+      i = j;
+    }
+    std::sort(s.counts.begin(), s.counts.end());
+    const int ranks = std::min<int>(kPartRanks, int(s.counts.size()));
+    for (int k = 0; k < ranks; ++k) {
+      out[2 * k] = float(s.counts[k].second);
+      out[2 * k + 1] = float(double(-s.counts[k].first) / opt_.samplesPerPixel);
+    }
   }
 
   // Slab test of a ray against the mesh's box (padded): false only when it surely misses.

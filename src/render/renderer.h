@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "io/exr_file.h"
 #include "render/camera.h"
 #include "render/render_mesh.h"
 #include "render/render_options.h"
@@ -19,10 +20,13 @@ struct RenderedImage {
   int width = 0, height = 0;
   std::vector<float> rgba;    ///< linear RGB premultiplied by A; A = fraction of primary
                               ///< samples that hit the character (0 exactly off-silhouette)
-  std::vector<float> depth;   ///< camera distance of the nearest hit sample; +inf if none
+  std::vector<float> depth;   ///< camera-space depth of the nearest hit sample; +inf if none
   std::vector<float> normal;  ///< world unit normal of that nearest hit; 0 if none
   std::vector<float> partId;  ///< its part label, -1 if none or unlabelled
   std::vector<float> shadow;  ///< ground shadow-catcher (see io/exr_file.h)
+  /// Per pixel kPartRanks (part, coverage) pairs, largest coverage first, (-1, 0) unused:
+  /// coverage is the share of the pixel's samples that hit the part.
+  std::vector<float> partCoverage;
   uint64_t rays = 0;          ///< ray queries: primary plus one sun and one sky per hit
   uint64_t tracedRays = 0;    ///< those sent to Embree (the rest missed the mesh's box)
 };

@@ -3,6 +3,7 @@ charmix_test(render_tests
   renderer_test.cpp
   level_set_test.cpp
   exr_file_test.cpp
+  cryptomatte_test.cpp
   stage_test.cpp
   golden_test.cpp
   scene_config_test.cpp
