@@ -24,10 +24,10 @@ for n in list(tree.nodes):
     tree.nodes.remove(n)
 
 layered = bpy.data.images.load(frame)
+node = tree.nodes.new("CompositorNodeImage")
+node.image = layered  # reads the file: the type is known from here on
 if layered.type != "MULTILAYER":
     fail("%s loads as %s, not MULTILAYER" % (frame, layered.type))
-node = tree.nodes.new("CompositorNodeImage")
-node.image = layered
 outputs = [o.name for o in node.outputs if o.enabled]
 print("check: compositor passes " + ",".join(outputs))
 for want in ["Combined", "Alpha", "depth", "normal", "shadow", "partid", "CryptoBone00", "CryptoBone01", "CryptoBone02"]:
@@ -50,7 +50,10 @@ if plain.type != "IMAGE" or plain.size[0] == 0:
     fail("%s does not load as a plain image" % rgba)
 w, h = plain.size
 px = plain.pixels[:]
-print("check: plain %dx%d first pixel %s" % (w, h, ",".join("%.4f" % v for v in px[:4])))
+print("check: plain %dx%d" % (w, h))
+for x, y in [(0, 0), (w // 2, 0), (w - 10, 0)]:  # Blender's rows run bottom to top
+    i = 4 * (y * w + x)
+    print("check: pixel %d,%d = %s" % (x, y, ",".join("%.4f" % v for v in px[i:i + 4])))
 
 # The compositor: the matte of BONE, written as a PNG.
 scene.render.resolution_x, scene.render.resolution_y = w, h
@@ -63,7 +66,7 @@ scene.render.filepath = out_dir + "/matte.png"
 scene.frame_start = scene.frame_end = scene.frame_current = 1
 bpy.ops.render.render(write_still=True)
 matte = bpy.data.images.load(out_dir + "/matte.png").pixels[:]
-covered = sum(1 for i in range(0, len(matte), 4) if matte[i] > 0.5)
+covered = sum(1 for i in range(0, len(matte), 4) if matte[i] > 0.01)
 print("check: matte of %s covers %d pixels" % (bone, covered))
 if covered == 0:
     fail("the Cryptomatte matte of %s is empty" % bone)

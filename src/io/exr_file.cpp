@@ -131,7 +131,12 @@ Imf::FrameBuffer frameBufferFor(const std::string& part, const ExrFrame& f, Slic
     if (part != c.part) continue;
     const std::vector<float>& v = f.*c.buffer;
     if (c.buffer == &ExrFrame::partCoverage) {
-      std::vector<float>& out = keep.floats.emplace_back(n);
+      std::vector<float>& out = keep.floats.emplace_back(n, 0.f);
+      if (v.empty()) {  // no parts: every id 0 ("no object"), every coverage 0
+        fb.insert(c.name, Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(out.data()), sizeof(float),
+                                     sizeof(float) * size_t(f.width)));
+        continue;
+      }
       const bool isId = c.offset % 2 == 0;
       for (size_t i = 0; i < n; ++i) {
         const float x = v[i * c.stride + c.offset];
@@ -232,7 +237,7 @@ void writeExr(const std::string& path, const ExrFrame& f) {
   const size_t n = size_t(f.width) * size_t(f.height);
   if (f.width <= 0 || f.height <= 0 || f.rgba.size() != n * 4 || f.depth.size() != n ||
       f.normal.size() != n * 3 || f.partId.size() != n || f.shadow.size() != n ||
-      f.partCoverage.size() != n * kCoverageStride)
+      (!f.partCoverage.empty() && f.partCoverage.size() != n * kCoverageStride))
     throw IoError(path, "internal: frame buffers do not match the image size");
   const std::string rgba = exrRgbaPath(path);
   writeRgba(rgba, f);

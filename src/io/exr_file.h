@@ -25,7 +25,8 @@ struct ExrFrame {
   std::vector<float> partId;  ///< width * height: part index of the nearest hit, -1 if none
   std::vector<float> shadow;  ///< width * height: ground shadow catcher (shadow.Y)
   /// width * height * kPartRanks * 2: (part index, coverage) by decreasing coverage;
-  /// unused ranks are (-1, 0). Written as Cryptomatte ids of partNames.
+  /// unused ranks are (-1, 0). Written as Cryptomatte ids of partNames; empty when the
+  /// frame has no parts (written as id 0, coverage 0 everywhere).
   std::vector<float> partCoverage;
   /// Name of each part index (the unified bone names); a missing or empty name is
   /// written as "part<index>".

@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -137,7 +138,7 @@ TEST(ExrFile, CryptomatteManifestDecodesTheIds) {
   std::map<uint32_t, std::string> byBits;
   for (auto& [name, hex] : manifest.items()) byBits[uint32_t(std::stoul(hex.get<std::string>(), nullptr, 16))] = name;
   std::vector<float> px(size_t(spec.width) * spec.height * spec.nchannels);
-  ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
+  ASSERT_TRUE(in->read_image(5, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()));
   std::map<std::string, double> coverage;
   for (size_t i = 0; i < px.size(); i += 2) {
     if (px[i] == 0) {
@@ -175,13 +176,16 @@ TEST(ExrFile, ExrheaderAndOiiotoolListTheChannels) {
     EXPECT_NE(out.find(needle), std::string::npos) << needle << "\n" << out;
   for (const char* stale : {"partid,", " Z,", "N.x"}) EXPECT_EQ(out.find(stale), std::string::npos) << stale;
   ASSERT_EQ(testing::runCommand("oiiotool --info -v -a '" + dir.file("f.exr") + "'", &out, &err), 0) << err;
-  for (const char* needle : {"R (half)", "A (half)", "depth.Z (float)", "partid.X (float)", "normal.X (half)",
-                             "CryptoBone00.R (float)", "compression: \"zip\"", "6 subimages"})
+  for (const char* needle : {"6 subimages: 6x3 [h,h,h,h], 6x3 [f], 6x3 [h,h,h], 6x3 [h], 6x3 [f], 6x3 [f,f,f,f,f,f,f,f,f,f,f,f]",
+                             "channel list: R, G, B, A\n", "channel list: depth.Z\n",
+                             "channel list: normal.X, normal.Y, normal.Z\n", "channel list: shadow.Y\n",
+                             "channel list: partid.X\n", "channel list: CryptoBone00.R, CryptoBone00.G",
+                             "CryptoBone02.B, CryptoBone02.A\n", "compression: \"zip\"", "cryptomatte/"})
     EXPECT_NE(out.find(needle), std::string::npos) << needle << "\n" << out;
   // oiiotool's statistics of the beauty: alpha is 0 in the left third, up to 1 elsewhere.
   ASSERT_EQ(testing::runCommand("oiiotool --stats '" + dir.file("f.exr") + "'", &out, &err), 0) << err;
-  EXPECT_NE(out.find("Min: 0.000 0.000 0.000 0.000"), std::string::npos) << out;
-  EXPECT_NE(out.find("Max: 0.250 0.500 0.125 1.000"), std::string::npos) << out;
+  EXPECT_NE(out.find("Min: 0.000000 0.000000 0.000000 0.000000"), std::string::npos) << out;
+  EXPECT_NE(out.find("Max: 0.250000 0.500000 0.125000 1.000000"), std::string::npos) << out;
 }
 
 // ffmpeg reads the first part (and the plain copy) as an ordinary RGBA image: no
@@ -216,13 +220,23 @@ TEST(ExrFile, BlenderReadsPassesCryptomatteAndSequencerStrip) {
                                            "' '" + dir.path() + "' Spine",
                                        &out, &err);
   ASSERT_EQ(code, 0) << out << err;
+  for (size_t at = out.find("check:"); at != std::string::npos; at = out.find("check:", at + 1))
+    std::printf("[ blender ] %s\n", out.substr(at, out.find('\n', at) - at).c_str());
   EXPECT_NE(out.find("check: ok"), std::string::npos) << out;
   for (const char* bad : {"unknown channel token", "can't process", "Error"})
     EXPECT_EQ((out + err).find(bad), std::string::npos) << bad << "\n" << out << err;
-  // Blender's rows run bottom to top: its first pixel is (0, 29), covered-free left third.
-  EXPECT_NE(out.find("first pixel 0.0000,0.0000,0.0000,0.0000"), std::string::npos) << out;
-  // Spine covers the right third (20 x 30 pixels) at 3/4 of alpha >= 0.5 each.
-  EXPECT_NE(out.find("matte of Spine covers"), std::string::npos) << out;
+  // The plain copy's pixels as written, premultiplied (Blender's rows run bottom to top).
+  const ExrFrame f = sampleFrame(60, 30);
+  for (int x : {0, 30, 50}) {
+    const float* p = &f.rgba[4 * (size_t(29) * 60 + x)];
+    char want[96];
+    std::snprintf(want, sizeof want, "pixel %d,0 = %.4f,%.4f,%.4f,%.4f", x, p[0], p[1], p[2], p[3]);
+    EXPECT_NE(out.find(want), std::string::npos) << want << "\n" << out;
+  }
+  // Spine covers the right third (20 x 30 pixels) and nothing else; the strip shows the
+  // covered two thirds (40 x 30).
+  EXPECT_NE(out.find("matte of Spine covers 600 pixels"), std::string::npos) << out;
+  EXPECT_NE(out.find("sequencer strip 60x30, 1200 non-black pixels"), std::string::npos) << out;
 }
 
 TEST(ExrFile, FailedWriteLeavesNothingBehind) {

@@ -212,3 +212,52 @@ TEST(Renderer, GroundCatchesTheShadowBelowAndStaysLitFarAway) {
 
 }  // namespace
 }  // namespace charmix
+
+namespace charmix {
+namespace {
+
+// A square facing the camera at distance 3: its camera-space depth is 3 in every pixel,
+// the corners included, where the distance along the ray is longer.
+TEST(Renderer, DepthIsCameraSpaceNotRayDistance) {
+  RenderMesh strips = labelledStrips(0.7, 0, 3);
+  RenderOptions o = smallOptions(4);
+  RenderedImage img = renderImage(strips, frontCamera(3), Lighting{}, o);
+  int covered = 0;
+  double farthestCorner = 0;
+  for (size_t i = 0; i < img.depth.size(); ++i) {
+    if (!std::isfinite(img.depth[i])) continue;
+    ++covered;
+    EXPECT_NEAR(img.depth[i], 3.0, 1e-4) << i;
+    farthestCorner = std::max(farthestCorner, std::abs(double(img.depth[i]) - 3));
+  }
+  EXPECT_GT(covered, 500);
+  // A ray to the square's corner (0.7, 0.7) is sqrt(9 + 0.98) = 3.159 long.
+  EXPECT_LT(farthestCorner, 0.01);
+}
+
+// Cryptomatte's ranking: per pixel the parts' coverages add up to alpha (every hit is
+// labelled), sorted largest first; inside a strip rank 0 is that strip alone.
+TEST(Renderer, PartCoverageRanksEachPartsShareOfTheSamples) {
+  RenderMesh strips = labelledStrips(0.7, 0, 3);
+  RenderOptions o = smallOptions(16);
+  RenderedImage img = renderImage(strips, frontCamera(3), Lighting{}, o);
+  const size_t n = size_t(o.width) * o.height;
+  ASSERT_EQ(img.partCoverage.size(), n * 2 * kPartRanks);
+  int shared = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const float* r = &img.partCoverage[i * 2 * kPartRanks];
+    double sum = 0;
+    for (int k = 0; k < kPartRanks; ++k) {
+      sum += r[2 * k + 1];
+      if (r[2 * k] < 0) EXPECT_EQ(r[2 * k + 1], 0.f);
+      if (k > 0) EXPECT_LE(r[2 * k + 1], r[2 * k - 1]) << i;
+    }
+    EXPECT_NEAR(sum, img.rgba[i * 4 + 3], 1e-6) << i;
+    if (r[2] >= 0) ++shared;
+    if (img.rgba[i * 4 + 3] == 1 && r[2] < 0) EXPECT_EQ(r[0], img.partId[i]) << i;
+  }
+  EXPECT_GT(shared, 0);  // pixels on the seams between strips hold two parts
+}
+
+}  // namespace
+}  // namespace charmix
