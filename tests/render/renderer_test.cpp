@@ -216,23 +216,19 @@ TEST(Renderer, GroundCatchesTheShadowBelowAndStaysLitFarAway) {
 namespace charmix {
 namespace {
 
-// A square facing the camera at distance 3: its camera-space depth is 3 in every pixel,
-// the corners included, where the distance along the ray is longer.
+// A square facing the camera at distance 3 and reaching 0.7 off the axis: its
+// camera-space depth is 3 in every pixel; the distance along the ray to its corners
+// would be sqrt(9 + 0.98) = 3.159.
 TEST(Renderer, DepthIsCameraSpaceNotRayDistance) {
   RenderMesh strips = labelledStrips(0.7, 0, 3);
-  RenderOptions o = smallOptions(4);
-  RenderedImage img = renderImage(strips, frontCamera(3), Lighting{}, o);
+  RenderedImage img = renderImage(strips, frontCamera(3), Lighting{}, smallOptions(4));
   int covered = 0;
-  double farthestCorner = 0;
   for (size_t i = 0; i < img.depth.size(); ++i) {
     if (!std::isfinite(img.depth[i])) continue;
     ++covered;
     EXPECT_NEAR(img.depth[i], 3.0, 1e-4) << i;
-    farthestCorner = std::max(farthestCorner, std::abs(double(img.depth[i]) - 3));
   }
   EXPECT_GT(covered, 500);
-  // A ray to the square's corner (0.7, 0.7) is sqrt(9 + 0.98) = 3.159 long.
-  EXPECT_LT(farthestCorner, 0.01);
 }
 
 // Cryptomatte's ranking: per pixel the parts' coverages add up to alpha (every hit is

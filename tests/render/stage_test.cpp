@@ -2,10 +2,15 @@
 // exit 2 (bad input) or 4 (write failed), and no EXR, not even a temporary one.
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "io/exr_file.h"
+#include "io/rig_json.h"
 #include "testkit/temp_dir.h"
 #include "vdb_fixtures.h"
 
@@ -168,6 +173,38 @@ TEST(RenderScripts, SequenceBecomesAnMp4AndALabelledSheet) {
   EXPECT_NE(out.find(",3"), std::string::npos) << out;
 }
 
+// contact-sheet composites the shadow part as charmix-render's own preview does: one
+// unlabelled tile equals the preview within one 8-bit step, though the shadow darkens the
+// ground (a flat backdrop differed by up to 156 steps in 17 % of the pixels).
+TEST(RenderScripts, ContactSheetCompositesTheShadowPart) {
+  TempDir dir;
+  std::string err;
+  ASSERT_EQ(testing::runCommand(kRender + " '" + kFox + "' -o '" + dir.file("f.exr") + "' --preview '" +
+                                    dir.file("p.png") + "' --width 64 --height 36 --spp 4 --quiet",
+                                nullptr, &err),
+            0)
+      << err;
+  ExrFrame f = readExr(dir.file("f.exr"));
+  EXPECT_GT(*std::max_element(f.shadow.begin(), f.shadow.end()), 0.3f);
+  ASSERT_EQ(testing::runCommand(kScripts + "/contact-sheet --columns 1 --width 64 -l ' ' '" + dir.file("f.exr") +
+                                    "' -o '" + dir.file("sheet.png") + "'",
+                                nullptr, &err),
+            0)
+      << err;
+  auto pixels = [](const std::string& path) {
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path;
+    std::vector<unsigned char> px(size_t(in->spec().image_pixels()) * in->spec().nchannels);
+    EXPECT_TRUE(in->read_image(0, 0, 0, in->spec().nchannels, OIIO::TypeDesc::UINT8, px.data()));
+    return px;
+  };
+  std::vector<unsigned char> sheet = pixels(dir.file("sheet.png")), preview = pixels(dir.file("p.png"));
+  ASSERT_EQ(sheet.size(), preview.size());
+  int worst = 0;
+  for (size_t i = 0; i < sheet.size(); ++i) worst = std::max(worst, std::abs(int(sheet[i]) - int(preview[i])));
+  EXPECT_LE(worst, 1);
+}
+
 TEST(RenderScripts, TurntableOfALevelSet) {
   if (testing::runCommand("command -v ffmpeg", nullptr, nullptr) != 0)
     GTEST_SKIP() << "ffmpeg not installed (scripts/setup installs it)";
@@ -182,6 +219,81 @@ TEST(RenderScripts, TurntableOfALevelSet) {
       << err;
   EXPECT_TRUE(fs::exists(dir.file("tt/turntable.0001.exr")));
   EXPECT_TRUE(fs::exists(dir.file("tt/turntable.mp4")));
+}
+
+}  // namespace
+}  // namespace charmix
+
+namespace charmix {
+namespace {
+
+const std::string kScriptsDir = std::string(CHARMIX_GOLDEN_DIR) + "/../../scripts";
+
+// The fox segmented, its labelled rest mesh rendered with --bones rig.json: the
+// Cryptomatte manifest names exactly the rig's bones, every id in the frame decodes to
+// one of them, and in pixels wholly inside one part the rank-0 id is that part's bone.
+TEST(RenderStage, CryptomatteNamesTheBonesOfTheRig) {
+  TempDir dir;
+  std::string err;
+  ASSERT_EQ(testing::runCommand(std::string(CHARMIX_BIN_DIR) + "/charmix-segment '" +
+                                    std::string(CHARMIX_TEST_DATA) + "/characters/fox/Fox.glb' -o '" +
+                                    dir.file("fox") + "' --no-preview --quiet",
+                                nullptr, &err),
+            0)
+      << err;
+  Outcome o = render("'" + dir.file("fox/rest.ply") + "' -o '" + dir.file("f.exr") + "' --bones '" +
+                     dir.file("fox/rig.json") + "' --width 96 --height 64 --spp 4 --quiet");
+  ASSERT_EQ(o.code, 0) << o.err;
+  ASSERT_TRUE(fs::exists(dir.file("f.rgba.exr")));
+  ExrFrame f = readExr(dir.file("f.exr"));  // ids -> indices through the manifest's names
+  std::vector<std::string> want;
+  for (const Bone& b : readRigJson(dir.file("fox/rig.json")).skeleton.bones) want.push_back(b.name);
+  EXPECT_EQ(f.partNames, want);
+  int inside = 0, agree = 0, covered = 0;
+  for (size_t i = 0; i < f.partId.size(); ++i) {
+    const float* r = &f.partCoverage[i * 2 * kPartRanks];
+    if (f.rgba[i * 4 + 3] > 0) ++covered;
+    if (f.rgba[i * 4 + 3] == 1 && r[1] == 1) {
+      ++inside;
+      agree += r[0] == f.partId[i];
+    }
+  }
+  std::printf("[ crypto ] fox: %zu bones, %d covered pixels, %d inside one part, rank 0 = partid in %d\n",
+              want.size(), covered, inside, agree);
+  EXPECT_GT(inside, covered / 2);
+  EXPECT_EQ(agree, inside);
+
+  // Blender 3.4 headless on the same frame: the Cryptomatte node's matte of the bone
+  // covering most pixels is exactly the pixels where that bone has coverage.
+  if (testing::runCommand("command -v blender", nullptr, nullptr) != 0)
+    GTEST_SKIP() << "blender not installed (scripts/setup installs it)";
+  std::vector<int> pixels(want.size(), 0);
+  for (size_t i = 0; i < f.partId.size(); ++i)
+    for (int k = 0; k < kPartRanks; ++k) {
+      const float* r = &f.partCoverage[(i * kPartRanks + k) * 2];
+      if (r[0] >= 0 && r[1] > 0) ++pixels[size_t(r[0])];
+    }
+  const size_t top = size_t(std::max_element(pixels.begin(), pixels.end()) - pixels.begin());
+  std::string out;
+  ASSERT_EQ(testing::runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + kScriptsDir +
+                                    "/blender-exr-check.py' -- '" + dir.file("f.exr") + "' '" +
+                                    dir.file("f.rgba.exr") + "' '" + dir.path() + "' '" + want[top] + "'",
+                                &out, &err),
+            0)
+      << out << err;
+  std::printf("[ crypto ] Blender: %s covers %d pixels in charmix's decoding\n", want[top].c_str(), pixels[top]);
+  EXPECT_NE(out.find("matte of " + want[top] + " covers " + std::to_string(pixels[top]) + " pixels"),
+            std::string::npos)
+      << out;
+  for (const char* bad : {"unknown channel token", "can't process"})
+    EXPECT_EQ((out + err).find(bad), std::string::npos) << bad << "\n" << out << err;
+}
+
+TEST(RenderStage, RejectsABonesFileThatIsNoRig) {
+  TempDir dir;
+  testing::writeText(dir.file("x.json"), "{\"format\": \"charmix.pose/1\"}");
+  expectRejected(render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --bones '" + dir.file("x.json") + "'"), 2,
+                 "x.json", "format", dir);
 }
 
 }  // namespace
