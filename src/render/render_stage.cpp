@@ -135,6 +135,10 @@ RenderResult runRender(const RenderSettings& s) {
   std::vector<std::string> partNames;
   if (!s.bones.empty()) partNames = readPartNames(s.bones);
   RenderMesh mesh = loadRenderMesh(s.input);
+  for (int label : mesh.labels)
+    if (!partNames.empty() && label >= int(partNames.size()))
+      throw InputError(s.bones, "bones", "names " + std::to_string(partNames.size()) + " bones but " + s.input +
+                                             " has part label " + std::to_string(label));
   result.triangles = static_cast<int>(mesh.triangles.size());
   Camera camera = placeCamera(s.camera, mesh, s);
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "io/exr_file.h"
+#include "io/ply.h"
 #include "io/rig_json.h"
 #include "testkit/temp_dir.h"
 #include "vdb_fixtures.h"
@@ -294,6 +295,24 @@ TEST(RenderStage, RejectsABonesFileThatIsNoRig) {
   testing::writeText(dir.file("x.json"), "{\"format\": \"charmix.pose/1\"}");
   expectRejected(render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --bones '" + dir.file("x.json") + "'"), 2,
                  "x.json", "format", dir);
+}
+
+// A rig with fewer bones than the mesh has labels is another character's: refused.
+TEST(RenderStage, RejectsABonesFileOfAnotherCharacter) {
+  TempDir dir;
+  std::string err;
+  ASSERT_EQ(testing::runCommand(std::string(CHARMIX_BIN_DIR) + "/charmix-segment '" +
+                                    std::string(CHARMIX_TEST_DATA) + "/characters/fox/Fox.glb' -o '" +
+                                    dir.file("fox") + "' --no-preview --quiet",
+                                nullptr, &err),
+            0)
+      << err;
+  PlyMesh big = readPly(dir.file("fox/rest.ply"));
+  for (int& l : big.labels) l = 1000;
+  writePly(dir.file("big.ply"), big, "test");
+  expectRejected(render("'" + dir.file("big.ply") + "' -o '" + dir.file("f.exr") + "' --bones '" +
+                        dir.file("fox/rig.json") + "'"),
+                 2, "rig.json", "part label 1000", dir);
 }
 
 }  // namespace
