@@ -89,7 +89,10 @@ std::vector<std::string> partOrder() {
   return parts;
 }
 
-void insertAttributes(Imf::Header& h, const ExrFrame& f, bool cryptomatte) {
+// What a header carries beyond the frame's camera and identity.
+enum class Crypto { None, Metadata, MetadataAndPartList };
+
+void insertAttributes(Imf::Header& h, const ExrFrame& f, Crypto cryptomatte) {
   h.compression() = Imf::ZIP_COMPRESSION;
   h.insert("Software", Imf::StringAttribute("charmix " + f.version));
   Imath::M44f w2c, w2n;
@@ -102,13 +105,14 @@ void insertAttributes(Imf::Header& h, const ExrFrame& f, bool cryptomatte) {
   h.insert("charmix:source", Imf::StringAttribute(f.source));
   h.insert("charmix:target", Imf::StringAttribute(f.target));
   h.insert("charmix:version", Imf::StringAttribute(f.version));
-  if (!cryptomatte) return;
+  if (cryptomatte == Crypto::None) return;
   int parts = 0;
   for (size_t i = 0; i < f.partCoverage.size(); i += 2) parts = std::max(parts, int(f.partCoverage[i]) + 1);
   parts = std::max(parts, int(f.partNames.size()));
   std::vector<std::string> names;
   for (int i = 0; i < parts; ++i) names.push_back(exrPartName(f, i));
-  h.insert("charmix:parts", Imf::StringAttribute(nlohmann::json(names).dump()));
+  if (cryptomatte == Crypto::MetadataAndPartList)
+    h.insert("charmix:parts", Imf::StringAttribute(nlohmann::json(names).dump()));
   const std::string key = "cryptomatte/" + cryptomatteKey(kPartLayer) + "/";
   h.insert(key + "name", Imf::StringAttribute(kPartLayer));
   h.insert(key + "hash", Imf::StringAttribute("MurmurHash3_32"));
@@ -179,7 +183,10 @@ void writeLayered(const std::string& path, const ExrFrame& f) {
       h.setType(Imf::SCANLINEIMAGE);
       for (const ChannelLayout& c : layout())
         if (part == c.part) h.channels().insert(c.name, Imf::Channel(c.full ? Imf::FLOAT : Imf::HALF));
-      insertAttributes(h, f, true);
+      // Blender's Cryptomatte node reads the metadata of part 0 only; the part list, which
+      // no other tool reads, stays out of it (ffmpeg 5.1 parses part 0's header and loses
+      // its place at long attributes, see docs/exr.md).
+      insertAttributes(h, f, part == "rgba" ? Crypto::Metadata : Crypto::MetadataAndPartList);
       headers.push_back(h);
     }
     Imf::MultiPartOutputFile out(tmp.tempPath().c_str(), headers.data(), int(headers.size()));
@@ -200,7 +207,7 @@ void writeRgba(const std::string& path, const ExrFrame& f) {
   try {
     Imf::Header h(f.width, f.height);
     for (const char* c : {"R", "G", "B", "A"}) h.channels().insert(c, Imf::Channel(Imf::HALF));
-    insertAttributes(h, f, false);
+    insertAttributes(h, f, Crypto::None);
     Slices keep;
     Imf::OutputFile out(tmp.tempPath().c_str(), h);
     out.setFrameBuffer(frameBufferFor("rgba", f, keep));
@@ -302,7 +309,9 @@ ExrFrame readExr(const std::string& path) {
     f.source = text("charmix:source");
     f.target = text("charmix:target");
     f.version = text("charmix:version");
-    const std::string parts = text("charmix:parts");
+    std::string parts;  // in the pass parts' headers (see writeLayered)
+    for (int p = 0; p < in.parts() && parts.empty(); ++p)
+      if (const auto* a = in.header(p).findTypedAttribute<Imf::StringAttribute>("charmix:parts")) parts = a->value();
     if (parts.empty()) throw InputError(path, "header.charmix:parts", "missing");
     nlohmann::json names = nlohmann::json::parse(parts, nullptr, false);
     if (!names.is_array()) throw InputError(path, "header.charmix:parts", "is not a JSON list of names");

@@ -188,19 +188,25 @@ TEST(ExrFile, ExrheaderAndOiiotoolListTheChannels) {
   EXPECT_NE(out.find("Max: 0.250000 0.500000 0.125000 1.000000"), std::string::npos) << out;
 }
 
-// ffmpeg reads the first part (and the plain copy) as an ordinary RGBA image: no
-// warnings at all on stderr.
+// ffmpeg reads the plain copy, whatever the rig, as an ordinary RGBA image with no warning
+// on stderr; it reads the multi-part file's first part too while its header is short
+// (ffmpeg 5.1 loses its place in a header at an attribute of 256 bytes or more, which a
+// manifest of more than a handful of bones is: docs/exr.md).
 TEST(ExrFile, FfmpegDecodesWithoutWarnings) {
   if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg not installed (scripts/setup installs it)";
   TempDir dir;
-  writeExr(dir.file("f.exr"), sampleFrame(64, 32));
-  for (const std::string& exr : {dir.file("f.exr"), exrRgbaPath(dir.file("f.exr"))}) {
+  ExrFrame small = sampleFrame(64, 32), rig = small;
+  for (int i = 0; i < 60; ++i) rig.partNames.push_back("mixamorig:LeftHandIndex" + std::to_string(i));
+  writeExr(dir.file("small.exr"), small);
+  writeExr(dir.file("rig.exr"), rig);
+  for (const std::string& exr : {dir.file("small.exr"), exrRgbaPath(dir.file("small.exr")), exrRgbaPath(dir.file("rig.exr"))}) {
     std::string out, err;
+    std::filesystem::remove(dir.file("out.png"));
     ASSERT_EQ(testing::runCommand("ffmpeg -nostdin -v warning -y -i '" + exr + "' -frames:v 1 -update 1 '" +
                                       dir.file("out.png") + "'",
                                   &out, &err),
               0)
-        << err;
+        << exr << "\n" << err;
     EXPECT_EQ(err, "") << exr;
     EXPECT_GT(std::filesystem::file_size(dir.file("out.png")), 0u);
   }
