@@ -220,7 +220,9 @@ TEST(AtomicOutputs, NinjaKilledMidShotFinishesWithIdenticalFiles) {
   EXPECT_EQ(interrupted.size(), clean.size());
   size_t exr = 0;
   for (const auto& [path, bytes] : clean) {
-    exr += path.size() > 4 && path.compare(path.size() - 4, 4, ".exr") == 0;
+    // Each frame is NAME.exr and its plain copy NAME.rgba.exr (io/exr_file.h).
+    exr += path.size() > 9 && path.compare(path.size() - 4, 4, ".exr") == 0 &&
+           path.compare(path.size() - 9, 9, ".rgba.exr") != 0;
     auto it = interrupted.find(path);
     ASSERT_NE(it, interrupted.end()) << path << " missing after the interrupted run";
     EXPECT_TRUE(it->second == bytes) << path << " differs from the uninterrupted run";
