@@ -258,6 +258,7 @@ void writeExr(const std::string& path, const ExrFrame& f) {
 
 ExrFrame readExr(const std::string& path) {
   ExrFrame f;
+  { const InputFile check(path); }  // a regular file within the input cap, before OpenEXR opens it
   try {
     Imf::MultiPartInputFile in(path.c_str());
     const Imf::Header& hd = in.header(0);

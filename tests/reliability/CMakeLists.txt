@@ -6,4 +6,7 @@ charmix_test(reliability_tests
   determinism_test.cpp
   atomic_output_test.cpp
   truncated_vdb_test.cpp
+  degenerate_character_test.cpp
+  full_disk_test.cpp
+  foreign_file_test.cpp
   fuzz_regression_test.cpp)

@@ -317,3 +317,25 @@ TEST(RenderStage, RejectsABonesFileOfAnotherCharacter) {
 
 }  // namespace
 }  // namespace charmix
+
+namespace charmix {
+namespace {
+
+// The plain copy is an output like the frame: a user's file in its place is kept unless
+// --force, and nothing is written then.
+TEST(RenderStage, KeepsAUsersFileWhereThePlainCopyGoes) {
+  TempDir dir;
+  testing::writeText(dir.file("f.rgba.exr"), "my own notes");
+  Outcome o = render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --width 32 --height 18 --spp 1");
+  EXPECT_EQ(o.code, 4) << o.err;
+  EXPECT_NE(o.err.find("f.rgba.exr: exists and was not written by charmix"), std::string::npos) << o.err;
+  EXPECT_EQ(testing::readText(dir.file("f.rgba.exr")), "my own notes");
+  EXPECT_FALSE(fs::exists(dir.file("f.exr")));
+  o = render("'" + kFox + "' -o '" + dir.file("f.exr") + "' --width 32 --height 18 --spp 1 --force");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(readExr(dir.file("f.exr")).width, 32);
+  EXPECT_NE(testing::readText(dir.file("f.rgba.exr")), "my own notes");
+}
+
+}  // namespace
+}  // namespace charmix
