@@ -173,8 +173,8 @@ Imf::FrameBuffer frameBufferFor(const std::string& part, const ExrFrame& f, Slic
   return fb;
 }
 
-void writeLayered(const std::string& path, const ExrFrame& f) {
-  AtomicFile tmp(path);
+void writeLayered(const AtomicFile& tmp, const ExrFrame& f) {
+  const std::string& path = tmp.path();
   try {
     std::vector<Imf::Header> headers;
     for (const std::string& part : partOrder()) {
@@ -199,11 +199,10 @@ void writeLayered(const std::string& path, const ExrFrame& f) {
   } catch (const std::exception& e) {
     throw IoError(path, std::string("EXR write failed: ") + e.what());
   }
-  tmp.commit();
 }
 
-void writeRgba(const std::string& path, const ExrFrame& f) {
-  AtomicFile tmp(path);
+void writeRgba(const AtomicFile& tmp, const ExrFrame& f) {
+  const std::string& path = tmp.path();
   try {
     Imf::Header h(f.width, f.height);
     for (const char* c : {"R", "G", "B", "A"}) h.channels().insert(c, Imf::Channel(Imf::HALF));
@@ -215,7 +214,21 @@ void writeRgba(const std::string& path, const ExrFrame& f) {
   } catch (const std::exception& e) {
     throw IoError(path, std::string("EXR write failed: ") + e.what());
   }
-  tmp.commit();
+}
+
+// OpenEXR writes through a buffered stream whose last flush, at close, can fail unseen (a
+// full disk, a file-size limit): the written file must read back whole before it replaces
+// anything.
+void checkComplete(const AtomicFile& tmp) {
+  bool complete = false;
+  try {
+    Imf::MultiPartInputFile in(tmp.tempPath().c_str());
+    complete = true;
+    for (int p = 0; p < in.parts(); ++p) complete = complete && in.partComplete(p);
+  } catch (const std::exception&) {
+    complete = false;
+  }
+  if (!complete) throw IoError(tmp.path(), "EXR write failed: the written file is incomplete (disk full?)");
 }
 
 }  // namespace
@@ -246,14 +259,14 @@ void writeExr(const std::string& path, const ExrFrame& f) {
       f.normal.size() != n * 3 || f.partId.size() != n || f.shadow.size() != n ||
       (!f.partCoverage.empty() && f.partCoverage.size() != n * kCoverageStride))
     throw IoError(path, "internal: frame buffers do not match the image size");
-  const std::string rgba = exrRgbaPath(path);
+  // Both files written and checked before either replaces an earlier frame.
+  AtomicFile layered(path), rgba(exrRgbaPath(path));
+  writeLayered(layered, f);
   writeRgba(rgba, f);
-  try {
-    writeLayered(path, f);
-  } catch (...) {
-    std::remove(rgba.c_str());  // no half pair of files
-    throw;
-  }
+  checkComplete(layered);
+  checkComplete(rgba);
+  rgba.commit();
+  layered.commit();
 }
 
 ExrFrame readExr(const std::string& path) {

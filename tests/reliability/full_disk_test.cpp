@@ -49,7 +49,7 @@ std::vector<StageRun> stageRuns() {
        {"frame.vdb", "frame.ply"}},
       {"render",
        exe("render") + " frame.vdb -o frame.exr --preview frame.png --width 32 --height 18 --spp 1 --quiet",
-       {"frame.exr", "frame.png"}},
+       {"frame.exr", "frame.rgba.exr", "frame.png"}},
   };
 }
 
