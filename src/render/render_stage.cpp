@@ -15,6 +15,7 @@
 #include "io/file_bytes.h"
 #include "io/image_file.h"
 #include "render/camera.h"
+#include "render/part_names.h"
 #include "render/render_mesh.h"
 #include "render/renderer.h"
 
@@ -137,10 +138,17 @@ RenderResult runRender(const RenderSettings& s) {
   if (!s.report.empty()) checkWritableFolder(s.report);
   // Before the work, not after: a file charmix did not write is never replaced unasked.
   checkReplaceable(result.outputPath, "", s.force);
+  checkReplaceable(exrRgbaPath(result.outputPath), "", s.force);
   if (!result.previewPath.empty()) checkReplaceable(result.previewPath, "", s.force);
   if (!s.report.empty()) checkReplaceable(s.report, "charmix.render-report/1", s.force);
 
+  std::vector<std::string> partNames;
+  if (!s.bones.empty()) partNames = readPartNames(s.bones);
   RenderMesh mesh = loadRenderMesh(s.input);
+  for (int label : mesh.labels)
+    if (!partNames.empty() && label >= int(partNames.size()))
+      throw InputError(s.bones, "bones", "names " + std::to_string(partNames.size()) + " bones but " + s.input +
+                                             " has part label " + std::to_string(label));
   result.triangles = static_cast<int>(mesh.triangles.size());
   Camera camera = placeCamera(s.camera, mesh, s);
 
@@ -157,6 +165,8 @@ RenderResult runRender(const RenderSettings& s) {
   f.normal = std::move(img.normal);
   f.partId = std::move(img.partId);
   f.shadow = std::move(img.shadow);
+  f.partCoverage = std::move(img.partCoverage);
+  f.partNames = std::move(partNames);
   f.worldToCamera = worldToCamera(camera);
   f.worldToNdc = worldToNdc(camera, img.width, img.height);
   f.frame = s.frame;
