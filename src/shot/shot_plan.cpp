@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/errors.h"
+#include "io/exr_file.h"
 #include "io/file_bytes.h"
 #include "shot/plan_text.h"
 
@@ -280,7 +281,9 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
           .frame = f;
 
       words = renderWords(ply, exr, f, t);
-      std::vector<std::string> outputs{exr};
+      // The mattes name the unified bones the blend labels its mesh with.
+      words.insert(words.end(), {"--bones", unified});
+      std::vector<std::string> outputs{exr, exrRgbaPath(exr)};
       // The render composites each frame for the video as it renders it (in parallel, per
       // frame): beside the EXR with render.preview, else under build/. A compare shot's
       // video is made of its grids instead.
@@ -292,8 +295,8 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
         outputs.push_back(png);
         if (!cmp.enabled) videoFrames.push_back(png);
       }
-      add(StepKind::PerFrame, "render", "render." + num, outputs, {ply}, {exe("render")}, words,
-          "render " + num)
+      add(StepKind::PerFrame, "render", "render." + num, outputs, {ply}, {unified, exe("render")},
+          words, "render " + num)
           .frame = f;
       if (!cmp.enabled) plan.frames.push_back(exr);
     }
@@ -321,7 +324,7 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
           method + " " + num + " t=" + t)
           .frame = f;
       words = renderWords(ply, exr, f, t);
-      std::vector<std::string> outputs{exr};
+      std::vector<std::string> outputs{exr, exrRgbaPath(exr)};
       if (shot.preview) {
         const std::string png = exr.substr(0, exr.size() - 4) + ".png";
         words.insert(words.end(), {"--preview", png});

@@ -245,12 +245,18 @@ TEST(Renderer, PartCoverageRanksEachPartsShareOfTheSamples) {
     double sum = 0;
     for (int k = 0; k < kPartRanks; ++k) {
       sum += r[2 * k + 1];
-      if (r[2 * k] < 0) EXPECT_EQ(r[2 * k + 1], 0.f);
-      if (k > 0) EXPECT_LE(r[2 * k + 1], r[2 * k - 1]) << i;
+      if (r[2 * k] < 0) {
+        EXPECT_EQ(r[2 * k + 1], 0.f);
+      }
+      if (k > 0) {
+        EXPECT_LE(r[2 * k + 1], r[2 * k - 1]) << i;
+      }
     }
     EXPECT_NEAR(sum, img.rgba[i * 4 + 3], 1e-6) << i;
     if (r[2] >= 0) ++shared;
-    if (img.rgba[i * 4 + 3] == 1 && r[2] < 0) EXPECT_EQ(r[0], img.partId[i]) << i;
+    if (img.rgba[i * 4 + 3] == 1 && r[2] < 0) {
+      EXPECT_EQ(r[0], img.partId[i]) << i;
+    }
   }
   EXPECT_GT(shared, 0);  // pixels on the seams between strips hold two parts
 }

@@ -178,14 +178,23 @@ TEST_F(CompareShot, PlansEveryMethodAtEveryFrameAndOneGridPerFrame) {
       EXPECT_NE(c.find("--resolution 40 --sigma 0.5 --iterations 30"), std::string::npos) << c;
     }
 
-  // Every render of a frame has the same camera and size; only the mesh and EXR differ.
+  // Every render of a frame has the same camera and size; only the mesh and EXR differ,
+  // and charmix's names its mattes by the unified bones its mesh is labelled with.
   std::vector<std::string> tails;
+  int named = 0;
   for (const PlanStep* s : stepsOf(p, "render"))
     if (s->frame == 3) {
       std::vector<std::string> a = s->argv;
       a.erase(a.begin() + 1, a.begin() + 4);  // mesh, -o EXR
+      auto bones = std::find(a.begin(), a.end(), "--bones");
+      if (bones != a.end()) {
+        EXPECT_EQ(*(bones + 1), "build/cmp/unified.json");
+        a.erase(bones, bones + 2);
+        ++named;
+      }
       tails.push_back(shellCommand(a));
     }
+  EXPECT_EQ(named, 1);
   ASSERT_EQ(tails.size(), size_t(methods));
   for (const std::string& t : tails) EXPECT_EQ(t, tails[0]);
 
