@@ -7,7 +7,8 @@ function(charmix_test name)
   target_link_libraries(${name} PRIVATE charmix charmix_testkit GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CHARMIX_TEST_DATA="${CHARMIX_TEST_DATA}"
-    CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>")
+    CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>"
+    $<$<BOOL:${CHARMIX_SANITIZE}>:CHARMIX_SANITIZED>)
   # Tests that run the executables need them built first.
   add_dependencies(${name} ${CHARMIX_STAGES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

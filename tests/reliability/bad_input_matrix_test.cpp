@@ -405,7 +405,15 @@ TEST_P(BadInput, ExitsCleanlyNamingFileAndField) {
   EXPECT_FALSE(r.timedOut()) << "hung: " << k.command;
   EXPECT_FALSE(r.signalled()) << "killed by signal " << r.code - 128 << ": " << r.err;
   EXPECT_EQ(r.code, k.code) << r.err;
-  std::printf("[ case ] %s: exit %d: %s", k.name.c_str(), r.code, r.err.c_str());
+  std::printf("[ case ] %s: exit %d, %.2f s, %.0f MB: %s", k.name.c_str(), r.code, r.seconds,
+              r.peakMegabytes, r.err.c_str());
+  // Refused before anything input-sized is allocated or walked: a bounded cost, whatever
+  // the file claims. (Under the sanitizers the shadow memory and the instrumentation
+  // change both figures: measured there, not held.)
+#ifndef CHARMIX_SANITIZED
+  EXPECT_LE(r.peakMegabytes, 200) << k.command;
+  EXPECT_LE(r.seconds, 1.0) << k.command;
+#endif
   // Exactly one line on stderr, naming the file and the field.
   ASSERT_FALSE(r.err.empty());
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <regex>
+#include <sstream>
 
 #include "testkit/temp_dir.h"
 
@@ -19,10 +20,26 @@ std::string exe(const std::string& stage) { return binDir() + "/charmix-" + stag
 
 Run runBounded(const std::string& commandLine, int timeoutSeconds, const std::string& cwd) {
   Run r;
+  // GNU time (installed by scripts/setup) writes "SECONDS KILOBYTES" to its own file: the
+  // peak resident set of the command, which timeout(1) waits for.
+  TempDir d;
+  const std::string measured = d.file("time");
+  const bool gnuTime = fs::exists("/usr/bin/time");
   // The shell reports a signalled child as 128+N; timeout(1) as 124 (137 after -k).
-  r.code = runCommand((cwd.empty() ? "" : "cd '" + cwd + "' && ") + "timeout -k 5 " +
-                          std::to_string(timeoutSeconds) + " " + commandLine,
+  r.code = runCommand((cwd.empty() ? "" : "cd '" + cwd + "' && ") +
+                          (gnuTime ? "/usr/bin/time -f '%e %M' -o '" + measured + "' " : "") +
+                          "timeout -k 5 " + std::to_string(timeoutSeconds) + " " + commandLine,
                       &r.out, &r.err);
+  if (gnuTime) {
+    // The figures are the last line ("Command exited with non-zero status N" may precede).
+    std::istringstream lines(readText(measured));
+    std::string line, last;
+    while (std::getline(lines, line))
+      if (!line.empty()) last = line;
+    std::istringstream in(last);
+    double kb = -1;
+    if (in >> r.seconds >> kb) r.peakMegabytes = kb / 1024;
+  }
   return r;
 }
 

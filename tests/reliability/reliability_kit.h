@@ -21,6 +21,8 @@ std::string exe(const std::string& stage);  ///< binDir()/charmix-STAGE
 struct Run {
   int code = -1;
   std::string out, err;
+  /// Wall time and peak resident memory of the command (GNU time), -1 when not measured.
+  double seconds = -1, peakMegabytes = -1;
   bool timedOut() const { return code == 124 || code == 137; }
   bool signalled() const { return code > 128; }
 };
