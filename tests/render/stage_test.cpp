@@ -230,11 +230,8 @@ namespace {
 
 const std::string kScriptsDir = std::string(CHARMIX_GOLDEN_DIR) + "/../../scripts";
 
-// The fox segmented, its labelled rest mesh rendered with --bones rig.json: the
-// Cryptomatte manifest names exactly the rig's bones, every id in the frame decodes to
-// one of them, and in pixels wholly inside one part the rank-0 id is that part's bone.
-TEST(RenderStage, CryptomatteNamesTheBonesOfTheRig) {
-  TempDir dir;
+/// The fox segmented into `dir`/fox (rig.json, rest.ply).
+void segmentFox(TempDir& dir) {
   std::string err;
   ASSERT_EQ(testing::runCommand(std::string(CHARMIX_BIN_DIR) + "/charmix-segment '" +
                                     std::string(CHARMIX_TEST_DATA) + "/characters/fox/Fox.glb' -o '" +
@@ -242,6 +239,15 @@ TEST(RenderStage, CryptomatteNamesTheBonesOfTheRig) {
                                 nullptr, &err),
             0)
       << err;
+}
+
+// The fox segmented, its labelled rest mesh rendered with --bones rig.json: the
+// Cryptomatte manifest names exactly the rig's bones, every id in the frame decodes to
+// one of them, and in pixels wholly inside one part the rank-0 id is that part's bone.
+TEST(RenderStage, CryptomatteNamesTheBonesOfTheRig) {
+  TempDir dir;
+  segmentFox(dir);
+  if (::testing::Test::HasFatalFailure()) return;
   Outcome o = render("'" + dir.file("fox/rest.ply") + "' -o '" + dir.file("f.exr") + "' --bones '" +
                      dir.file("fox/rig.json") + "' --width 96 --height 64 --spp 4 --quiet");
   ASSERT_EQ(o.code, 0) << o.err;
@@ -275,7 +281,7 @@ TEST(RenderStage, CryptomatteNamesTheBonesOfTheRig) {
       if (r[0] >= 0 && r[1] > 0) ++pixels[size_t(r[0])];
     }
   const size_t top = size_t(std::max_element(pixels.begin(), pixels.end()) - pixels.begin());
-  std::string out;
+  std::string out, err;
   ASSERT_EQ(testing::runCommand("blender -b --factory-startup --python-exit-code 1 --python '" + kScriptsDir +
                                     "/blender-exr-check.py' -- '" + dir.file("f.exr") + "' '" +
                                     dir.file("f.rgba.exr") + "' '" + dir.path() + "' '" + want[top] + "'",
@@ -300,13 +306,8 @@ TEST(RenderStage, RejectsABonesFileThatIsNoRig) {
 // A rig with fewer bones than the mesh has labels is another character's: refused.
 TEST(RenderStage, RejectsABonesFileOfAnotherCharacter) {
   TempDir dir;
-  std::string err;
-  ASSERT_EQ(testing::runCommand(std::string(CHARMIX_BIN_DIR) + "/charmix-segment '" +
-                                    std::string(CHARMIX_TEST_DATA) + "/characters/fox/Fox.glb' -o '" +
-                                    dir.file("fox") + "' --no-preview --quiet",
-                                nullptr, &err),
-            0)
-      << err;
+  segmentFox(dir);
+  if (::testing::Test::HasFatalFailure()) return;
   PlyMesh big = readPly(dir.file("fox/rest.ply"));
   for (int& l : big.labels) l = 1000;
   writePly(dir.file("big.ply"), big, "test");
