@@ -155,7 +155,7 @@ const Clip& findCharacterClip(const Character& ch, const std::string& spec,
 
 double characterClipTime(const Clip& c, double frame, double fps, bool loop, const std::string& file) {
   double t = frame / fps;
-  if (loop && c.duration > 0) return c.start + std::fmod(t, c.duration);
+  if (loop) return c.start + (c.duration > 0 ? std::fmod(t, c.duration) : 0.0);  // a pose clip holds
   if (t > c.duration + 0.01 / fps) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "frame %g at %g fps is %.4g s, past the end of clip '%s' (%.4g s) and not looped",

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/clip_sampler.h"
+#include "core/errors.h"
 #include "io/character_reader.h"
 #include "testkit/procedural_gltf.h"
 #include "testkit/temp_dir.h"
@@ -24,6 +25,28 @@ Character animatedChain(TempDir& dir) {
        {{0.f, {0, 0, 0, 1, 1, 1, 0, 0, 0}}, {2.f, {0, 0, 0, 3, 3, 3, 0, 0, 0}}}}};
   testing::writeProceduralGltf(pc, dir.file("anim.gltf"));
   return loadCharacter(dir.file("anim.gltf"));
+}
+
+TEST(ClipSampler, ClipTimeLoopsHoldsAPoseClipAndRefusesFramesPastAnUnloopedEnd) {
+  Clip walk;
+  walk.name = "Walk";
+  walk.index = 2;
+  walk.start = 0.5;
+  walk.duration = 2;
+  EXPECT_DOUBLE_EQ(characterClipTime(walk, 72, 24, true, "w.glb"), 0.5 + 1);  // 3 s wraps to 1
+  EXPECT_DOUBLE_EQ(characterClipTime(walk, 48, 24, false, "w.glb"), 0.5 + 2);  // the last key
+  try {
+    characterClipTime(walk, 49, 24, false, "w.glb");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("animations[2]"), std::string::npos) << e.what();
+  }
+  // A clip of one key (a T-pose) has no length: looped, every frame is that pose.
+  Clip pose;
+  pose.start = 0;
+  pose.duration = 0;
+  EXPECT_DOUBLE_EQ(characterClipTime(pose, 30, 30, true, "p.glb"), 0);
+  EXPECT_THROW(characterClipTime(pose, 30, 30, false, "p.glb"), InputError);
 }
 
 TEST(ClipSampler, ProceduralKeysLinearStepAndCubic) {
