@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
                      {"normalise", "", "",
                       "then centre each surface at its bounding box and scale it to unit height"},
                      {"drop-pockets", "", "",
-                      "distances between outer surfaces: leave out sealed inner pockets (a --skin reference: its surface inside itself)"},
+                      "distances between outer surfaces: leave out --a's and --b's sealed inner "
+                      "pockets (a --skin reference is always measured from its outer surface)"},
                      {"correspondence", "FILE", "", "correspondence.json to score"},
                      {"labels", "FILE", "", "label file (charmix.correspondence-labels/1)"},
                      {"alpha-a", "EXR", "", "rendered frame"},

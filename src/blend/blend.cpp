@@ -237,21 +237,23 @@ BlendField::BlendField(const BlendSettings& s) {
 
   // The two sides are independent up to the union: read (and below, deform) them at once.
   std::optional<PartFieldSet> srcRead, dstRead;
-  bothSides(
-      [&] { srcRead.emplace(PartFieldSet::read(s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts)); },
-      [&] { dstRead.emplace(PartFieldSet::read(s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts)); });
+  const std::string srcPath = s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts;
+  const std::string dstPath = s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts;
+  bothSides([&] { srcRead.emplace(PartFieldSet::read(srcPath)); },
+            [&] { dstRead.emplace(PartFieldSet::read(dstPath)); });
   PartFieldSet srcParts = std::move(*srcRead), dstParts = std::move(*dstRead);
+  const RigFile srcRig = readRigJson(uf.sourceRig), dstRig = readRigJson(uf.targetRig);
   // Parts voxelized from another character (or an older version of this one) would be
   // mapped through bones they do not belong to: refused, whatever their bone names.
-  auto sameCharacter = [](const PartFieldSet& parts, const std::string& partsPath, const std::string& rigPath) {
-    const RigFile rig = readRigJson(rigPath);
+  auto sameCharacter = [](const PartFieldSet& parts, const std::string& partsPath, const RigFile& rig,
+                          const std::string& rigPath) {
     if (parts.info().sourceSha256 != rig.source.sha256)
       throw InputError(partsPath, "source_sha256",
                        "holds the parts of '" + parts.info().rigName + "', not of '" + rig.name +
                            "' (" + rigPath + "): voxelize that rig again");
   };
-  sameCharacter(srcParts, s.sourceParts.empty() ? besideRig(uf.sourceRig) : s.sourceParts, uf.sourceRig);
-  sameCharacter(dstParts, s.targetParts.empty() ? besideRig(uf.targetRig) : s.targetParts, uf.targetRig);
+  sameCharacter(srcParts, srcPath, srcRig, uf.sourceRig);
+  sameCharacter(dstParts, dstPath, dstRig, uf.targetRig);
   // Boxes grow by the band plus a coarse cell's diagonal, so that every corner of a
   // coarse cell the surface crosses still sees a finite value.
   const double padVoxels = kHalfWidth + 1 + kCoarse * std::sqrt(3.0);
@@ -296,7 +298,7 @@ BlendField::BlendField(const BlendSettings& s) {
 
   const UnifiedSkeleton& UU = ufr.skeleton;
   // Unify scales each side by H(t) / its rest height (the common-size lerp).
-  const double heightS = readRigJson(ufr.sourceRig).height, heightD = readRigJson(ufr.targetRig).height;
+  const double heightS = srcRig.height, heightD = dstRig.height;
   const double heightT = heightS + (heightD - heightS) * t;
   // The pose's deltas carry translations sized for the unified skeleton it was made on
   // (a shot poses once, at the skeleton's t, and blends every frame at its own t): resized

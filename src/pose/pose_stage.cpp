@@ -76,10 +76,7 @@ PoseFile computePose(const PoseSettings& s) {
       us.targetRig = uf.targetRig;
       us.t = src ? 0 : 1;
       const UnifiedSkeleton atEnd = uf.skeleton.t == us.t ? uf.skeleton : makeUnified(us).skeleton;
-      u = unifiedFromCharacterExact(atEnd, rig.skeleton, src ? Side::Source : Side::Target, d);
-      const double ratio = (in.sourceHeight + (in.targetHeight - in.sourceHeight) * uf.skeleton.t) /
-                           (src ? in.sourceHeight : in.targetHeight);
-      for (Mat4& m : u) m = scaledTranslation(m, ratio);
+      u = unifiedFromCharacterExact(in, atEnd, src ? Side::Source : Side::Target, d);
       (where == "source" ? ownSource : ownTarget) = std::move(d);
     } else if (where == "rig") {
       // A clip made on the exported unified rig: its joints are the unified bones by name.

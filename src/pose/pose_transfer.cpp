@@ -18,22 +18,11 @@ double unifiedHeight(const TransferInput& in) {
 
 }  // namespace
 
-std::vector<Mat4> unifiedFromCharacter(const TransferInput& in, Side side,
-                                       const std::vector<Mat4>& d) {
-  const UnifiedSkeleton& U = *in.unified;
+std::vector<Mat4> unifiedFromCharacterExact(const TransferInput& in, const UnifiedSkeleton& U,
+                                            Side side, const std::vector<Mat4>& d) {
+  const Skeleton& C = side == Side::Source ? *in.source : *in.target;
   const double ratio =
       unifiedHeight(in) / (side == Side::Source ? in.sourceHeight : in.targetHeight);
-  std::vector<Mat4> out(U.bones.size());
-  for (size_t i = 0; i < U.bones.size(); ++i) {
-    const BoneRef& r = refOf(U.bones[i], side);
-    if (r.empty() || r.from > 0) continue;  // other side only, or a later piece
-    out[i] = scaledTranslation(d[r.bone], ratio);
-  }
-  return out;
-}
-
-std::vector<Mat4> unifiedFromCharacterExact(const UnifiedSkeleton& U, const Skeleton& C, Side side,
-                                            const std::vector<Mat4>& d) {
   const std::vector<Mat4> restU = restTransforms(asSkeleton(U));
   const std::vector<Mat4> restC = restTransforms(C);
   const std::vector<Mat4> posedC = posedTransforms(C, d);
@@ -45,7 +34,7 @@ std::vector<Mat4> unifiedFromCharacterExact(const UnifiedSkeleton& U, const Skel
     // transform times it times the delta.
     const Mat4 base = parent >= 0 ? posed[parent] * inverseAffine(restU[parent]) * restU[k] : restU[k];
     posed[k] = r.empty() ? base : posedC[r.bone] * inverseAffine(restC[r.bone]) * restU[k];
-    out[k] = inverseAffine(base) * posed[k];
+    out[k] = scaledTranslation(inverseAffine(base) * posed[k], ratio);
   }
   return out;
 }

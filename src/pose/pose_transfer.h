@@ -27,19 +27,15 @@ struct TransferInput {
 
 enum class Side { Source, Target };
 
-/// Unified deltas from one character's own deltas (its clip). Pieces of a split bone: the
-/// first carries the bone's delta, the rest none, which reproduces it exactly.
-std::vector<Mat4> unifiedFromCharacter(const TransferInput& in, Side side,
-                                       const std::vector<Mat4>& characterDeltas);
-
 /// Unified deltas under which the unified skeleton, with the geometry it has where it is
 /// this character (`atEnd`: made at t = 0 for the source, 1 for the target), is posed
 /// exactly as `characterDeltas` pose the character, in world space, bone by bone: each
 /// unified bone with a piece of the character follows that bone rigidly (P_b R_b^-1 R_k),
 /// whatever lies between them in either hierarchy (bones absorbed into a root run, void
 /// bones, satellites, a single bone split into pieces, frames that differ); a bone the
-/// character lacks follows its unified parent. Translations are sized for `atEnd`.
-std::vector<Mat4> unifiedFromCharacterExact(const UnifiedSkeleton& atEnd, const Skeleton& character,
+/// character lacks follows its unified parent. Translations are then sized for
+/// `in.unified`, as every delta of a pose file is.
+std::vector<Mat4> unifiedFromCharacterExact(const TransferInput& in, const UnifiedSkeleton& atEnd,
                                             Side side, const std::vector<Mat4>& characterDeltas);
 
 /// A character's deltas from the unified deltas.
