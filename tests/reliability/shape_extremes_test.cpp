@@ -46,7 +46,7 @@ ProcCharacter zeroAreaPart() {
 /// A body with `n - 1` rods radiating from it (Fibonacci-sphere directions), each its own
 /// bone: `n` bones, every part at least three blend voxels thick at resolution 32. (A
 /// 300-bone chain at that resolution would give parts far thinner than a voxel, which no
-/// per-part level set can hold: see the README's Reliability section.)
+/// per-part level set can hold: see docs/reliability.md.)
 ProcCharacter star(int n, double reach) {
   ProcCharacter c;
   c.joints.push_back({"body", -1, Trs{{0, 0, 0}, {}, {1, 1, 1}}});
