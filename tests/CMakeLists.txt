@@ -40,3 +40,6 @@ if(NOT CHARMIX_SKIP_STAGES)
                    --bin $<TARGET_FILE_DIR:charmix-segment>)
   set_tests_properties(cli_doc PROPERTIES TIMEOUT 120)
 endif()
+
+# scripts/longest-functions on a sample whose definitions' lengths are known.
+add_test(NAME longest_functions COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/longest_functions_test.py)
