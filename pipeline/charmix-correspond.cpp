@@ -25,6 +25,10 @@ int main(int argc, char** argv) {
           "and head chains one bone off their heads (by default repairs force them into "
           "pairs)"},
          {"repair", "", "", "force those into pairs (the default; for scripts)"},
+         {"body-parts", "W", "10",
+          "weight of the body parts read off each skeleton and its geometry (limbs, fore "
+          "or hind, side, head, tail): a pair of parts kept apart or a part lost while the "
+          "other character has it costs W; 0 leaves the match to the geometric costs, 0-1000"},
          {"force", "", "", "replace files charmix did not write"},
          {"quiet", "", "", "print nothing on success"}});
     if (!cli.parse(argc, argv)) return 0;
@@ -40,6 +44,7 @@ int main(int argc, char** argv) {
     if (cli.flag("repair") && cli.flag("no-repair"))
       throw ConfigError("--repair and --no-repair contradict each other");
     if (cli.flag("no-repair")) s.costs.repairsOff();
+    s.costs.bodyPartWeight = cli.number("body-parts", 0, 1000);
     if (s.output.empty()) throw ConfigError("-o FILE is required");
     CorrespondResult r = runCorrespond(s);
     // A warning, not a report: printed with --quiet too.

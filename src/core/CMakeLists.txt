@@ -1,4 +1,5 @@
 target_sources(charmix PRIVATE
+  body_parts.cpp
   cli.cpp
   content_hash.cpp
   large_buffer.cpp

@@ -7,4 +7,6 @@ target_sources(charmix PRIVATE
   edit_constraints.cpp
   hierarchy_match.cpp
   lost_limbs.cpp
+  satellites.cpp
+  body_plan.cpp
   skeleton_correspondence.cpp)

@@ -6,6 +6,8 @@
 #include <limits>
 #include <utility>
 
+#include "correspond/body_plan.h"
+
 namespace charmix {
 
 namespace {
@@ -134,6 +136,8 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
   for (int i = 0; i < c.bones; ++i) {
     Vec3 h = c.nodes[i].head;
     c.nodes[i].headInSpineFrame = {h.x, dot(h, up), dot(h, forward)};
+    Vec3 t = (sk.bones[i].tail - origin) / height;
+    c.nodes[i].tailInSpineFrame = {t.x, dot(t, up), dot(t, forward)};
     if (up.z < 0) {  // a quadruped facing -Z: turned about Y to face +Z like the others
       const Vec3 w = c.nodes[i].worldDirection;
       c.nodes[i].worldDirection = {-w.x, w.y, -w.z};
@@ -215,8 +219,9 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
 }
 
 BoneCosts::BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target,
-                     const CostSettings& s, CostOverride override)
-    : src_(source), dst_(target), s_(s), override_(std::move(override)) {
+                     const CostSettings& s, CostOverride override,
+                     const BodyPartAgreement* parts)
+    : src_(source), dst_(target), s_(s), override_(std::move(override)), parts_(parts) {
   const double ns = source.bones, nd = target.bones;
   double alpha = s.c1 * std::min(ns, nd) + s.c2 * std::abs(ns - nd) + s.c3;  // supp. §1.3
   switch (s.voidRule) {
@@ -261,14 +266,24 @@ double BoneCosts::octantTerm(Vec3 a, Vec3 b, double lateralWeight) const {
   return mismatches + lateral;
 }
 
-double BoneCosts::leafToLeaf(int s, int d) const { return eqOne(s, d, ~0u); }
+double BoneCosts::partsApart(int s, int d) const {
+  if (!parts_ || s_.bodyPartWeight <= 0 || s >= src_.bones || d >= dst_.bones) return 0;
+  return s_.bodyPartWeight * parts_->apart(s, d);
+}
+
+double BoneCosts::partLost(int node, bool fromSource) const {
+  if (!parts_ || s_.bodyPartWeight <= 0 || node >= (fromSource ? src_ : dst_).bones) return 0;
+  return s_.bodyPartWeight * (fromSource ? parts_->sourceKeep : parts_->targetKeep)[node];
+}
+
+double BoneCosts::leafToLeaf(int s, int d) const { return eqOne(s, d, ~0u) + partsApart(s, d); }
 
 double BoneCosts::branchToBranch(int s, int d) const {
   const unsigned terms = s_.branchEqOneTerms;
   if (s_.branchDirectionWeight == 1 || !(terms & kDirectionTerm) || override_.pair)
-    return eqOne(s, d, terms);
+    return eqOne(s, d, terms) + partsApart(s, d);
   return eqOne(s, d, terms & ~kDirectionTerm) +
-         s_.branchDirectionWeight * eqOne(s, d, kDirectionTerm);
+         s_.branchDirectionWeight * eqOne(s, d, kDirectionTerm) + partsApart(s, d);
 }
 
 double BoneCosts::eqOne(int s, int d, unsigned terms) const {
@@ -322,7 +337,8 @@ double BoneCosts::skipToVoid(int node, bool fromSource) const {
   // the run absorption); a skipped fork may well go to void.
   const bool chain = (fromSource ? src_ : dst_).nodes[node].children.size() == 1;
   const double share = !s_.skipPaysGeometry ? 0 : chain ? s_.skipGeometryFactor : 1;
-  return lengthToVoid(node, fromSource) + share * geometryToVoid(node, fromSource);
+  return lengthToVoid(node, fromSource) + share * geometryToVoid(node, fromSource) +
+         share * partLost(node, fromSource);
 }
 
 double BoneCosts::geometryToVoid(int node, bool fromSource) const {
@@ -332,7 +348,8 @@ double BoneCosts::geometryToVoid(int node, bool fromSource) const {
 
 double BoneCosts::leafToVoid(int node, bool fromSource) const {
   if (override_.lose) return override_.lose(node, fromSource);
-  return lengthToVoid(node, fromSource) + geometryToVoid(node, fromSource);
+  return lengthToVoid(node, fromSource) + geometryToVoid(node, fromSource) +
+         partLost(node, fromSource);
 }
 
 double BoneCosts::branchTerm(int s, int d) const {

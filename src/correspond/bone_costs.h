@@ -12,6 +12,8 @@
 
 namespace charmix {
 
+struct BodyPartAgreement;
+
 /// A skeleton as the correspondence costs see it. Node i < bones is bone i of the input
 /// skeleton; node `bones` is a virtual root whose children are the input's roots, so a
 /// forest (the spider's IK roots, quadrupeds' foot roots) is matched as one tree.
@@ -29,6 +31,7 @@ struct CorrSkeleton {
     /// NormaliseSettings::bodyAxisFromStance): a quadruped's forelegs then sit on the same
     /// side (+Y) as a biped's arms, and its hind legs on the side of a biped's legs.
     Vec3 headInSpineFrame;
+    Vec3 tailInSpineFrame;  ///< the tail, likewise
     double length = 0;          ///< normalised length (length / height)
     Vec3 direction;             ///< unit head→tail in the parent's bone axes (0 if none)
     /// Unit head→tail in world axes (0 if none); a quadruped facing −Z is turned about Y
@@ -636,6 +639,11 @@ struct CostSettings {
   //   charged 3 or 10 more: 18/21 (99.0%), no change; with the part-pair term above at 16
   //   18/21 (98.6%): the spider's surplus leg no longer takes the horse's neck chain, but
   //   its head goes to the horse's Hips-Torso spoke and its part-less Body.001 to void.
+  /// Weight of the body-part term (correspond/body_plan.h): each pair whose inferred
+  /// body parts the convention keeps apart (a foreleg and a head, a hand and a shin)
+  /// pays it, and so does each bone with geometry that goes to void while the other
+  /// character has its counterpart. 0 turns the term off.
+  double bodyPartWeight = 10;
   NormaliseSettings normalise;
 };
 
@@ -649,8 +657,9 @@ struct CostOverride {
 /// Cost terms between two normalised skeletons.
 class BoneCosts {
  public:
+  /// `parts`, when given, must outlive the costs (CostSettings::bodyPartWeight).
   BoneCosts(const CorrSkeleton& source, const CorrSkeleton& target, const CostSettings& s,
-            CostOverride override = {});
+            CostOverride override = {}, const BodyPartAgreement* parts = nullptr);
 
   /// Supplement Eq. 1 (+ the optional parent-direction term) for nodes s, d.
   double leafToLeaf(int s, int d) const;
@@ -681,11 +690,14 @@ class BoneCosts {
   double lengthToVoid(int node, bool fromSource) const;
   /// The part-volume part of voiding `node` (CostSettings::voidGeometryWeight).
   double geometryToVoid(int node, bool fromSource) const;
+  double partsApart(int s, int d) const;
+  double partLost(int node, bool fromSource) const;
   const CorrSkeleton& src_;
   const CorrSkeleton& dst_;
   CostSettings s_;
   double voidFactor_ = 1;
   CostOverride override_;
+  const BodyPartAgreement* parts_ = nullptr;
 };
 
 }  // namespace charmix

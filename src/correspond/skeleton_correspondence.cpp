@@ -6,7 +6,9 @@
 #include <optional>
 
 #include "correspond/assignment.h"
+#include "correspond/body_plan.h"
 #include "correspond/lost_limbs.h"
+#include "correspond/satellites.h"
 
 namespace charmix {
 namespace {
@@ -14,48 +16,6 @@ namespace {
 /// At most this many rounds of repairs (each may uncover the next: a limb kept, then
 /// the tip a shifted neck left void).
 constexpr int kRepairRounds = 3;
-
-double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
-  Vec3 ab = b - a;
-  double l2 = dot(ab, ab);
-  double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return length(p - (a + ab * t));
-}
-
-/// Satellites of a skeleton: the tops of the subtrees outside the body tree that are
-/// neither under the body root nor above it (IK feet and pole targets beside the body
-/// under a floor bone, detached IK roots), each with the bone under the body root
-/// nearest its head.
-struct Satellites {
-  std::vector<int> above;                  ///< the body root and its ancestors
-  std::vector<std::pair<int, int>> tops;   ///< (satellite top, attachment bone)
-  std::vector<char> solid;                 ///< per top: its subtree holds part vertices
-};
-
-Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
-  Satellites out;
-  if (c.bodyRoot < 0) return out;
-  const int n = sk.size();
-  std::vector<char> under(n, 0), above(n, 0);
-  for (int p = c.bodyRoot; p >= 0; p = sk.bones[p].parent) above[p] = 1, out.above.push_back(p);
-  for (int i = 0; i < n; ++i)
-    under[i] = i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]);
-  for (int i = 0; i < n; ++i) {
-    if (under[i] || above[i]) continue;
-    const int p = sk.bones[i].parent;
-    if (p >= 0 && !above[p]) continue;  // inside a satellite subtree
-    int best = -1;
-    double bestDistance = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n; ++j) {
-      if (!under[j]) continue;
-      double d = segmentDistance(sk.bones[i].head, sk.bones[j].head, sk.bones[j].tail);
-      if (d < bestDistance) bestDistance = d, best = j;
-    }
-    out.tops.push_back({i, best});
-    out.solid.push_back(c.nodes[i].subtreeVertices > 0);
-  }
-  return out;
-}
 
 /// The bones paired with `bone` (of the source side when `fromSource`), or none.
 std::vector<int> partnersOf(const std::vector<BonePair>& pairs, int bone, bool fromSource) {
@@ -149,7 +109,10 @@ namespace {
 SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, const Skeleton& target,
                              const CorrSkeleton& d, const CostSettings& settings,
                              const MatchConstraints& constraints, const CostOverride& override) {
-  BoneCosts costs(s, d, settings, override);
+  std::optional<BodyPartAgreement> parts;
+  if (settings.bodyPartWeight > 0 && !override.pair)
+    parts = bodyPartAgreement(source, s, target, d);
+  BoneCosts costs(s, d, settings, override, parts ? &*parts : nullptr);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
   std::optional<HierarchyMatcher> first, second;

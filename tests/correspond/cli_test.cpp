@@ -120,11 +120,12 @@ int forelegPairs(const std::string& file) {
 
 TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   // The fox's forelegs hang from its spine, the llama's from its body: without repairs
-  // both pairs go to void.
+  // or body parts both pairs go to void.
   const std::string rigs = dir_->file("fox/rig.json") + " " + dir_->file("llama/rig.json");
   std::string out = dir_->file("lost.json"), edits = dir_->file("suggested.json");
   int rc;
-  std::string err = run(rigs + " -o " + out + " --no-repair --suggest-edits " + edits, &rc);
+  std::string err =
+      run(rigs + " -o " + out + " --no-repair --body-parts 0 --suggest-edits " + edits, &rc);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_NE(err.find("warning: 2 limbs void on both characters"), std::string::npos) << err;
   EXPECT_NE(err.find("b_LeftUpperArm_09 (source) / FrontLeg.L (target)"), std::string::npos) << err;
@@ -132,7 +133,8 @@ TEST_F(CorrespondCli, WarnsOfLimbsBothLoseAndItsSuggestedEditsPairThem) {
   ASSERT_EQ(e.pairs.size(), 2u);
   // Re-solved with them, the forelegs pair and nothing is lost.
   std::string fixed = dir_->file("kept.json");
-  err = run(rigs + " -o " + fixed + " --no-repair --edit " + edits + " --suggest-edits " +
+  err = run(rigs + " -o " + fixed + " --no-repair --body-parts 0 --edit " + edits +
+            " --suggest-edits " +
                 dir_->file("none.json"),
             &rc);
   ASSERT_EQ(rc, 0) << err;

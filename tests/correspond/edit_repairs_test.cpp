@@ -31,9 +31,9 @@ const std::set<std::string> kUnsatisfiable = {"cesium_man__luanti_spider.json",
 
 TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
   auto set = loadLabelledSet();
-  CostSettings plain;
+  CostSettings plain = geometricCosts();
   plain.repairsOff();
-  SetScore automatic = scoreSet(set, plain), repaired0 = scoreSet(set, CostSettings{});
+  SetScore automatic = scoreSet(set, plain), repaired0 = scoreSet(set, geometricCosts());
   int repaired = 0, edited = 0;
   size_t edits = 0;
   for (size_t i = 0; i < set.size(); ++i) {
@@ -68,7 +68,7 @@ TEST(EditRepairs, EveryFailingSatisfiablePairIsRightWithAFewEdits) {
     // With the repairs: right on its own, and still right with its edits.
     EXPECT_TRUE(repaired0.perPair[i].fullyRight()) << p.file << " with repairs";
     SkeletonCorrespondence r =
-        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{}, forced);
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, geometricCosts(), forced);
     EXPECT_TRUE(scorePair(p, r).fullyRight()) << p.file << " with repairs and its edits";
   }
   std::printf("automatic %d/%zu; with %zu edits over %d pairs %d/%zu fully right\n",

@@ -180,6 +180,7 @@ bool applySetting(CostSettings& c, const std::string& key, const std::string& va
       {"limbCentre", [](CostSettings& c, double x) { c.limbTopsFromLimbCentre = x != 0; }},
       {"bodySpokes", [](CostSettings& c, double x) { c.bodySpokesStayVoid = x != 0; }},
       {"pin", [](CostSettings& c, double x) { c.repairsPinOtherLimbs = x != 0; }},
+      {"parts", [](CostSettings& c, double x) { c.bodyPartWeight = x; }},
       {"spineRuns", [](CostSettings& c, double x) { c.spineRunsJoinBelow = x != 0; }},
       {"headChains", [](CostSettings& c, double x) { c.repairHeadChains = x != 0; }},
       {"lostHeads", [](CostSettings& c, double x) { c.repairLostHeads = x != 0; }},

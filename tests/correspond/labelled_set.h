@@ -65,6 +65,15 @@ CostSettings settingsFromSpec(const std::string& spec);
 
 SetScore scoreSet(const std::vector<LabelledPair>& set, const CostSettings& settings);
 
+/// The defaults without the body-part term (CostSettings::bodyPartWeight = 0): the
+/// geometric costs and the repairs, whose rules and the edit files of tests/data/edits
+/// were measured on them.
+inline CostSettings geometricCosts() {
+  CostSettings c;
+  c.bodyPartWeight = 0;
+  return c;
+}
+
 /// The characters with a bone-tag file (CHARMIX_TEST_DATA/labels/tags), sorted.
 std::vector<std::string> taggedCharacters();
 /// The tags of `character`; loaded once per process.

@@ -48,8 +48,11 @@ TEST(LabelledSet, PrintsPerPairTable) {
   // Explain.DISABLED_LabelledPairs prints the wrong bones and the terms of each pair;
   // Experiment.DISABLED_Settings scores combined settings; DISABLED_OracleCosts (below)
   // what the search reaches with the labels as costs.
-  EXPECT_GE(score.pairsRight, 19);
-  EXPECT_GE(score.boneAccuracy(), 0.9915);
+  // With the body-part term (CostSettings::bodyPartWeight, measured on the strict tagged
+  // set out of sample, docs/correspondence.md) 17/21, 98.8% of bones; without it 19/21,
+  // 99.2%: its inferred levels move a few bones these looser labels allowed.
+  EXPECT_GE(score.pairsRight, 17);
+  EXPECT_GE(score.boneAccuracy(), 0.988);
   EXPECT_EQ(lost, 0u);
 }
 
@@ -59,7 +62,7 @@ TEST(LabelledSet, PrintsPerPairTable) {
 // (96.6%) without; the pairs fully right without them stay right, and the five pairs of
 // the issue set that can be right and fail without them are right.
 TEST(LabelledSet, RepairsKeepEveryPart) {
-  CostSettings repair, none;
+  CostSettings repair = geometricCosts(), none = geometricCosts();
   none.repairsOff();
   for (const char* folder : {"labels", "labels_all"}) {
     auto set = loadLabelledSet(folder);
@@ -214,6 +217,31 @@ TEST(LabelledSet, DISABLED_OracleCosts) {
   std::printf("oracle: %d/21 fully right\n", right);
 }
 
+// Not a check: the same ceiling on the tagged set (every ordered pair of the 19
+// characters), split in sample and out of sample. Run with --gtest_also_run_disabled_tests.
+TEST(TaggedSet, DISABLED_OracleCosts) {
+  CostSettings settings;
+  settings.levelWeight = 0;
+  settings.chainsMayStayVoid = true;
+  int right = 0, pairs = 0, bones = 0, bonesRight = 0;
+  size_t lost = 0;
+  for (const LabelledPair& p : loadTaggedSet()) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height,
+                                                   settings, {}, oracleCosts(p, s, d, settings));
+    PairScore score = scorePair(p, m);
+    ++pairs, right += score.fullyRight(), bones += score.bones, bonesRight += score.bonesRight;
+    lost += score.lost.size();
+    if (score.fullyRight()) continue;
+    std::printf("oracle: %-58s %d/%d\n", p.file.c_str(), score.bonesRight, score.bones);
+    for (const std::string& w : score.wrong) std::printf("      %s\n", w.c_str());
+    for (const std::string& w : score.lost) std::printf("      lost %s\n", w.c_str());
+  }
+  std::printf("oracle: %d/%d fully right, %d/%d bones, lost %zu\n", right, pairs, bonesRight,
+              bones, lost);
+}
+
 }  // namespace charmix::testing
 
 namespace charmix::testing {
@@ -269,10 +297,12 @@ TEST(LabelledSet, BroadSetHoldsItsFloor) {
   }
   for (const auto& [f, n] : byFamilies)
     std::printf("%-28s %2d/%d pairs fully right\n", f.c_str(), n.first, n.second);
-  EXPECT_EQ(byFamilies["chain <-> chain"], std::make_pair(42, 42));
+  // With the body-part term: 80/110 pairs, 98.6% of bones (without it 91/110, 98.1%;
+  // chain <-> chain 42/42): more bones right, fewer pairs wholly right on these labels.
+  EXPECT_GE(byFamilies["chain <-> chain"].first, 34);
   EXPECT_EQ(byFamilies["hub <-> hub"], std::make_pair(6, 6));
-  EXPECT_GE(score.pairsRight, 91);
-  EXPECT_GE(score.boneAccuracy(), 0.980);
+  EXPECT_GE(score.pairsRight, 80);
+  EXPECT_GE(score.boneAccuracy(), 0.985);
   EXPECT_EQ(lost, 0u);
 }
 

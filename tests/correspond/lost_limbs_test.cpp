@@ -254,12 +254,12 @@ TEST(LostHeads, TheKayKitHeadMeetsTheCowsHead) {
   // KayKit knight -> cow: the knight's one-bone head takes the cow's Back (above the tail,
   // pointing up like a neck), the cow's Shoulders, Neck and Head go void; the repair
   // forces head -> Head, the Back and tail then void.
-  CostSettings off;
+  CostSettings off = geometricCosts();
   off.repairLostHeads = false;
   EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", off, "head"), "Back");
-  EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", CostSettings{}, "head"), "Head");
-  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Head"), "head");
-  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", CostSettings{}, "Back"), "");
+  EXPECT_EQ(partnersOf("kaykit_knight", "quaternius_cow", geometricCosts(), "head"), "Head");
+  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", geometricCosts(), "Head"), "head");
+  EXPECT_EQ(partnersOf("quaternius_cow", "kaykit_knight", geometricCosts(), "Back"), "");
   // The heads found: the cow's Head, the knight's head; none for the spider, whose head
   // has jaws below it and whose one midline leaf, the abdomen, lies behind its legs.
   auto head = [](const char* character) {
@@ -300,11 +300,11 @@ TEST(Repairs, ATipRepairHoldsTheLimbsItWouldMove) {
   auto partnersIn = [](const CostSettings& c, const char* bone) {
     return partnersOf("robot_expressive", "quaternius_llama", c, bone);
   };
-  const CostSettings held;
+  const CostSettings held = geometricCosts();
   EXPECT_EQ(partnersIn(held, "Head"), "Head");
   EXPECT_EQ(partnersIn(held, "Shoulder.L"), "FrontLeg.L");
   EXPECT_EQ(partnersIn(held, "Shoulder.R"), "FrontLeg.R");
-  CostSettings refused;
+  CostSettings refused = geometricCosts();
   refused.repairsPinOtherLimbs = false;
   EXPECT_EQ(partnersIn(refused, "Head"), "Neck");
 }
@@ -316,7 +316,7 @@ TEST(Repairs, ATipRepairHoldsTheLimbsItWouldMove) {
 // which the repairs pair.)
 TEST(LostLimbs, ReportsEveryLabelledLossOfTheBroadSetAndNoRightPair) {
   auto set = loadLabelledSet("labels_all");
-  CostSettings plain;
+  CostSettings plain = geometricCosts();
   plain.repairsOff();
   SetScore score = scoreSet(set, plain);
   int lossPairs = 0, reported = 0, extra = 0;

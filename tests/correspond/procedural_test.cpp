@@ -90,14 +90,21 @@ TEST(Procedural, ForestRootsArePairedUnderTheVirtualRoot) {
 }
 
 TEST(Procedural, BipedLegsMatchQuadrupedHindLegs) {
-  // Hips to pelvis, spine to spine and legs to hind legs, side by side. (The arms do
-  // not reach the forelegs: a known gap, see the stage report.)
+  // Hips to pelvis, the biped's longer spine to the quadruped's, legs to hind legs and,
+  // by their body parts, arms to forelegs and hands to fore feet.
   Skeleton a = biped(1), b = quadruped(false);
   auto m = describe(match(a, b), a, b);
-  for (const char* p : {"hips -> pelvis", "spine -> spine", "thigh.L -> backleg.L",
+  for (const char* p : {"hips -> pelvis", "spine,chest -> spine", "thigh.L -> backleg.L",
                         "shin.L -> backshin.L", "foot.L -> backfoot.L", "thigh.R -> backleg.R",
-                        "shin.R -> backshin.R", "foot.R -> backfoot.R"})
-    EXPECT_TRUE(m.count(p)) << p;
+                        "shin.R -> backshin.R", "foot.R -> backfoot.R", "upperarm.L -> frontleg.L",
+                        "forearm.L -> frontshin.L", "hand.L -> frontfoot.L",
+                        "upperarm.R -> frontleg.R", "forearm.R -> frontshin.R",
+                        "hand.R -> frontfoot.R"})
+    EXPECT_TRUE(m.count(p)) << p << "\n" << ::testing::PrintToString(m);
+  // Without the body-part term the arms go to void.
+  CostSettings off;
+  off.bodyPartWeight = 0;
+  EXPECT_FALSE(describe(match(a, b, off), a, b).count("upperarm.L -> frontleg.L"));
 }
 
 TEST(Procedural, SatellitesPairOnlyAlongTheirLimbs) {
@@ -170,6 +177,7 @@ TEST(Procedural, LegsMeetHindLegsWhereverTheBodyRootSits) {
     EXPECT_TRUE(m.count(pair)) << pair;
   CostSettings off;
   off.limbTopsFromLimbCentre = false;
+  off.bodyPartWeight = 0;  // the rule on its own: the body parts alone also pair them
   auto root = describe(match(a, b, off), a, b);
   // Measured from the body root both characters' legs go to void (as measured: the
   // thighs and the hind legs void, the shins with them).
@@ -199,6 +207,7 @@ TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
   EXPECT_EQ(partnersOfSpine(CostSettings{}), "Body");
   CostSettings off;
   off.spineRunsJoinBelow = false;
+  off.bodyPartWeight = 0;  // the rules on their own
   // Since the thighs no longer take the llama's IK feet, the spine joins Body anyway
   // (torso_joint_1 with it); with the thighs on the feet, the rule decides.
   EXPECT_EQ(partnersOfSpine(off), "Body");
@@ -212,10 +221,16 @@ TEST(Satellites, CesiumMansThighsTakeTheHindLegsNotTheIKFeet) {
   };
   CostSettings off;
   off.limbTopsNotSatellites = false;
+  off.bodyPartWeight = 0;  // the rule on its own
   for (const char* target : {"quaternius_horse", "quaternius_llama"}) {
     EXPECT_EQ(partnersIn(off, target, "leg_joint_L_1"), "BackFoot.L") << target;
-    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_L_1"), "BackLeg.L") << target;
-    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_R_1"), "BackLeg.R") << target;
+    // The thigh takes the top of the hind leg (the part-less BackLeg, with the upper leg
+    // where the body parts group them), never the foot.
+    for (const char* thigh : {"leg_joint_L_1", "leg_joint_R_1"}) {
+      const std::string p = partnersIn(CostSettings{}, target, thigh);
+      EXPECT_EQ(p.rfind("BackLeg.", 0), 0u) << target << " " << thigh << ": " << p;
+      EXPECT_EQ(p.find("Foot"), std::string::npos) << target << " " << thigh << ": " << p;
+    }
   }
 }
 

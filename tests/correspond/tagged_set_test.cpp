@@ -9,6 +9,8 @@
 #include <functional>
 #include <set>
 
+#include "correspond/body_plan.h"
+#include "correspond/satellites.h"
 #include "correspond/labelled_set.h"
 
 namespace charmix::testing {
@@ -57,6 +59,9 @@ std::vector<Candidate> candidates() {
       {"body share 0.9", [](CostSettings& c) { c.normalise.bodyShare = 0.9; }},
       {"pair with all children void", [](CostSettings& c) { c.pairWithAllChildrenVoid = true; }},
       {"body share off", [](CostSettings& c) { c.normalise.bodyShare = 0; }},
+      {"body parts off", [](CostSettings& c) { c.bodyPartWeight = 0; }},
+      {"body parts 3", [](CostSettings& c) { c.bodyPartWeight = 3; }},
+      {"body parts 30", [](CostSettings& c) { c.bodyPartWeight = 30; }},
   };
 }
 
@@ -132,13 +137,15 @@ TEST(TaggedSet, InSampleAndOutOfSample) {
   EXPECT_EQ(out.pairs, 232);
   if (spec) return;
   // Floors at the out-of-sample figures measured with the defaults: no pair of the eight
-  // new characters fully right yet, 65.5% of their bones, 320 parts lost.
-  EXPECT_GE(out.bonesRight, 8097);
-  EXPECT_LE(out.lost, 320u);
+  // new characters fully right yet, 78.4% of their bones, 121 parts lost (65.5% and 320
+  // without the body-part term).
+  EXPECT_GE(out.bonesRight, 9683);
+  EXPECT_LE(out.lost, 121u);
 }
 
 // Leave one character out: for each character, the candidate settings are ranked on the
-// pairs that do not involve it (pairs fully right, then bones right) and the best is
+// pairs that do not involve it (bones right, then pairs fully right: with
+// 0-5% of pairs fully right, a pair count moves with single bones) and the best is
 // scored on the pairs that do (out of sample) beside its score on the pairs it was
 // chosen on (in sample). Each pair is scored twice, once per character it involves.
 // With CHARMIX_TABLE=FILE the table is also written there as Markdown (docs/
@@ -167,7 +174,7 @@ TEST(TaggedSet, LeaveOneCharacterOut) {
       Tally train;
       for (size_t i = 0; i < set.size(); ++i)
         if (!involves(set[i])) train.add(scores[k].perPair[i]);
-      std::pair<int, int> key{train.pairsRight, train.bonesRight};
+      std::pair<int, int> key{train.bonesRight, train.pairsRight};
       if (key > bestKey) bestKey = key, best = k, bestTrain = train;
     }
     Tally mine;
@@ -198,9 +205,67 @@ TEST(TaggedSet, LeaveOneCharacterOut) {
   }
   EXPECT_EQ(heldOut.pairs, 2 * 342);
   // Floors at the leave-one-out figures measured (docs/correspondence.md).
-  EXPECT_GE(heldOut.pairsRight, 26);
-  EXPECT_GE(heldOut.bonesRight, 24462);
-  EXPECT_LE(heldOut.lost, 786u);
+  EXPECT_GE(heldOut.pairsRight, 12);
+  EXPECT_GE(heldOut.bonesRight, 28202);
+  EXPECT_LE(heldOut.lost, 426u);
+}
+
+}  // namespace charmix::testing
+
+namespace charmix::testing {
+
+// The body parts read off each character's skeleton and geometry (correspond/body_plan.h,
+// which sees no bone names) against its tags: the share of bones with geometry whose
+// inferred family (side included) and level are the tag's. A tail and an abdomen count as
+// one part, as the convention pairs them.
+TEST(TaggedSet, InferredBodyPartsAgreeWithTheTags) {
+  int right = 0, scored = 0;
+  for (const std::string& n : taggedCharacters()) {
+    const RigFile& rig = characterRig(n);
+    const CorrSkeleton c = normaliseSkeleton(rig.skeleton, rig.height);
+    const std::vector<std::string> parts = inferBodyParts(rig.skeleton, c);
+    const BoneTags& tags = characterTags(n);
+    int mine = 0, mineRight = 0;
+    std::string wrong;
+    for (int i = 0; i < rig.skeleton.size(); ++i) {
+      const std::string& tag = tags.tags.at(rig.skeleton.bones[i].name);
+      TagRole want = tagRole(tag), got = tagRole(parts[i]);
+      if (want.family == "helper") continue;
+      auto norm = [](const std::string& t, TagRole r) {
+        return t == "abdomen" ? std::string("tail") : r.family;
+      };
+      ++mine;
+      const bool ok = norm(tag, want) == norm(parts[i], got) && want.level == got.level;
+      mineRight += ok;
+      if (!ok) wrong += " " + rig.skeleton.bones[i].name + "=" + parts[i] + "(" + tag + ")";
+    }
+    std::printf("%-32s %3d/%-3d%s\n", n.c_str(), mineRight, mine, wrong.c_str());
+    if (const char* dump = std::getenv("CHARMIX_DUMP_PARTS"); dump && n == dump)
+      for (auto [top, at] : satellites(rig.skeleton, c).tops)
+        std::printf("  satellite %s -> %s\n", rig.skeleton.bones[top].name.c_str(),
+                    rig.skeleton.bones[at].name.c_str());
+    if (const char* dump = std::getenv("CHARMIX_DUMP_PARTS"); dump && n == dump)
+      for (int i = 0; i < rig.skeleton.size(); ++i) {
+        const auto& nd = c.nodes[i];
+        std::printf("  %-22s parent %-22s v %5d  head %6.3f %6.3f %6.3f  tail %6.3f %6.3f %6.3f len %.3f box %.3f %.3f %.3f %s / %s\n",
+                    rig.skeleton.bones[i].name.c_str(),
+                    rig.skeleton.bones[i].parent >= 0 ? rig.skeleton.bones[rig.skeleton.bones[i].parent].name.c_str() : "-",
+                    rig.skeleton.bones[i].partVertices, nd.headInSpineFrame.x, nd.headInSpineFrame.y,
+                    nd.headInSpineFrame.z, nd.tailInSpineFrame.x, nd.tailInSpineFrame.y,
+                    nd.tailInSpineFrame.z, nd.length,
+                    rig.skeleton.bones[i].part.empty() ? 0.0 : rig.skeleton.bones[i].part.extents().x / rig.height,
+                    rig.skeleton.bones[i].part.empty() ? 0.0 : rig.skeleton.bones[i].part.extents().y / rig.height,
+                    rig.skeleton.bones[i].part.empty() ? 0.0 : rig.skeleton.bones[i].part.extents().z / rig.height,
+                    parts[i].c_str(),
+                    tags.tags.at(rig.skeleton.bones[i].name).c_str());
+      }
+    right += mineRight, scored += mine;
+  }
+  std::printf("inferred body parts: %d/%d bones with geometry\n", right, scored);
+  // Measured: 434 of 486 (89%); the misses are levels (a fox's long metatarsal counted
+  // as leg, palms as fingers), a horse's or cow's tail root as trunk, a bat's body.
+  EXPECT_GE(right, 434);
+  EXPECT_EQ(scored, 486);
 }
 
 }  // namespace charmix::testing
