@@ -271,7 +271,10 @@ std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& 
     if (limbOf[i] >= 0 || onPath[i] >= 0) continue;
     const int k = branchIndex(i);
     const int p = parent[i];
-    const bool afterTail = p >= 0 && limbOf[p] < 0 && onPath[p] < 0 && part[p] == "tail";
+    // Behind the hind limbs only a branch's first bone can be trunk (a rump): what hangs
+    // below it is tail.
+    const bool afterTail = p >= 0 && limbOf[p] < 0 && onPath[p] < 0 && !carriesLimb[p] &&
+                           (part[p] == "tail" || (part[p] == "spine" && along[i] < hindmost));
     if (k >= headAt && headAt > foreFork) part[i] = "jaw";
     else if (k > foreFork) part[i] = "neck";
     else if (carriesLimb[i]) part[i] = "spine";

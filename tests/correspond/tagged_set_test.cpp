@@ -137,10 +137,10 @@ TEST(TaggedSet, InSampleAndOutOfSample) {
   EXPECT_EQ(out.pairs, 232);
   if (spec) return;
   // Floors at the out-of-sample figures measured with the defaults: no pair of the eight
-  // new characters fully right yet, 78.4% of their bones, 121 parts lost (65.5% and 320
+  // new characters fully right yet, 78.4% of their bones, 119 parts lost (65.5% and 320
   // without the body-part term).
-  EXPECT_GE(out.bonesRight, 9683);
-  EXPECT_LE(out.lost, 121u);
+  EXPECT_GE(out.bonesRight, 9687);
+  EXPECT_LE(out.lost, 119u);
 }
 
 // Leave one character out: for each character, the candidate settings are ranked on the
@@ -206,8 +206,8 @@ TEST(TaggedSet, LeaveOneCharacterOut) {
   EXPECT_EQ(heldOut.pairs, 2 * 342);
   // Floors at the leave-one-out figures measured (docs/correspondence.md).
   EXPECT_GE(heldOut.pairsRight, 12);
-  EXPECT_GE(heldOut.bonesRight, 28202);
-  EXPECT_LE(heldOut.lost, 426u);
+  EXPECT_GE(heldOut.bonesRight, 28314);
+  EXPECT_LE(heldOut.lost, 436u);
 }
 
 }  // namespace charmix::testing
@@ -262,9 +262,9 @@ TEST(TaggedSet, InferredBodyPartsAgreeWithTheTags) {
     right += mineRight, scored += mine;
   }
   std::printf("inferred body parts: %d/%d bones with geometry\n", right, scored);
-  // Measured: 434 of 486 (89%); the misses are levels (a fox's long metatarsal counted
-  // as leg, palms as fingers), a horse's or cow's tail root as trunk, a bat's body.
-  EXPECT_GE(right, 434);
+  // Measured: 439 of 486 (90%); the misses are levels (a fox's long metatarsal counted
+  // as leg, palms as fingers), a Quaternius animal's Shoulders as neck, a bat's body.
+  EXPECT_GE(right, 439);
   EXPECT_EQ(scored, 486);
 }
 
