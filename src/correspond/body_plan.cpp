@@ -42,19 +42,11 @@ std::string sided(const std::string& stem, int side) { return stem + (side > 0 ?
 
 }  // namespace
 
-std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& c) {
+std::vector<int> bodyParents(const Skeleton& sk, const CorrSkeleton& c) {
   const int n = sk.size();
-  std::vector<std::string> part(n, "spine");
-  if (c.bodyRoot < 0) {
-    for (int i = 0; i < n; ++i) part[i] = sk.bones[i].partVertices > 0 ? "spine" : "helper";
-    return part;
-  }
   const int root = c.bodyRoot;
-  // The body tree, with each subtree beside it (IK feet, detached roots) hung from the
-  // body bone nearest it: a hoof on an IK bone is the end of its leg.
-  std::vector<char> above(n, 0);
-  for (int p = sk.bones[root].parent; p >= 0; p = sk.bones[p].parent) above[p] = 1;
   std::vector<int> parent(n, -1);
+  if (root < 0) return parent;
   for (int i = 0; i < n; ++i) parent[i] = i == root ? -1 : sk.bones[i].parent;
   {
     // Nearest first, each to the nearest bone of the tree grown so far: a foot on an IK
@@ -87,6 +79,20 @@ std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& 
       pending.erase(pending.begin() + best);
     }
   }
+  return parent;
+}
+
+std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& c) {
+  const int n = sk.size();
+  std::vector<std::string> part(n, "spine");
+  if (c.bodyRoot < 0) {
+    for (int i = 0; i < n; ++i) part[i] = sk.bones[i].partVertices > 0 ? "spine" : "helper";
+    return part;
+  }
+  const int root = c.bodyRoot;
+  std::vector<char> above(n, 0);
+  for (int p = sk.bones[root].parent; p >= 0; p = sk.bones[p].parent) above[p] = 1;
+  const std::vector<int> parent = bodyParents(sk, c);
   std::vector<std::vector<int>> kids(n);
   for (int i = 0; i < n; ++i)
     if (!above[i] && parent[i] >= 0) kids[parent[i]].push_back(i);

@@ -31,6 +31,11 @@ namespace charmix {
 /// first fork of two branches with geometry.
 std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& c);
 
+/// Per bone, its parent in the body tree with each subtree beside it (IK feet, detached
+/// roots) hung from the nearest bone of the tree grown so far, nearest first: a hoof on
+/// an IK bone hangs from its leg's shin. -1 for the body root and the bones above it.
+std::vector<int> bodyParents(const Skeleton& sk, const CorrSkeleton& c);
+
 /// The inferred parts as a tag set (core/body_parts.h), for deriveLabels.
 BoneTags bodyPartTags(const Skeleton& sk, const CorrSkeleton& c);
 

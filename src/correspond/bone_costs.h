@@ -644,6 +644,10 @@ struct CostSettings {
   /// pays it, and so does each bone with geometry that goes to void while the other
   /// character has its counterpart. 0 turns the term off.
   double bodyPartWeight = 10;
+  /// With the body-part term: a satellite (an IK foot beside the body) carrying a part
+  /// the other character has, left void, pairs with the void chain of that part below
+  /// the bone its limb meets, across the hierarchy (skeleton_correspondence.cpp).
+  bool satellitesMeetTheirParts = true;
   NormaliseSettings normalise;
 };
 

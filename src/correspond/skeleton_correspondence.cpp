@@ -82,6 +82,71 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
   return out;
 }
 
+/// Satellites (subtrees beside the body: IK feet) that carry a body part the other
+/// character has, left void by the hierarchical match, pair with the void chain of that
+/// part below the bone their limb meets: the horse's hoof on an IK bone beside its leg
+/// with the foot below the thigh and shin its leg took. The pair breaks the hierarchy on
+/// the satellite's side; unify hangs it from the limb (buildUnifiedSkeleton) and pose
+/// carries the satellite with the limb (characterFromUnified).
+void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, const Skeleton& D,
+                        const CorrSkeleton& cd, const BodyPartAgreement& parts,
+                        const MatchConstraints& user, std::vector<BonePair>& pairs) {
+  for (const bool fromSource : {true, false}) {
+    const Skeleton& A = fromSource ? S : D;
+    const Skeleton& B = fromSource ? D : S;
+    const CorrSkeleton& ca = fromSource ? cs : cd;
+    const std::vector<char>& keepA = fromSource ? parts.sourceKeep : parts.targetKeep;
+    const std::vector<char>& keepB = fromSource ? parts.targetKeep : parts.sourceKeep;
+    const std::vector<int>& voidA = fromSource ? user.sourceVoid : user.targetVoid;
+    const std::vector<int>& voidB = fromSource ? user.targetVoid : user.sourceVoid;
+    auto mine = [&](BonePair& p) -> std::vector<int>& { return fromSource ? p.source : p.target; };
+    auto other = [&](BonePair& p) -> std::vector<int>& { return fromSource ? p.target : p.source; };
+    auto agree = [&](int a, int b) {
+      return !(fromSource ? parts.apart(a, b) : parts.apart(b, a));
+    };
+    // The index of the void pair holding only `bone` (of A when `ofA`), or -1.
+    auto voidPair = [&](int bone, bool ofA) {
+      for (size_t i = 0; i < pairs.size(); ++i) {
+        std::vector<int>& m = ofA ? mine(pairs[i]) : other(pairs[i]);
+        std::vector<int>& o = ofA ? other(pairs[i]) : mine(pairs[i]);
+        if (o.empty() && m.size() == 1 && m[0] == bone) return int(i);
+      }
+      return -1;
+    };
+    const std::vector<int> body = bodyParents(A, ca);
+    for (auto [top, attach] : satellites(A, ca).tops) {
+      if (!keepA[top] || std::count(voidA.begin(), voidA.end(), top) || voidPair(top, true) < 0)
+        continue;
+      const int limb = body[top];
+      auto held = std::find_if(pairs.begin(), pairs.end(), [&](BonePair& p) {
+        return !other(p).empty() && std::count(mine(p).begin(), mine(p).end(), limb);
+      });
+      if (held == pairs.end()) continue;
+      const int q = other(*held).back();
+      for (int r : B.bones[q].children) {
+        if (!keepB[r] || std::count(voidB.begin(), voidB.end(), r) || voidPair(r, false) < 0 ||
+            !agree(top, r))
+          continue;
+        std::vector<int> chain{r};
+        while (B.bones[chain.back()].children.size() == 1) {
+          const int next = B.bones[chain.back()].children[0];
+          if (!keepB[next] || std::count(voidB.begin(), voidB.end(), next) ||
+              voidPair(next, false) < 0 || !agree(top, next))
+            break;
+          chain.push_back(next);
+        }
+        pairs.erase(pairs.begin() + voidPair(top, true));
+        for (int b : chain) pairs.erase(pairs.begin() + voidPair(b, false));
+        BonePair made;
+        mine(made) = {top};
+        other(made) = chain;
+        pairs.push_back(made);
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vector<BonePair>& pairs) {
@@ -276,6 +341,10 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     out = std::move(again);
     current = std::move(more);
   }
+  if (settings.bodyPartWeight > 0 && settings.satellitesMeetTheirParts && out.feasible &&
+      !override.pair)
+    pairLostSatellites(source, s, target, d, bodyPartAgreement(source, s, target, d),
+                       constraints, out.pairs);
   return out;
 }
 

@@ -97,6 +97,23 @@ std::vector<Mat4> characterFromUnified(const TransferInput& in, Side side,
     d.translation = d.translation + inverseAffine(base).linear() * moved;
     out[bone] = scaledTranslation(toMat4(d), ratio);
   }
+  // A bone paired across the hierarchy (a hoof on an IK bone beside the leg, paired with
+  // a foot below the other character's shin) hangs in the unified skeleton from a bone
+  // that is not its own parent's: its unified delta is relative to that limb bone, so it
+  // is carried with it, its own parent's motion taken out.
+  const std::vector<Mat4> rest = restTransforms(C);
+  for (auto& [bone, ks] : pieces) {
+    if (ks.size() != 1 || U.bones[ks[0]].parent < 0) continue;
+    const BoneRef& limb = refOf(U.bones[U.bones[ks[0]].parent], side);
+    const int parent = C.bones[bone].parent;
+    if (limb.empty() || limb.bone == parent || C.isAncestor(limb.bone, bone)) continue;
+    const std::vector<Mat4> posed = posedTransforms(C, out);
+    const Mat4 wanted =
+        posed[limb.bone] * inverseAffine(rest[limb.bone]) * rest[bone] * out[bone];
+    const Mat4 base =
+        parent >= 0 ? posed[parent] * inverseAffine(rest[parent]) * rest[bone] : rest[bone];
+    out[bone] = inverseAffine(base) * wanted;
+  }
   return out;
 }
 

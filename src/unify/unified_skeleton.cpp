@@ -280,6 +280,13 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
     k.parent = k.source.empty() ? fromD.unified : fromS.unified;
     if (fromS.unified >= 0 && !fromS.whole && fromD.unified >= 0 && fromD.whole)
       k.parent = fromD.unified;
+    // A pair across the hierarchy (a hoof on an IK bone beside the leg, with a foot below
+    // the shin): when the target's anchor holds a source bone below the source's own
+    // anchor, the limb is the deeper of the two and the bone hangs from it.
+    if (fromS.unified >= 0 && fromD.unified >= 0 && fromS.unified != fromD.unified) {
+      const BoneRef& deeper = made[fromD.unified].source;
+      if (!deeper.empty() && S.isAncestor(fromS.bone, deeper.bone)) k.parent = fromD.unified;
+    }
   }
   // A virtual bone hanging from a split bone rides with the piece its nearest paired
   // sibling hangs from, not with the tail piece: the horse's Body, split into the

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <set>
 
 #include "correspond/labelled_set.h"
+#include "correspond/satellites.h"
 
 namespace charmix::testing {
 
@@ -121,10 +123,19 @@ TEST(Satellites, KnightFootControlsNeverTakeTheLlamasFrontFeet) {
   const RigFile& d = characterRig("quaternius_llama");
   auto frontFeetTaken = [&](const CostSettings& c) {
     SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, c);
+    // The knight's controls: the subtrees beside its body (its hands may take the front
+    // hooves, a fore limb's end).
+    const CorrSkeleton cs = normaliseSkeleton(s.skeleton, s.height, c.normalise);
+    std::set<int> controls;
+    for (auto [top, attach] : satellites(s.skeleton, cs).tops)
+      for (int b = 0; b < s.skeleton.size(); ++b)
+        if (b == top || s.skeleton.isAncestor(top, b)) controls.insert(b);
     int taken = 0;
     for (const BonePair& p : m.pairs)
       for (int y : p.target)
-        if (d.skeleton.bones[y].name.rfind("FrontFoot.", 0) == 0 && !p.source.empty()) ++taken;
+        if (d.skeleton.bones[y].name.rfind("FrontFoot.", 0) == 0 &&
+            std::any_of(p.source.begin(), p.source.end(), [&](int x) { return controls.count(x); }))
+          ++taken;
     return taken;
   };
   EXPECT_EQ(frontFeetTaken(CostSettings{}), 0);

@@ -8,6 +8,7 @@
 
 #include "correspond/chain_grouping.h"
 #include "correspond/labelled_set.h"
+#include "correspond/satellites.h"
 #include "correspond/skeleton_correspondence.h"
 #include "correspond/test_skeletons.h"
 
@@ -349,13 +350,41 @@ TEST(Coverage, EveryBoneOfEveryLabelledPairIsInExactlyOnePair) {
 }
 
 // Every correspondence of the broad set (all 110 ordered pairs of the bundled characters)
-// respects both hierarchies, after Algorithm 1 and the run absorption too.
+// respects both hierarchies, after Algorithm 1 and the run absorption too, except the
+// pairs of satellites (IK feet beside the body) with the part their limb meets, which
+// cross it on purpose (CostSettings::satellitesMeetTheirParts): without those pairs, none.
 TEST(Coverage, EveryBroadSetCorrespondenceRespectsBothHierarchies) {
+  int crossing = 0;
   for (const LabelledPair& p : loadLabelledSet("labels_all")) {
     const RigFile& s = characterRig(p.source);
     const RigFile& d = characterRig(p.target);
     SkeletonCorrespondence m =
         correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    auto tops = [](const RigFile& r) {
+      std::set<int> out;
+      for (auto [top, attach] : satellites(r.skeleton, normaliseSkeleton(r.skeleton, r.height)).tops)
+        out.insert(top);
+      return out;
+    };
+    const std::set<int> ts = tops(s), td = tops(d);
+    std::vector<BonePair> kept;
+    for (const BonePair& q : m.pairs) {
+      const bool satellite = (q.source.size() == 1 && ts.count(q.source[0]) && !q.target.empty()) ||
+                             (q.target.size() == 1 && td.count(q.target[0]) && !q.source.empty());
+      crossing += satellite;
+      if (!satellite) kept.push_back(q);
+    }
+    EXPECT_EQ(hierarchyBreak(s.skeleton, d.skeleton, kept), "") << p.file;
+  }
+  std::printf("pairs holding a satellite: %d\n", crossing);
+  EXPECT_GT(crossing, 0);
+  CostSettings off;
+  off.satellitesMeetTheirParts = false;
+  for (const LabelledPair& p : loadLabelledSet("labels_all")) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, off);
     EXPECT_EQ(hierarchyBreak(s.skeleton, d.skeleton, m.pairs), "") << p.file;
   }
 }
