@@ -17,6 +17,17 @@ namespace {
 /// the tip a shifted neck left void).
 constexpr int kRepairRounds = 3;
 
+/// How far (in rest heights) a satellite's head may lie from its limb's end to continue it.
+constexpr double kSatelliteReach = 0.03;
+
+/// World units per normalised unit of `c` (the rest height it was normalised by).
+double restHeight(const Skeleton& sk, const CorrSkeleton& c, double given) {
+  if (given > 0) return given;
+  for (int i = 0; i < sk.size(); ++i)
+    if (c.nodes[i].length > 0) return sk.bones[i].length / c.nodes[i].length;
+  return 1;
+}
+
 /// The bones paired with `bone` (of the source side when `fromSource`), or none.
 std::vector<int> partnersOf(const std::vector<BonePair>& pairs, int bone, bool fromSource) {
   for (const BonePair& q : pairs) {
@@ -88,10 +99,12 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
 /// with the foot below the thigh and shin its leg took. The pair breaks the hierarchy on
 /// the satellite's side; unify hangs it from the limb (buildUnifiedSkeleton) and pose
 /// carries the satellite with the limb (characterFromUnified).
-void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, const Skeleton& D,
-                        const CorrSkeleton& cd, const BodyPartAgreement& parts,
-                        const MatchConstraints& user, std::vector<BonePair>& pairs) {
+void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, double sourceHeight,
+                        const Skeleton& D, const CorrSkeleton& cd, double targetHeight,
+                        const BodyPartAgreement& parts, const MatchConstraints& user,
+                        std::vector<BonePair>& pairs) {
   for (const bool fromSource : {true, false}) {
+    const double height = fromSource ? sourceHeight : targetHeight;
     const Skeleton& A = fromSource ? S : D;
     const Skeleton& B = fromSource ? D : S;
     const CorrSkeleton& ca = fromSource ? cs : cd;
@@ -118,6 +131,11 @@ void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, const Skeleto
       if (!keepA[top] || std::count(voidA.begin(), voidA.end(), top) || voidPair(top, true) < 0)
         continue;
       const int limb = body[top];
+      // Only a satellite that starts where its limb ends continues it: one whose head lies
+      // off the limb's end (a horse's hoof control on the ground, ahead of the fetlock)
+      // would part from the limb in the in-betweens.
+      if (limb < 0 || length(A.bones[top].head - A.bones[limb].tail) > kSatelliteReach * height)
+        continue;
       auto held = std::find_if(pairs.begin(), pairs.end(), [&](BonePair& p) {
         return !other(p).empty() && std::count(mine(p).begin(), mine(p).end(), limb);
       });
@@ -343,7 +361,8 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
   }
   if (settings.bodyPartWeight > 0 && settings.satellitesMeetTheirParts && out.feasible &&
       !override.pair)
-    pairLostSatellites(source, s, target, d, bodyPartAgreement(source, s, target, d),
+    pairLostSatellites(source, s, restHeight(source, s, sourceHeight), target, d,
+                       restHeight(target, d, targetHeight), bodyPartAgreement(source, s, target, d),
                        constraints, out.pairs);
   return out;
 }
