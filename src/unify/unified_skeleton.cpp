@@ -282,8 +282,9 @@ UnifiedSkeleton buildUnifiedSkeleton(const Correspondence& corr, const RigFile& 
       k.parent = fromD.unified;
     // A pair across the hierarchy (a hoof on an IK bone beside the leg, with a foot below
     // the shin): when the target's anchor holds a source bone below the source's own
-    // anchor, the limb is the deeper of the two and the bone hangs from it.
-    if (fromS.unified >= 0 && fromD.unified >= 0 && fromS.unified != fromD.unified) {
+    // anchor, the limb is the deeper of the two and the bone hangs from it. (Not where that
+    // anchor is a piece of a chain split against one bone: the chain side places its limbs.)
+    if (fromS.unified >= 0 && fromD.unified >= 0 && fromD.whole && fromS.unified != fromD.unified) {
       const BoneRef& deeper = made[fromD.unified].source;
       if (!deeper.empty() && S.isAncestor(fromS.bone, deeper.bone)) k.parent = fromD.unified;
     }
