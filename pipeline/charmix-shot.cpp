@@ -29,18 +29,22 @@ int main(int argc, char** argv) {
   using namespace charmix;
   return guardedMain("charmix-shot", [&] {
     const auto t0 = std::chrono::steady_clock::now();
-    // --set repeats and -j is ninja's spelling: take both out before the option table,
-    // which allows each option once.
-    std::vector<std::string> overrides;
+    // --set and --sbatch-arg repeat and -j is ninja's spelling: take them out before the
+    // option table, which allows each option once.
+    std::vector<std::string> overrides, sbatchArgs;
     std::vector<const char*> rest{argv[0]};
     std::string jobs;
     for (int i = 1; i < argc; ++i) {
       std::string a = argv[i];
-      if (a == "--set" || a == "-j" || a == "--jobs") {
+      if (a == "--set" || a == "-j" || a == "--jobs" || a == "--sbatch-arg") {
         if (i + 1 >= argc) throw ConfigError(a + " needs a value");
-        (a == "--set" ? overrides.push_back(argv[++i]) : (void)(jobs = argv[++i]));
+        if (a == "--set") overrides.push_back(argv[++i]);
+        else if (a == "--sbatch-arg") sbatchArgs.push_back(argv[++i]);
+        else jobs = argv[++i];
       } else if (a.rfind("--set=", 0) == 0) {
         overrides.push_back(a.substr(6));
+      } else if (a.rfind("--sbatch-arg=", 0) == 0) {
+        sbatchArgs.push_back(a.substr(13));
       } else if (a.rfind("-j", 0) == 0 && a.size() > 2 && a[2] != '-') {
         jobs = a.substr(2);
       } else if (a.rfind("--jobs=", 0) == 0) {
@@ -65,7 +69,11 @@ int main(int argc, char** argv) {
          {"wait", "", "", "submit: wait for the jobs and check every output"},
          {"partition", "NAME", "", "submit: Slurm partition (default: the cluster's)"},
          {"retries", "N", "2", "submit: extra attempts of a failed job's commands"},
-         {"cpus-per-task", "N", "1", "submit: --cpus-per-task of every job"},
+         {"cpus-per-task", "N", "1", "submit: --cpus-per-task of every job, and its stages' --threads"},
+         {"time", "LIMIT", "", "submit: --time of every job (90, 1:30:00, 2-00:00:00; default: the partition's)"},
+         {"mem", "SIZE", "", "submit: --mem of every job (8G; default: the cluster's)"},
+         {"account", "NAME", "", "submit: --account to charge (default: yours)"},
+         {"sbatch-arg", "ARG", "", "submit: another #SBATCH option of every job (--qos=high); repeatable"},
          {"output-root", "DIR", "", "also allow the shot's output under DIR (default: only renders/ and build/)"},
          {"quiet", "", "", "print only errors"}});
     if (!cli.parse(int(rest.size()), rest.data())) return 0;
@@ -84,9 +92,12 @@ int main(int argc, char** argv) {
         throw ConfigError("-j: '" + jobs + "' is not a job count 1-1024");
     }
     if (verb != "run" && nJobs) throw ConfigError("-j applies to run, not " + verb);
-    for (const char* o : {"engine", "dry-run", "wait", "partition", "retries", "cpus-per-task"})
+    for (const char* o : {"engine", "dry-run", "wait", "partition", "retries", "cpus-per-task",
+                          "time", "mem", "account"})
       if (verb != "submit" && cli.given(o))
         throw ConfigError(std::string("--") + o + " applies to submit, not " + verb);
+    if (verb != "submit" && !sbatchArgs.empty())
+      throw ConfigError("--sbatch-arg applies to submit, not " + verb);
     if (cli.given("engine") && cli.value("engine") != "slurm")
       throw ConfigError("--engine: '" + cli.value("engine") + "' is not a known scheduler (slurm)");
     if (cli.flag("dry-run") && cli.flag("wait"))
@@ -94,6 +105,8 @@ int main(int argc, char** argv) {
     const bool quiet = cli.flag("quiet");
 
     Shot shot = loadShot(cli.positional()[1], overrides, cli.value("output-root"));
+    // The clip is read now, so a shot the pose stage would refuse stops before any stage.
+    checkShotClips(shot);
     // A compare shot's frames are its grids: the output pattern as PNG.
     const std::string framesAt =
         shot.compare.enabled ? shot.output.substr(0, shot.output.size() - 4) + ".png" : shot.output;
@@ -106,6 +119,10 @@ int main(int argc, char** argv) {
       ss.partition = cli.value("partition");
       ss.retries = cli.integer("retries", 0, 100);
       ss.cpusPerTask = cli.integer("cpus-per-task", 1, 4096);
+      ss.time = cli.value("time");
+      ss.mem = cli.value("mem");
+      ss.account = cli.value("account");
+      ss.extraArgs = sbatchArgs;
       const ShotPlan graph = planSteps(shot, ps);
       SlurmPlan sp = planSlurm(graph, ss);
       if (cli.flag("dry-run")) {

@@ -3,14 +3,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <regex>
 #include <set>
 
+#include "core/clip_sampler.h"
 #include "core/errors.h"
 #include "core/frame_budget.h"
 #include "io/file_bytes.h"
+#include "io/gltf_reader.h"
 #include "shot/plan_text.h"
 
 namespace fs = std::filesystem;
@@ -26,13 +29,15 @@ class Reader {
       : file_(std::move(file)), overridden_(std::move(overridden)) {}
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& problem) const {
-    std::string where;
-    bool fromSet = false;
+    throw InputError(visibleText(file_), visibleText(key) + at(n, key), visibleText(problem));
+  }
+
+  /// Where `key` (node `n`) was given: " (from --set)", " (line N)", or empty.
+  std::string at(const YAML::Node& n, const std::string& key) const {
     for (const std::string& o : overridden_)  // an override, or a key inside one
-      if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) fromSet = true;
-    if (fromSet) where = " (from --set)";
-    else if (n.IsDefined() && n.Mark().line >= 0) where = " (line " + std::to_string(n.Mark().line + 1) + ")";
-    throw InputError(visibleText(file_), visibleText(key) + where, visibleText(problem));
+      if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) return " (from --set)";
+    if (n.IsDefined() && n.Mark().line >= 0) return " (line " + std::to_string(n.Mark().line + 1) + ")";
+    return "";
   }
 
   static std::string show(const YAML::Node& n) {
@@ -199,6 +204,15 @@ void readT(const Reader& r, const YAML::Node& n, Shot* shot) {
     if (!out.empty() && tk.frame <= out.back().frame)
       r.fail(k[0], key + "[0]", "frame " + std::to_string(tk.frame) + " does not follow the previous key's " +
                                     std::to_string(out.back().frame));
+    // A key outside the frames would be cut without a word: the curve the user wrote is
+    // not the one rendered.
+    if (tk.frame < shot->frameStart || tk.frame > shot->frameEnd)
+      r.fail(k[0], key + "[0]",
+             "frame " + std::to_string(tk.frame) + " is " +
+                 (tk.frame < shot->frameStart ? "before frames.start " + std::to_string(shot->frameStart)
+                                              : "past frames.end " + std::to_string(shot->frameEnd)) +
+                 " (keys lie within the shot's frames " + std::to_string(shot->frameStart) + "-" +
+                 std::to_string(shot->frameEnd) + ")");
     out.push_back(tk);
   }
   shot->t = TCurve::keyed(std::move(out));
@@ -235,10 +249,14 @@ void readAnimation(const Reader& r, const YAML::Node& n, Shot* shot) {
       shot->clip = spec;
     }
     if (std::string why = unplannableWord(shot->clip); !why.empty()) r.fail(c, "animation.clip", "'" + spec + "' " + why);
+    shot->keyAt["animation.clip"] = r.at(c, "animation.clip");
   }
   if (n["loop"]) shot->loop = r.boolean(n["loop"], "animation.loop");
   if (n["fps"]) shot->fps = r.number(n["fps"], "animation.fps", 1, 1000);
-  if (n["hold_frame"]) shot->poseFrame = r.integer(n["hold_frame"], "animation.hold_frame", 0, 1000000);
+  if (n["hold_frame"]) {
+    shot->poseFrame = r.integer(n["hold_frame"], "animation.hold_frame", 0, 1000000);
+    shot->keyAt["animation.hold_frame"] = r.at(n["hold_frame"], "animation.hold_frame");
+  }
   if (n["root_motion"]) {
     shot->rootMotion = r.string(n["root_motion"], "animation.root_motion");
     if (shot->rootMotion != "keep" && shot->rootMotion != "remove")
@@ -413,6 +431,7 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   if (!fr["end"]) r.fail(fr, "frames.end", "missing (required)");
   if (fr["start"]) shot.frameStart = r.integer(fr["start"], "frames.start", 0, 1000000);
   shot.frameEnd = r.integer(fr["end"], "frames.end", 0, 1000000);
+  shot.keyAt["frames.end"] = r.at(fr["end"], "frames.end");
   if (shot.frameEnd < shot.frameStart)
     r.fail(fr["end"], "frames.end", std::to_string(shot.frameEnd) + " is before frames.start " + std::to_string(shot.frameStart));
   if (shot.frameEnd - shot.frameStart + 1 > kMaxShotFrames)
@@ -462,6 +481,15 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
     if (!shot.clip.empty())
       r.fail(root["animation"]["clip"], "animation.clip",
              "a compare shot is a rest-pose shot (the baselines morph rest shapes); remove the clip");
+    if (shot.camera.kind != ShotCamera::Fixed) {
+      // Auto and turntable cameras frame each render's own mesh: every cell of the grid
+      // would be scaled to fill it, hiding the size differences a comparison is for.
+      const bool given = root["camera"].IsDefined();
+      r.fail(given ? root["camera"] : root["compare"], given ? "camera" : "compare",
+             std::string("a compare shot needs a fixed camera (camera: {position: [x, y, z], look_at: [x, y, z]}); ") +
+                 (given ? "an automatic or turntable camera" : "the default automatic camera") +
+                 " frames each method's mesh on its own");
+    }
   }
   shot.output = "renders/" + shot.name + "/beauty.####.exr";
   if (root["output"]) {
@@ -479,6 +507,65 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
       r.fail(root["output"], "output", why);
   }
   return shot;
+}
+
+
+void checkShotClips(const Shot& shot) {
+  if (shot.clip.empty()) return;
+  auto where = [&](const std::string& key) {
+    auto it = shot.keyAt.find(key);
+    return key + (it == shot.keyAt.end() ? "" : it->second);
+  };
+  auto fail = [&](const std::string& key, const std::string& problem) {
+    throw InputError(visibleText(shot.file), visibleText(where(key)), visibleText(problem));
+  };
+  // The spec as the pose stage splits it: source:|target: then NAME or #N; rig:FILE then
+  // an optional :NAME|:#N, the first clip (#0) without one.
+  const auto colon = shot.clip.find(':');
+  const std::string side = shot.clip.substr(0, colon), rest = shot.clip.substr(colon + 1);
+  std::string file, name, what;
+  if (side == "rig") {
+    file = shot.clipFile;
+    name = rest.size() > file.size() + 1 ? rest.substr(file.size() + 1) : "#0";
+    what = "the rig file " + fs::path(file).filename().string();
+  } else {
+    file = side == "source" ? shot.source : shot.target;
+    name = rest;
+    what = "the " + side + " " + fs::path(file).filename().string();
+  }
+  std::string ext = fs::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  // RigNet characters carry a skeleton and skin but never an animation.
+  std::vector<Clip> clips;
+  if (ext == ".glb" || ext == ".gltf") clips = readGltfCharacter(file).clips;
+  if (clips.empty())
+    fail("animation.clip", "'" + shot.clip + "': " + what + " has no clips" +
+                               (side == "rig" ? "" : " (pose it with a clip of the other character, or a rig: file)"));
+  Character holder;
+  holder.clips = clips;
+  const Clip* clip = nullptr;
+  try {
+    clip = &findCharacterClip(holder, name, file);
+  } catch (const InputError&) {
+    std::string names;
+    for (const Clip& c : clips)
+      names += (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
+    fail("animation.clip", "'" + shot.clip + "': " + what + " has no clip '" + name + "' (has: " + names + ")");
+  }
+  if (!shot.loop) {
+    // Without loop the pose stage refuses a frame past the clip's end: the last frame the
+    // shot poses is frames.end, or the held frame.
+    const bool held = shot.poseFrame >= 0;
+    const int last = held ? shot.poseFrame : shot.frameEnd;
+    try {
+      characterClipTime(*clip, last, shot.fps, false, file);
+    } catch (const InputError&) {
+      fail(held ? "animation.hold_frame" : "frames.end",
+           "frame " + std::to_string(last) + " at " + Reader::fmt(shot.fps) + " fps is " +
+               Reader::fmt(last / shot.fps) + " s, past the end of " + what + "'s clip '" + name +
+               "' (" + Reader::fmt(clip->duration) + " s), and animation.loop is false");
+    }
+  }
 }
 
 }  // namespace charmix

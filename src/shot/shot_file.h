@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,9 @@ struct Shot {
   bool preview = false;       ///< also write beauty.####.png beside each EXR
   std::string output;         ///< EXR pattern with a run of '#', relative to the run folder
   ShotCompare compare;
+  /// Where the keys that checkShotClips() may name were given, by key path
+  /// (animation.clip, animation.hold_frame, frames.end): " (line N)" or " (from --set)".
+  std::map<std::string, std::string> keyAt;
 
   /// The output path of one frame: the '#' run replaced by the zero-padded frame number.
   std::string framePath(int frame, const std::string& extension = ".exr") const;
@@ -83,6 +87,14 @@ struct Shot {
 /// the file, key path and line.
 Shot loadShot(const std::string& path, const std::vector<std::string>& overrides = {},
               const std::string& outputRoot = "");
+
+/// Reads the clip the shot names (animation.clip) from its character or rig file with the
+/// project's glTF reader, as the pose stage will: refuses a clip the file does not have, a
+/// clip of a character without clips, and without `loop` a frame past the clip's end, so
+/// the mistake is caught before any stage runs. A shot without a clip passes untouched.
+/// @throws InputError (exit 2) naming the shot file, the key and its line; or the
+/// character file's own error when it cannot be read.
+void checkShotClips(const Shot& shot);
 
 /// Why `output` (a frame pattern, relative to the run folder or absolute) would be written
 /// outside renders/, build/ and `outputRoot` (empty: none), or empty when it stays inside.

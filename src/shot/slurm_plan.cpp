@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -36,13 +37,56 @@ std::string quote(const std::string& w) {
   return shellCommand({w});
 }
 
+// The step's command with the job's CPU count as the stage's thread cap: without it every
+// stage would start a worker per core of the node while Slurm accounts for one.
+std::vector<std::string> jobArgv(const PlanStep& s, int cpus) {
+  std::vector<std::string> argv = s.argv;
+  const std::string exe = fs::path(argv.at(0)).filename().string();
+  if (exe.rfind("charmix-", 0) == 0) argv.insert(argv.end(), {"--threads", std::to_string(cpus)});
+  return argv;
+}
+
 // One attempt of a step's commands, chained with && (errexit does not apply inside a
 // function whose status is tested, so the chain is what stops at the first failure).
-std::string stepLine(const PlanStep& s) {
+std::string stepLine(const PlanStep& s, int cpus) {
   std::vector<std::string> mk{"mkdir", "-p"};
   std::vector<std::string> dirs = outputFolders(s);
   mk.insert(mk.end(), dirs.begin(), dirs.end());
-  return (dirs.empty() ? "" : shellCommand(mk) + " &&\n    ") + shellCommand(s.argv);
+  return (dirs.empty() ? "" : shellCommand(mk) + " &&\n    ") + shellCommand(jobArgv(s, cpus));
+}
+
+// Long sbatch options the planner writes itself or that change what submitting means:
+// another value would break the plan's logs, dependencies or array, replace the script,
+// or keep submit.sh from reading each job's id.
+const char* const kPlannedOptions[] = {
+    "job-name",  "chdir", "output",     "error",     "ntasks", "cpus-per-task", "kill-on-invalid-dep",
+    "partition", "time",  "mem",        "account",   "array",  "dependency",    "wrap",
+    "parsable",  "wait",  "test-only"};
+
+std::string extraArgProblem(const std::string& arg) {
+  if (std::string why = unplannableWord(arg); !why.empty()) return why;
+  static const std::regex option("--([a-z][a-z0-9-]*)(=.*)?");
+  std::smatch m;
+  if (!std::regex_match(arg, m, option))
+    return "expected a long sbatch option, --name or --name=value (short options: use the long name)";
+  const std::string name = m[1].str();
+  for (const char* planned : kPlannedOptions)
+    if (name == planned) {
+      const std::string own = name == "cpus-per-task" || name == "partition" || name == "time" ||
+                                      name == "mem" || name == "account"
+                                  ? " (use charmix-shot --" + name + ")"
+                                  : "";
+      return "--" + name + " is set by the planner" + own;
+    }
+  if (m[2].matched) return unsbatchableValue(m[2].str().substr(1));
+  return "";
+}
+
+// An extra option as an #SBATCH line: the value in double quotes, like every other value.
+std::string extraArgLine(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos) return "#SBATCH " + arg + "\n";
+  return "#SBATCH " + arg.substr(0, eq + 1) + sbatchValue(arg.substr(eq + 1)) + "\n";
 }
 
 std::string header(const std::string& jobName, const std::string& logName, const SlurmSettings& ss,
@@ -56,6 +100,10 @@ std::string header(const std::string& jobName, const std::string& logName, const
     << "#SBATCH --cpus-per-task=" << ss.cpusPerTask << "\n"
     << "#SBATCH --kill-on-invalid-dep=yes\n";
   if (!ss.partition.empty()) o << "#SBATCH --partition=" << sbatchValue(ss.partition) << "\n";
+  if (!ss.time.empty()) o << "#SBATCH --time=" << sbatchValue(ss.time) << "\n";
+  if (!ss.mem.empty()) o << "#SBATCH --mem=" << sbatchValue(ss.mem) << "\n";
+  if (!ss.account.empty()) o << "#SBATCH --account=" << sbatchValue(ss.account) << "\n";
+  for (const std::string& a : ss.extraArgs) o << extraArgLine(a);
   o << extra;
   return o.str();
 }
@@ -77,6 +125,30 @@ std::string retryLoop(int retries, const std::string& what) {
 
 }  // namespace
 
+std::string slurmSettingsProblem(const SlurmSettings& ss) {
+  auto shown = [](const std::string& v) { return "'" + visibleText(v) + "'"; };
+  if (std::string why = unsbatchableValue(ss.partition); !why.empty()) return "--partition: " + why;
+  if (ss.cpusPerTask < 1) return "--cpus-per-task: " + std::to_string(ss.cpusPerTask) + " is not a CPU count";
+  // Slurm's time forms: minutes, minutes:seconds, hours:minutes:seconds, days-hours,
+  // days-hours:minutes, days-hours:minutes:seconds; or no limit.
+  static const std::regex time(
+      "([0-9]+(:[0-9]+){0,2}|[0-9]+-[0-9]+(:[0-9]+){0,2}|UNLIMITED|INFINITE|unlimited|infinite)");
+  if (!ss.time.empty() && !std::regex_match(ss.time, time))
+    return "--time: " + shown(ss.time) +
+           " is not a Slurm time (MINUTES, MM:SS, HH:MM:SS, DAYS-HH, DAYS-HH:MM or DAYS-HH:MM:SS)";
+  static const std::regex mem("[0-9]+[KMGTkmgt]?");
+  if (!ss.mem.empty() && !std::regex_match(ss.mem, mem))
+    return "--mem: " + shown(ss.mem) + " is not a size (a number of megabytes, or with K, M, G or T: 8G)";
+  // Account names are words in Slurm's database; anything else is a typo or worse.
+  static const std::regex account("[A-Za-z0-9_][A-Za-z0-9_.-]*");
+  if (!ss.account.empty() && !std::regex_match(ss.account, account))
+    return "--account: " + shown(ss.account) + " is not an account name (letters, digits, '_', '.', '-')";
+  for (const std::string& a : ss.extraArgs)
+    if (std::string why = extraArgProblem(a); !why.empty())
+      return "--sbatch-arg " + shown(a) + ": " + why;
+  return "";
+}
+
 SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
   if (ss.runDir.empty() || fs::path(ss.runDir).is_relative())
     throw ConfigError("slurm: the run folder must be an absolute path, got '" +
@@ -85,8 +157,7 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
   // file-name patterns ('%' there is a pattern).
   for (const std::string& why : {unplannablePath(ss.runDir), unsbatchableValue(ss.runDir)})
     if (!why.empty()) throw ConfigError("slurm: the run folder '" + visibleText(ss.runDir) + "' " + why);
-  if (std::string why = unsbatchableValue(ss.partition); !why.empty())
-    throw ConfigError("--partition: " + why);
+  if (std::string why = slurmSettingsProblem(ss); !why.empty()) throw ConfigError(why);
   SlurmPlan sp;
   sp.dir = g.buildDir + "/slurm";
   sp.logDir = sp.dir + "/logs";
@@ -113,8 +184,8 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
     j.after = dependsOn({&s});
     std::ostringstream o;
     o << header(prefix + s.id, absLogs + "/" + s.id + ".%j.out", ss, "") << "# " << s.description
-      << " (planned by charmix-shot; the same command as build.ninja's)\n"
-      << "attempt() {\n  " << stepLine(s) << "\n}\n"
+      << " (planned by charmix-shot; build.ninja's command,\n# with --threads the CPUs this job asks for)\n"
+      << "attempt() {\n  " << stepLine(s, ss.cpusPerTask) << "\n}\n"
       << retryLoop(ss.retries, s.id);
     j.script = o.str();
     for (const std::string& out : s.outputs) producer[out] = sp.jobs.size();
@@ -136,13 +207,13 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
     o << header(prefix + "frames", absLogs + "/frames.%A_%a.out", ss,
                 "#SBATCH --array=0-" + std::to_string(j.arrayTasks - 1) + "\n")
       << "# Task i renders frame " << first << "+i: pose, blend, render (planned by charmix-shot;\n"
-      << "# the same commands as build.ninja's).\n"
+      << "# build.ninja's commands, with --threads the CPUs this job asks for).\n"
       << "frame=$((" << first << " + SLURM_ARRAY_TASK_ID))\n"
       << "attempt() {\n  case $frame in\n";
     for (const auto& [f, steps] : byFrame) {
       o << "  " << f << ")\n";
       for (size_t i = 0; i < steps.size(); ++i)
-        o << "    " << stepLine(*steps[i]) << (i + 1 < steps.size() ? " &&\n" : " ;;\n");
+        o << "    " << stepLine(*steps[i], ss.cpusPerTask) << (i + 1 < steps.size() ? " &&\n" : " ;;\n");
     }
     o << "  *) echo \"charmix: no frame $frame in this shot\" >&2; return 1 ;;\n  esac\n}\n"
       << retryLoop(ss.retries, "frame $frame");

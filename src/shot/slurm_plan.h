@@ -22,8 +22,19 @@ struct SlurmSettings {
   std::string runDir;  ///< absolute folder the jobs run in (the graph's outputs are relative to it)
   std::string partition;  ///< empty: the cluster's default
   int retries = 2;        ///< extra attempts of a job's commands before the job fails
-  int cpusPerTask = 1;    ///< --cpus-per-task of every job
+  int cpusPerTask = 1;    ///< --cpus-per-task of every job, and the --threads of its stages
+  std::string time;       ///< --time of every job (Slurm's forms, e.g. 90, 1:30:00, 2-00:00:00); empty: the partition's
+  std::string mem;        ///< --mem of every job (a size, e.g. 8G); empty: the cluster's default
+  std::string account;    ///< --account to charge; empty: the user's default
+  /// Further options for every job, each a long sbatch option `--name` or `--name=value`,
+  /// written as `#SBATCH --name="value"`. Options the planner sets itself are refused.
+  std::vector<std::string> extraArgs;
 };
+
+/// Why `settings`' partition, time, mem, account or extra arguments cannot be written into
+/// an #SBATCH line (or would override what the plan depends on), or empty when they can.
+/// The message names the option (`--time: ...`).
+std::string slurmSettingsProblem(const SlurmSettings& settings);
 
 struct SlurmJob {
   std::string name;           ///< step id, or "frames" for the array: names the script and the log
@@ -42,7 +53,9 @@ struct SlurmPlan {
   std::vector<std::string> outputs;  ///< every file the jobs write, checked after a --wait
 };
 
-/// The scripts for a shot's steps. Pure: touches no file.
+/// The scripts for a shot's steps. Pure: touches no file. Every charmix stage a job runs gets
+/// `--threads` equal to the job's --cpus-per-task, so a stage uses the CPUs it asked for.
+/// @throws ConfigError for settings slurmSettingsProblem() refuses (exit 2).
 SlurmPlan planSlurm(const ShotPlan& plan, const SlurmSettings& settings);
 
 /// Writes the scripts (atomically, executable) and creates the log folder. @throws IoError.

@@ -23,11 +23,15 @@ class CompareShot : public ::testing::Test {
     writeText(dir.file("a.glb"), "x");
     writeText(dir.file("b.glb"), "x");
   }
+  // A compare shot needs a fixed camera: one goes after `extra` (so the line numbers of
+  // the section stay), unless `extra` brings its own.
   std::string write(const std::string& extra) {
     std::string p = dir.file("cmp.yaml");
-    writeText(p, base + extra);
+    const bool camera = extra.find("\ncamera:") != std::string::npos || extra.rfind("camera:", 0) == 0;
+    writeText(p, base + extra + (camera ? "" : kCamera));
     return p;
   }
+  const std::string kCamera = "camera: {position: [0, 1, 5], look_at: [0, 1, 0], fov: 30}\n";
   std::string errorOf(const std::string& extra, const std::vector<std::string>& overrides = {}) {
     std::string p = write(extra);
     try {
@@ -139,6 +143,21 @@ TEST_F(CompareShot, IsARestPoseShot) {
   EXPECT_NE(e.find("animation.clip (line 11): a compare shot is a rest-pose shot"),
             std::string::npos)
       << e;
+}
+
+TEST_F(CompareShot, NeedsAFixedCamera) {
+  // Auto and turntable cameras frame each method's mesh on its own: the cells would not
+  // show the methods at one scale.
+  std::string e = errorOf(all + "camera: auto\n");
+  EXPECT_NE(e.find("cmp.yaml: camera (line 11): a compare shot needs a fixed camera"),
+            std::string::npos)
+      << e;
+  e = errorOf(all + "camera: {turntable: 24}\n");
+  EXPECT_NE(e.find("camera (line 11): a compare shot needs a fixed camera"), std::string::npos) << e;
+  e = errorOf(all, {"camera=auto"});
+  EXPECT_NE(e.find("camera (from --set): a compare shot needs a fixed camera"), std::string::npos)
+      << e;
+  EXPECT_NO_THROW(loadShot(write(all)));
 }
 
 TEST_F(CompareShot, PlansEveryMethodAtEveryFrameAndOneGridPerFrame) {

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <utility>
 
 #include "core/pose.h"
@@ -254,6 +256,128 @@ TEST(ShotEndToEnd, BadShotExitsTwoWithOneLineNamingFileKeyAndLine) {
                   &out, &err);
   EXPECT_EQ(rc, 2) << err;
   EXPECT_NE(err.find("--dry-run applies to submit, not run"), std::string::npos) << err;
+}
+
+
+std::string replacedIn(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Nothing of the shot's was made: no plan, no stage output, no frame.
+void expectNothingWritten(const TempDir& dir) {
+  EXPECT_FALSE(std::filesystem::exists(dir.file("build"))) << "a refused shot wrote build/";
+  EXPECT_FALSE(std::filesystem::exists(dir.file("renders"))) << "a refused shot wrote renders/";
+}
+
+TEST(ShotEndToEnd, PlanningMistakesExitTwoBeforeAnyStageRuns) {
+  const std::string knight = kChars + "/kaykit_knight/Knight.glb";  // no clips
+  const std::string still = replacedIn(tinyShot(), "animation: {clip: 'source:#0', root_motion: remove}\n",
+                                       "animation: {root_motion: remove}\n");
+  struct Case {
+    const char* what;
+    std::string yaml, message;
+  };
+  const std::vector<Case> cases = {
+      {"a clip the source lacks", replacedIn(tinyShot(), "source:#0", "source:Run"),
+       "bad.yaml: animation.clip (line 5): 'source:Run': the source CesiumMan.glb has no clip 'Run' (has: #0)"},
+      {"a target clip on a character without clips",
+       replacedIn(replacedIn(tinyShot(), kTarget, knight), "source:#0", "target:Walk"),
+       "bad.yaml: animation.clip (line 5): 'target:Walk': the target Knight.glb has no clips"},
+      {"a t key past the frames", replacedIn(tinyShot(), "[2, 1.0]]", "[5, 1.0]]"),
+       "bad.yaml: t.keys[1][0] (line 7): frame 5 is past frames.end 2"},
+      {"a compare shot with a clip", tinyShot() + "compare: {methods: [charmix, sdf-lerp]}\n",
+       "bad.yaml: animation.clip (line 5): a compare shot is a rest-pose shot"},
+      {"a compare shot with an automatic camera",
+       replacedIn(still, "camera: {position: [" + std::string(kPosition) + "], look_at: [" + kLookAt + "], fov: 32}",
+                  "camera: auto") +
+           "compare: {methods: [charmix, sdf-lerp]}\n",
+       "bad.yaml: camera (line 9): a compare shot needs a fixed camera"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    // run: had planning let the mistake through, its stages would have started.
+    for (const char* verb : {"run", "plan", "submit --dry-run"}) {
+      SCOPED_TRACE(verb);
+      TempDir dir;
+      writeText(dir.file("bad.yaml"), c.yaml);
+      std::string out, err;
+      int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' " + verb + " bad.yaml",
+                          &out, &err);
+      EXPECT_EQ(rc, 2) << out << err;
+      EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
+      EXPECT_EQ(err.find("charmix-shot: error: " + c.message), 0u) << err;
+      EXPECT_EQ(out, "");
+      expectNothingWritten(dir);
+    }
+  }
+}
+
+TEST(ShotEndToEnd, SlurmOptionsReachTheDryRunsJobScripts) {
+  TempDir dir;
+  writeText(dir.file("tiny.yaml"), tinyShot());
+  std::string out, err;
+  int rc = runCommand("cd '" + dir.path() + "' && '" + kBin +
+                          "/charmix-shot' submit tiny.yaml --dry-run --cpus-per-task 2 --time 45 "
+                          "--mem=6G --account lab --sbatch-arg --qos=low --sbatch-arg=--exclusive",
+                      &out, &err);
+  ASSERT_EQ(rc, 0) << err;
+  int jobs = 0, stages = 0;
+  std::istringstream in(out);
+  std::string line, job;
+  std::map<std::string, int> perJob;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ==> ", 0) == 0) {
+      job = line;
+      jobs += line.find("/submit.sh") == std::string::npos;
+      continue;
+    }
+    for (const char* opt : {"#SBATCH --cpus-per-task=2", "#SBATCH --time=\"45\"", "#SBATCH --mem=\"6G\"",
+                            "#SBATCH --account=\"lab\"", "#SBATCH --qos=\"low\"", "#SBATCH --exclusive"})
+      if (line == opt) ++perJob[opt];
+    if (line.find(kBin + "/charmix-") != std::string::npos) {
+      ++stages;
+      EXPECT_NE(line.find(" --threads 2"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(jobs, 9);  // segment and voxelize per character, correspond, unify, frames, video, sheet
+  EXPECT_EQ(perJob.size(), 6u) << out;
+  for (const auto& [opt, n] : perJob) EXPECT_EQ(n, jobs) << opt;
+  EXPECT_EQ(stages, 6 + 3 * 3);
+  expectNothingWritten(dir);
+
+  // A hostile value is refused with exit 2, on one line naming the option, before anything
+  // is written; a pass-through value sbatch takes whole is quoted.
+  for (const std::string& opt :
+       {std::string("--time '1:00;touch PWNED'"), std::string("--mem '4G`touch PWNED`'"),
+        std::string("--account '$(touch PWNED)'"), std::string("--account 'a\"b'"),
+        std::string("--time \"$(printf '1\\n#SBATCH --wrap=x')\""),
+        std::string("--sbatch-arg \"$(printf -- '--comment=a\\nb')\""),
+        std::string("--sbatch-arg '--comment=a\"b'"), std::string("--sbatch-arg '--cpus-per-task=8'")}) {
+    SCOPED_TRACE(opt);
+    rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' submit tiny.yaml --dry-run " + opt,
+                    &out, &err);
+    EXPECT_EQ(rc, 2) << out << err;
+    EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
+    EXPECT_EQ(out, "");
+    EXPECT_FALSE(std::filesystem::exists(dir.file("PWNED")));
+    expectNothingWritten(dir);
+  }
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin +
+                      "/charmix-shot' submit tiny.yaml --dry-run --sbatch-arg '--comment=a;b `c` $(d) '\\''e'",
+                  &out, &err);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_NE(out.find("\n#SBATCH --comment=\"a;b `c` $(d) 'e\"\n"), std::string::npos) << out;
+  // The options are submit's.
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan tiny.yaml --mem 4G", &out, &err);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("--mem applies to submit, not plan"), std::string::npos) << err;
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml --sbatch-arg --qos=x", &out, &err);
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(err.find("--sbatch-arg applies to submit, not run"), std::string::npos) << err;
+  expectNothingWritten(dir);
 }
 
 }  // namespace

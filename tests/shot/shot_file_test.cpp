@@ -8,6 +8,7 @@
 namespace charmix {
 namespace {
 
+using testing::readText;
 using testing::TempDir;
 using testing::writeText;
 
@@ -238,6 +239,98 @@ TEST_F(ShotFile, RejectsOtherMistakes) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos) << e.what();
   }
+}
+
+
+TEST_F(ShotFile, TKeysLieWithinTheFrames) {
+  // A key outside the frames would be cut: the rendered curve would not be the written one.
+  std::string e = errorOf("t: {keys: [[0, 0], [6, 1]]}\n");
+  EXPECT_NE(e.find("t.keys[1][0] (line 7): frame 6 is past frames.end 4"), std::string::npos) << e;
+  e = errorOf("t:\n  keys:\n    - [-2, 0]\n    - [4, 1]\n");
+  EXPECT_NE(e.find("t.keys[0][0] (line 9): frame -2 is before frames.start 0"), std::string::npos)
+      << e;
+  // Shortening the shot from the command line leaves the file's last key outside it.
+  e = errorOf("t: {keys: [[0, 0], [4, 1]]}\n", {"frames.end=3"});
+  EXPECT_NE(e.find("t.keys[1][0] (line 7): frame 4 is past frames.end 3"), std::string::npos) << e;
+  EXPECT_EQ(loadShot(write(base + "t: {keys: [[0, 0], [4, 1]]}\n")).t.keys().size(), 2u);
+}
+
+// checkShotClips reads the bundled characters' clips, as the pose stage will.
+class ShotClips : public ShotFile {
+ protected:
+  const std::string chars = std::string(CHARMIX_TEST_DATA) + "/characters";
+  const std::string horse = chars + "/quaternius_horse/Horse.gltf";        // Jump, WalkSlow, Death, Walk, Idle
+  const std::string knight = chars + "/kaykit_knight/Knight.glb";           // no clips
+  const std::string cesium = chars + "/cesium_man/CesiumMan.glb";           // one unnamed clip, 1.96 s
+  std::string shot(const std::string& source, const std::string& target, const std::string& animation,
+                   const std::string& frames = "{start: 0, end: 4}") {
+    return write("version: 1\nname: clips\nsource: " + source + "\ntarget: " + target +
+                 "\nframes: " + frames + "\nanimation: " + animation + "\n");
+  }
+  std::string errorOf(const std::string& path, const std::vector<std::string>& overrides = {}) {
+    try {
+      checkShotClips(loadShot(path, overrides));
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": "), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      return e.what();
+    }
+    ADD_FAILURE() << "no error for " << readText(path);
+    return "";
+  }
+};
+
+TEST_F(ShotClips, AClipTheCharacterLacksIsRefusedWithTheClipsItHas) {
+  std::string e = errorOf(shot(horse, cesium, "{clip: 'source:Run'}"));
+  EXPECT_NE(e.find("animation.clip (line 6): 'source:Run': the source Horse.gltf has no clip 'Run' "
+                   "(has: Jump, WalkSlow, Death, Walk, Idle)"),
+            std::string::npos)
+      << e;
+  e = errorOf(shot(horse, cesium, "{clip: 'target:#1'}"));
+  EXPECT_NE(e.find("animation.clip (line 6): 'target:#1': the target CesiumMan.glb has no clip '#1' "
+                   "(has: #0)"),
+            std::string::npos)
+      << e;
+  e = errorOf(shot(horse, cesium, "{clip: 'source:Walk'}"), {"animation.clip=source:walk"});
+  EXPECT_NE(e.find("animation.clip (from --set): 'source:walk'"), std::string::npos) << e;
+  // The same names and indices the pose stage takes.
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'source:Walk'}"))));
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'source:#4'}"))));
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'target:#0'}"))));
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, knight, "{loop: false}"))));  // rest pose
+}
+
+TEST_F(ShotClips, AClipOfACharacterWithoutClipsIsRefused) {
+  std::string e = errorOf(shot(horse, knight, "{clip: 'target:Walk'}"));
+  EXPECT_NE(e.find("animation.clip (line 6): 'target:Walk': the target Knight.glb has no clips"),
+            std::string::npos)
+      << e;
+  // A rig file: its clips, the first without a name.
+  e = errorOf(shot(horse, cesium, "{clip: 'rig:" + knight + "'}"));
+  EXPECT_NE(e.find("animation.clip (line 6): 'rig:" + knight + "': the rig file Knight.glb has no clips"),
+            std::string::npos)
+      << e;
+  e = errorOf(shot(horse, cesium, "{clip: 'rig:" + horse + ":Gallop'}"));
+  EXPECT_NE(e.find("the rig file Horse.gltf has no clip 'Gallop'"), std::string::npos) << e;
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'rig:" + horse + ":Idle'}"))));
+  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'rig:" + horse + "'}"))));
+}
+
+TEST_F(ShotClips, WithoutLoopAFramePastTheClipsEndIsRefused) {
+  // CesiumMan's walk is 1.96 s: frame 58 at 30 fps (1.93 s) is in it, frame 60 (2 s) is not.
+  EXPECT_NO_THROW(checkShotClips(
+      loadShot(shot(cesium, horse, "{clip: 'source:#0', loop: false}", "{start: 0, end: 58}"))));
+  std::string e = errorOf(shot(cesium, horse, "{clip: 'source:#0', loop: false}", "{start: 0, end: 60}"));
+  EXPECT_NE(e.find("frames.end (line 5): frame 60 at 30 fps is 2 s, past the end of the source "
+                   "CesiumMan.glb's clip '#0'"),
+            std::string::npos)
+      << e;
+  e = errorOf(shot(cesium, horse, "{clip: 'source:#0', loop: false,\n  hold_frame: 90}"));
+  EXPECT_NE(e.find("animation.hold_frame (line 7): frame 90 at 30 fps is 3 s"), std::string::npos)
+      << e;
+  // Looped, any frame is in the clip.
+  EXPECT_NO_THROW(
+      checkShotClips(loadShot(shot(cesium, horse, "{clip: 'source:#0'}", "{start: 0, end: 60}"))));
 }
 
 }  // namespace

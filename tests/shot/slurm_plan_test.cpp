@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <sstream>
 
 #include "core/errors.h"
 #include "shot/ninja_plan.h"
+#include "shot/plan_text.h"
 #include "testkit/temp_dir.h"
 
 namespace charmix {
@@ -161,6 +163,102 @@ TEST_F(SlurmPlanTest, AFailedFrameIsRetriedByItsArrayTask) {
     EXPECT_TRUE(
         std::filesystem::is_directory(dir.file("build/p/frames")));  // made before the commands
   }
+}
+
+
+TEST_F(SlurmPlanTest, TimeMemAccountAndExtraOptionsReachEveryJobAndThreadsMatchTheCpus) {
+  SlurmSettings ss = slurm();
+  ss.cpusPerTask = 3;
+  ss.time = "1:30:00";
+  ss.mem = "4G";
+  ss.account = "lab_7";
+  ss.extraArgs = {"--qos=high", "--exclusive", "--comment=shot p"};
+  SlurmPlan p = planSlurm(steps(), ss);
+  ASSERT_EQ(p.jobs.size(), 9u);
+  for (const SlurmJob& j : p.jobs) {
+    SCOPED_TRACE(j.name);
+    for (const char* line :
+         {"#SBATCH --cpus-per-task=3\n", "#SBATCH --time=\"1:30:00\"\n", "#SBATCH --mem=\"4G\"\n",
+          "#SBATCH --account=\"lab_7\"\n", "#SBATCH --qos=\"high\"\n", "#SBATCH --exclusive\n",
+          "#SBATCH --comment=\"shot p\"\n"})
+      EXPECT_NE(j.script.find(line), std::string::npos) << line << j.script;
+    // sbatch reads #SBATCH lines only above the first command.
+    EXPECT_LT(j.script.rfind("#SBATCH "), j.script.find("\nattempt() {")) << j.script;
+  }
+  // Every charmix stage of every job runs on the CPUs its job asked for; the scripts that
+  // assemble the video and the sheet are not charmix stages and take no --threads.
+  int stages = 0;
+  for (const SlurmJob& j : p.jobs) {
+    std::istringstream in(j.script);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.find("/opt/charmix/bin/charmix-") == std::string::npos) continue;
+      ++stages;
+      EXPECT_NE(line.find(" --threads 3"), std::string::npos) << line;
+      EXPECT_EQ(line.find("--threads"), line.rfind("--threads")) << line;
+    }
+  }
+  EXPECT_EQ(stages, 6 + 3 * 5);
+  // Without the options the scripts carry none of them.
+  SlurmPlan plain = planSlurm(steps(), slurm());
+  for (const char* opt : {"--time", "--mem", "--account", "--qos"})
+    EXPECT_EQ(plain.jobs[0].script.find(opt), std::string::npos) << opt;
+  EXPECT_NE(plain.jobs[0].script.find(" --threads 1"), std::string::npos) << plain.jobs[0].script;
+}
+
+TEST_F(SlurmPlanTest, HostileOptionValuesAreRefusedOrReachSbatchQuoted) {
+  const std::vector<std::string> hostile = {"1:00\n#SBATCH --wrap=touch PWNED", "a\"b", "$(touch PWNED)",
+                                            "`touch PWNED`", "1;touch PWNED", "a'b", "1 2"};
+  for (const std::string& v : hostile) {
+    SCOPED_TRACE(visibleText(v));
+    for (const char* which : {"time", "mem", "account"}) {
+      SlurmSettings ss = slurm();
+      (std::string(which) == "time" ? ss.time : std::string(which) == "mem" ? ss.mem : ss.account) = v;
+      const std::string why = slurmSettingsProblem(ss);
+      EXPECT_EQ(why.rfind(std::string("--") + which + ": ", 0), 0u) << why;
+      EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+      EXPECT_THROW(planSlurm(steps(), ss), ConfigError);
+    }
+  }
+  // Refused extra options: what an #SBATCH line cannot carry, short spellings, and the
+  // options the plan sets itself.
+  for (const std::string& a :
+       {std::string("--comment=a\nb"), std::string("--comment=a\"b"), std::string("-q high"),
+        std::string("qos=high"), std::string("--array=0-3"), std::string("--cpus-per-task=8"),
+        std::string("--dependency=afterok:1"), std::string("--wrap=touch PWNED"),
+        std::string("--output=/tmp/x"), std::string("--qos high")}) {
+    SCOPED_TRACE(visibleText(a));
+    SlurmSettings ss = slurm();
+    ss.extraArgs = {a};
+    const std::string why = slurmSettingsProblem(ss);
+    EXPECT_EQ(why.rfind("--sbatch-arg '", 0), 0u) << why;
+    EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+    EXPECT_THROW(planSlurm(steps(), ss), ConfigError);
+  }
+  SlurmSettings ss = slurm();
+  ss.extraArgs = {"--cpus-per-task=8"};
+  EXPECT_NE(slurmSettingsProblem(ss).find("use charmix-shot --cpus-per-task"), std::string::npos);
+
+  // Accepted: the value in double quotes, where sbatch takes it whole and bash sees a
+  // comment. Running the job with stand-in stages runs nothing the value carries.
+  std::filesystem::create_directories(dir.file("bin"));
+  for (const char* stage : {"pose", "blend", "render"}) {
+    std::string fake = dir.file(std::string("bin/charmix-") + stage);
+    writeText(fake, "#!/bin/sh\nexit 0\n");
+    std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  }
+  ss.extraArgs = {"--comment=a;touch PWNED; $(touch PWNED) `touch PWNED` 'q' $HOME #x"};
+  SlurmPlan p = planSlurm(planSteps(loadShot(dir.file("shot.yaml")), settings(dir.file("bin"))), ss);
+  const std::string& frames = job(p, "frames").script;
+  EXPECT_NE(frames.find("\n#SBATCH --comment=\"a;touch PWNED; $(touch PWNED) `touch PWNED` 'q' $HOME "
+                        "#x\"\n"),
+            std::string::npos)
+      << frames;
+  writeText(dir.file("frames.sh"), frames);
+  std::string out, err;
+  int rc = runCommand("cd '" + dir.path() + "' && SLURM_ARRAY_TASK_ID=0 bash frames.sh", &out, &err);
+  EXPECT_EQ(rc, 0) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("PWNED")));
 }
 
 }  // namespace
