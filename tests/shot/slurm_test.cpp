@@ -64,11 +64,24 @@ TEST(ShotSlurm, TinyShotThroughSlurmGivesTheNinjaRunsFrames) {
     EXPECT_NE(out.find(s), std::string::npos) << s;
   EXPECT_FALSE(std::filesystem::exists(farm.file("build/farm/slurm/submit.sh")));
 
+  // The resource options reach sbatch as the scheduler reads them: a time limit, memory
+  // and a comment full of shell syntax, kept whole.
   rc = runCommand(env + "cd '" + farm.path() + "' && timeout 480 '" + kBin +
-                      "/charmix-shot' submit farm.yaml --engine slurm --wait",
+                      "/charmix-shot' submit farm.yaml --engine slurm --wait --time 20 --mem 300M "
+                      "--sbatch-arg '--comment=tiny; $(touch PWNED) `x` #1'",
                   &out, &err);
   ASSERT_EQ(rc, 0) << out << err;
   EXPECT_NE(out.find("submitted farm: 9 jobs"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(farm.file("PWNED")));
+  const size_t id = out.find("segment_source ");
+  ASSERT_NE(id, std::string::npos) << out;
+  const std::string firstId = out.substr(id + 15, out.find_first_of(",)", id) - id - 15);
+  std::string job;
+  rc = runCommand(env + "scontrol -o show job " + firstId, &job, &err);
+  ASSERT_EQ(rc, 0) << err;
+  EXPECT_NE(job.find(" TimeLimit=00:20:00 "), std::string::npos) << job;
+  EXPECT_NE(job.find(" MinMemoryNode=300M "), std::string::npos) << job;
+  EXPECT_NE(job.find(" Comment=tiny; $(touch PWNED) `x` #1 "), std::string::npos) << job;
   EXPECT_TRUE(std::filesystem::exists(farm.file("build/farm/slurm/logs")));
 
   for (int f = 0; f < 3; ++f) {
