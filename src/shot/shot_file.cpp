@@ -509,7 +509,6 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
   return shot;
 }
 
-
 void checkShotClips(const Shot& shot) {
   if (shot.clip.empty()) return;
   auto where = [&](const std::string& key) {
