@@ -38,9 +38,12 @@ int main(int argc, char** argv) {
       std::string a = argv[i];
       if (a == "--set" || a == "-j" || a == "--jobs" || a == "--sbatch-arg") {
         if (i + 1 >= argc) throw ConfigError(a + " needs a value");
-        if (a == "--set") overrides.push_back(argv[++i]);
-        else if (a == "--sbatch-arg") sbatchArgs.push_back(argv[++i]);
-        else jobs = argv[++i];
+        if (a == "--set")
+          overrides.push_back(argv[++i]);
+        else if (a == "--sbatch-arg")
+          sbatchArgs.push_back(argv[++i]);
+        else
+          jobs = argv[++i];
       } else if (a.rfind("--set=", 0) == 0) {
         overrides.push_back(a.substr(6));
       } else if (a.rfind("--sbatch-arg=", 0) == 0) {
@@ -69,12 +72,16 @@ int main(int argc, char** argv) {
          {"wait", "", "", "submit: wait for the jobs and check every output"},
          {"partition", "NAME", "", "submit: Slurm partition (default: the cluster's)"},
          {"retries", "N", "2", "submit: extra attempts of a failed job's commands"},
-         {"cpus-per-task", "N", "1", "submit: --cpus-per-task of every job, and its stages' --threads"},
-         {"time", "LIMIT", "", "submit: --time of every job (90, 1:30:00, 2-00:00:00; default: the partition's)"},
+         {"cpus-per-task", "N", "1",
+          "submit: --cpus-per-task of every job, and its stages' --threads"},
+         {"time", "LIMIT", "",
+          "submit: --time of every job (90, 1:30:00, 2-00:00:00; default: the partition's)"},
          {"mem", "SIZE", "", "submit: --mem of every job (8G; default: the cluster's)"},
          {"account", "NAME", "", "submit: --account to charge (default: yours)"},
-         {"sbatch-arg", "ARG", "", "submit: another #SBATCH option of every job (--qos=high); repeatable"},
-         {"output-root", "DIR", "", "also allow the shot's output under DIR (default: only renders/ and build/)"},
+         {"sbatch-arg", "ARG", "",
+          "submit: another #SBATCH option of every job (--qos=high); repeatable"},
+         {"output-root", "DIR", "",
+          "also allow the shot's output under DIR (default: only renders/ and build/)"},
          {"quiet", "", "", "print only errors"}});
     if (!cli.parse(int(rest.size()), rest.data())) return 0;
     const std::string verb = cli.positional()[0];

@@ -35,8 +35,10 @@ class Reader {
   /// Where `key` (node `n`) was given: " (from --set)", " (line N)", or empty.
   std::string at(const YAML::Node& n, const std::string& key) const {
     for (const std::string& o : overridden_)  // an override, or a key inside one
-      if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0) return " (from --set)";
-    if (n.IsDefined() && n.Mark().line >= 0) return " (line " + std::to_string(n.Mark().line + 1) + ")";
+      if (key == o || key.rfind(o + ".", 0) == 0 || key.rfind(o + "[", 0) == 0)
+        return " (from --set)";
+    if (n.IsDefined() && n.Mark().line >= 0)
+      return " (line " + std::to_string(n.Mark().line + 1) + ")";
     return "";
   }
 
@@ -209,8 +211,9 @@ void readT(const Reader& r, const YAML::Node& n, Shot* shot) {
     if (tk.frame < shot->frameStart || tk.frame > shot->frameEnd)
       r.fail(k[0], key + "[0]",
              "frame " + std::to_string(tk.frame) + " is " +
-                 (tk.frame < shot->frameStart ? "before frames.start " + std::to_string(shot->frameStart)
-                                              : "past frames.end " + std::to_string(shot->frameEnd)) +
+                 (tk.frame < shot->frameStart
+                      ? "before frames.start " + std::to_string(shot->frameStart)
+                      : "past frames.end " + std::to_string(shot->frameEnd)) +
                  " (keys lie within the shot's frames " + std::to_string(shot->frameStart) + "-" +
                  std::to_string(shot->frameEnd) + ")");
     out.push_back(tk);
@@ -486,7 +489,8 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
       // would be scaled to fill it, hiding the size differences a comparison is for.
       const bool given = root["camera"].IsDefined();
       r.fail(given ? root["camera"] : root["compare"], given ? "camera" : "compare",
-             std::string("a compare shot needs a fixed camera (camera: {position: [x, y, z], look_at: [x, y, z]}); ") +
+             std::string("a compare shot needs a fixed camera (camera: {position: [x, y, z], "
+                         "look_at: [x, y, z]}); ") +
                  (given ? "an automatic or turntable camera" : "the default automatic camera") +
                  " frames each method's mesh on its own");
     }
@@ -538,8 +542,10 @@ void checkShotClips(const Shot& shot) {
   std::vector<Clip> clips;
   if (ext == ".glb" || ext == ".gltf") clips = readGltfCharacter(file).clips;
   if (clips.empty())
-    fail("animation.clip", "'" + shot.clip + "': " + what + " has no clips" +
-                               (side == "rig" ? "" : " (pose it with a clip of the other character, or a rig: file)"));
+    fail(
+        "animation.clip",
+        "'" + shot.clip + "': " + what + " has no clips" +
+            (side == "rig" ? "" : " (pose it with a clip of the other character, or a rig: file)"));
   Character holder;
   holder.clips = clips;
   const Clip* clip = nullptr;
@@ -548,8 +554,10 @@ void checkShotClips(const Shot& shot) {
   } catch (const InputError&) {
     std::string names;
     for (const Clip& c : clips)
-      names += (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
-    fail("animation.clip", "'" + shot.clip + "': " + what + " has no clip '" + name + "' (has: " + names + ")");
+      names +=
+          (names.empty() ? "" : ", ") + (c.name.empty() ? "#" + std::to_string(c.index) : c.name);
+    fail("animation.clip",
+         "'" + shot.clip + "': " + what + " has no clip '" + name + "' (has: " + names + ")");
   }
   if (!shot.loop) {
     // Without loop the pose stage refuses a frame past the clip's end: the last frame the

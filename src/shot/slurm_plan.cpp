@@ -59,8 +59,8 @@ std::string stepLine(const PlanStep& s, int cpus) {
 // another value would break the plan's logs, dependencies or array, replace the script,
 // or keep submit.sh from reading each job's id.
 const char* const kPlannedOptions[] = {
-    "job-name",  "chdir", "output",     "error",     "ntasks", "cpus-per-task", "kill-on-invalid-dep",
-    "partition", "time",  "mem",        "account",   "array",  "dependency",    "wrap",
+    "job-name",  "chdir", "output",   "error",   "ntasks", "cpus-per-task", "kill-on-invalid-dep",
+    "partition", "time",  "mem",      "account", "array",  "dependency",    "wrap",
     "parsable",  "wait",  "test-only"};
 
 std::string extraArgProblem(const std::string& arg) {
@@ -68,7 +68,8 @@ std::string extraArgProblem(const std::string& arg) {
   static const std::regex option("--([a-z][a-z0-9-]*)(=.*)?");
   std::smatch m;
   if (!std::regex_match(arg, m, option))
-    return "expected a long sbatch option, --name or --name=value (short options: use the long name)";
+    return "expected a long sbatch option, --name or --name=value (short options: use the long "
+           "name)";
   const std::string name = m[1].str();
   for (const char* planned : kPlannedOptions)
     if (name == planned) {
@@ -128,21 +129,25 @@ std::string retryLoop(int retries, const std::string& what) {
 std::string slurmSettingsProblem(const SlurmSettings& ss) {
   auto shown = [](const std::string& v) { return "'" + visibleText(v) + "'"; };
   if (std::string why = unsbatchableValue(ss.partition); !why.empty()) return "--partition: " + why;
-  if (ss.cpusPerTask < 1) return "--cpus-per-task: " + std::to_string(ss.cpusPerTask) + " is not a CPU count";
+  if (ss.cpusPerTask < 1)
+    return "--cpus-per-task: " + std::to_string(ss.cpusPerTask) + " is not a CPU count";
   // Slurm's time forms: minutes, minutes:seconds, hours:minutes:seconds, days-hours,
   // days-hours:minutes, days-hours:minutes:seconds; or no limit.
   static const std::regex time(
       "([0-9]+(:[0-9]+){0,2}|[0-9]+-[0-9]+(:[0-9]+){0,2}|UNLIMITED|INFINITE|unlimited|infinite)");
   if (!ss.time.empty() && !std::regex_match(ss.time, time))
     return "--time: " + shown(ss.time) +
-           " is not a Slurm time (MINUTES, MM:SS, HH:MM:SS, DAYS-HH, DAYS-HH:MM or DAYS-HH:MM:SS)";
+           " is not a Slurm time (MINUTES, MM:SS, HH:MM:SS, DAYS-HH, DAYS-HH:MM, DAYS-HH:MM:SS or "
+           "UNLIMITED)";
   static const std::regex mem("[0-9]+[KMGTkmgt]?");
   if (!ss.mem.empty() && !std::regex_match(ss.mem, mem))
-    return "--mem: " + shown(ss.mem) + " is not a size (a number of megabytes, or with K, M, G or T: 8G)";
+    return "--mem: " + shown(ss.mem) +
+           " is not a size (a number of megabytes, or with K, M, G or T: 8G)";
   // Account names are words in Slurm's database; anything else is a typo or worse.
   static const std::regex account("[A-Za-z0-9_][A-Za-z0-9_.-]*");
   if (!ss.account.empty() && !std::regex_match(ss.account, account))
-    return "--account: " + shown(ss.account) + " is not an account name (letters, digits, '_', '.', '-')";
+    return "--account: " + shown(ss.account) +
+           " is not an account name (letters, digits, '_', '.', '-')";
   for (const std::string& a : ss.extraArgs)
     if (std::string why = extraArgProblem(a); !why.empty())
       return "--sbatch-arg " + shown(a) + ": " + why;
@@ -184,7 +189,8 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
     j.after = dependsOn({&s});
     std::ostringstream o;
     o << header(prefix + s.id, absLogs + "/" + s.id + ".%j.out", ss, "") << "# " << s.description
-      << " (planned by charmix-shot; build.ninja's command,\n# with --threads the CPUs this job asks for)\n"
+      << " (planned by charmix-shot; build.ninja's command,\n# with --threads the CPUs this job "
+         "asks for)\n"
       << "attempt() {\n  " << stepLine(s, ss.cpusPerTask) << "\n}\n"
       << retryLoop(ss.retries, s.id);
     j.script = o.str();
@@ -213,7 +219,8 @@ SlurmPlan planSlurm(const ShotPlan& g, const SlurmSettings& ss) {
     for (const auto& [f, steps] : byFrame) {
       o << "  " << f << ")\n";
       for (size_t i = 0; i < steps.size(); ++i)
-        o << "    " << stepLine(*steps[i], ss.cpusPerTask) << (i + 1 < steps.size() ? " &&\n" : " ;;\n");
+        o << "    " << stepLine(*steps[i], ss.cpusPerTask)
+          << (i + 1 < steps.size() ? " &&\n" : " ;;\n");
     }
     o << "  *) echo \"charmix: no frame $frame in this shot\" >&2; return 1 ;;\n  esac\n}\n"
       << retryLoop(ss.retries, "frame $frame");

@@ -23,9 +23,10 @@ struct SlurmSettings {
   std::string partition;  ///< empty: the cluster's default
   int retries = 2;        ///< extra attempts of a job's commands before the job fails
   int cpusPerTask = 1;    ///< --cpus-per-task of every job, and the --threads of its stages
-  std::string time;       ///< --time of every job (Slurm's forms, e.g. 90, 1:30:00, 2-00:00:00); empty: the partition's
-  std::string mem;        ///< --mem of every job (a size, e.g. 8G); empty: the cluster's default
-  std::string account;    ///< --account to charge; empty: the user's default
+  std::string time;  ///< --time of every job (Slurm's forms, e.g. 90, 1:30:00, 2-00:00:00); empty:
+                     ///< the partition's
+  std::string mem;   ///< --mem of every job (a size, e.g. 8G); empty: the cluster's default
+  std::string account;  ///< --account to charge; empty: the user's default
   /// Further options for every job, each a long sbatch option `--name` or `--name=value`,
   /// written as `#SBATCH --name="value"`. Options the planner sets itself are refused.
   std::vector<std::string> extraArgs;

@@ -27,7 +27,8 @@ class CompareShot : public ::testing::Test {
   // the section stay), unless `extra` brings its own.
   std::string write(const std::string& extra) {
     std::string p = dir.file("cmp.yaml");
-    const bool camera = extra.find("\ncamera:") != std::string::npos || extra.rfind("camera:", 0) == 0;
+    const bool camera =
+        extra.find("\ncamera:") != std::string::npos || extra.rfind("camera:", 0) == 0;
     writeText(p, base + extra + (camera ? "" : kCamera));
     return p;
   }
@@ -153,7 +154,8 @@ TEST_F(CompareShot, NeedsAFixedCamera) {
             std::string::npos)
       << e;
   e = errorOf(all + "camera: {turntable: 24}\n");
-  EXPECT_NE(e.find("camera (line 11): a compare shot needs a fixed camera"), std::string::npos) << e;
+  EXPECT_NE(e.find("camera (line 11): a compare shot needs a fixed camera"), std::string::npos)
+      << e;
   e = errorOf(all, {"camera=auto"});
   EXPECT_NE(e.find("camera (from --set): a compare shot needs a fixed camera"), std::string::npos)
       << e;

@@ -258,7 +258,6 @@ TEST(ShotEndToEnd, BadShotExitsTwoWithOneLineNamingFileKeyAndLine) {
   EXPECT_NE(err.find("--dry-run applies to submit, not run"), std::string::npos) << err;
 }
 
-
 std::string replacedIn(std::string text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
@@ -274,15 +273,17 @@ void expectNothingWritten(const TempDir& dir) {
 
 TEST(ShotEndToEnd, PlanningMistakesExitTwoBeforeAnyStageRuns) {
   const std::string knight = kChars + "/kaykit_knight/Knight.glb";  // no clips
-  const std::string still = replacedIn(tinyShot(), "animation: {clip: 'source:#0', root_motion: remove}\n",
-                                       "animation: {root_motion: remove}\n");
+  const std::string still =
+      replacedIn(tinyShot(), "animation: {clip: 'source:#0', root_motion: remove}\n",
+                 "animation: {root_motion: remove}\n");
   struct Case {
     const char* what;
     std::string yaml, message;
   };
   const std::vector<Case> cases = {
       {"a clip the source lacks", replacedIn(tinyShot(), "source:#0", "source:Run"),
-       "bad.yaml: animation.clip (line 5): 'source:Run': the source CesiumMan.glb has no clip 'Run' (has: #0)"},
+       "bad.yaml: animation.clip (line 5): 'source:Run': the source CesiumMan.glb has no clip "
+       "'Run' (has: #0)"},
       {"a target clip on a character without clips",
        replacedIn(replacedIn(tinyShot(), kTarget, knight), "source:#0", "target:Walk"),
        "bad.yaml: animation.clip (line 5): 'target:Walk': the target Knight.glb has no clips"},
@@ -291,7 +292,9 @@ TEST(ShotEndToEnd, PlanningMistakesExitTwoBeforeAnyStageRuns) {
       {"a compare shot with a clip", tinyShot() + "compare: {methods: [charmix, sdf-lerp]}\n",
        "bad.yaml: animation.clip (line 5): a compare shot is a rest-pose shot"},
       {"a compare shot with an automatic camera",
-       replacedIn(still, "camera: {position: [" + std::string(kPosition) + "], look_at: [" + kLookAt + "], fov: 32}",
+       replacedIn(still,
+                  "camera: {position: [" + std::string(kPosition) + "], look_at: [" + kLookAt +
+                      "], fov: 32}",
                   "camera: auto") +
            "compare: {methods: [charmix, sdf-lerp]}\n",
        "bad.yaml: camera (line 9): a compare shot needs a fixed camera"},
@@ -304,8 +307,9 @@ TEST(ShotEndToEnd, PlanningMistakesExitTwoBeforeAnyStageRuns) {
       TempDir dir;
       writeText(dir.file("bad.yaml"), c.yaml);
       std::string out, err;
-      int rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' " + verb + " bad.yaml",
-                          &out, &err);
+      int rc =
+          runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' " + verb + " bad.yaml",
+                     &out, &err);
       EXPECT_EQ(rc, 2) << out << err;
       EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
       EXPECT_EQ(err.find("charmix-shot: error: " + c.message), 0u) << err;
@@ -334,15 +338,17 @@ TEST(ShotEndToEnd, SlurmOptionsReachTheDryRunsJobScripts) {
       jobs += line.find("/submit.sh") == std::string::npos;
       continue;
     }
-    for (const char* opt : {"#SBATCH --cpus-per-task=2", "#SBATCH --time=\"45\"", "#SBATCH --mem=\"6G\"",
-                            "#SBATCH --account=\"lab\"", "#SBATCH --qos=\"low\"", "#SBATCH --exclusive"})
+    for (const char* opt :
+         {"#SBATCH --cpus-per-task=2", "#SBATCH --time=\"45\"", "#SBATCH --mem=\"6G\"",
+          "#SBATCH --account=\"lab\"", "#SBATCH --qos=\"low\"", "#SBATCH --exclusive"})
       if (line == opt) ++perJob[opt];
     if (line.find(kBin + "/charmix-") != std::string::npos) {
       ++stages;
       EXPECT_NE(line.find(" --threads 2"), std::string::npos) << line;
     }
   }
-  EXPECT_EQ(jobs, 9);  // segment and voxelize per character, correspond, unify, frames, video, sheet
+  EXPECT_EQ(jobs,
+            9);  // segment and voxelize per character, correspond, unify, frames, video, sheet
   EXPECT_EQ(perJob.size(), 6u) << out;
   for (const auto& [opt, n] : perJob) EXPECT_EQ(n, jobs) << opt;
   EXPECT_EQ(stages, 6 + 3 * 3);
@@ -355,26 +361,32 @@ TEST(ShotEndToEnd, SlurmOptionsReachTheDryRunsJobScripts) {
         std::string("--account '$(touch PWNED)'"), std::string("--account 'a\"b'"),
         std::string("--time \"$(printf '1\\n#SBATCH --wrap=x')\""),
         std::string("--sbatch-arg \"$(printf -- '--comment=a\\nb')\""),
-        std::string("--sbatch-arg '--comment=a\"b'"), std::string("--sbatch-arg '--cpus-per-task=8'")}) {
+        std::string("--sbatch-arg '--comment=a\"b'"),
+        std::string("--sbatch-arg '--cpus-per-task=8'")}) {
     SCOPED_TRACE(opt);
-    rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' submit tiny.yaml --dry-run " + opt,
-                    &out, &err);
+    rc = runCommand(
+        "cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' submit tiny.yaml --dry-run " + opt,
+        &out, &err);
     EXPECT_EQ(rc, 2) << out << err;
     EXPECT_EQ(err.find('\n'), err.size() - 1) << err;
     EXPECT_EQ(out, "");
     EXPECT_FALSE(std::filesystem::exists(dir.file("PWNED")));
     expectNothingWritten(dir);
   }
-  rc = runCommand("cd '" + dir.path() + "' && '" + kBin +
-                      "/charmix-shot' submit tiny.yaml --dry-run --sbatch-arg '--comment=a;b `c` $(d) '\\''e'",
-                  &out, &err);
+  rc = runCommand(
+      "cd '" + dir.path() + "' && '" + kBin +
+          "/charmix-shot' submit tiny.yaml --dry-run --sbatch-arg '--comment=a;b `c` $(d) '\\''e'",
+      &out, &err);
   ASSERT_EQ(rc, 0) << err;
   EXPECT_NE(out.find("\n#SBATCH --comment=\"a;b `c` $(d) 'e\"\n"), std::string::npos) << out;
   // The options are submit's.
-  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan tiny.yaml --mem 4G", &out, &err);
+  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' plan tiny.yaml --mem 4G",
+                  &out, &err);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(err.find("--mem applies to submit, not plan"), std::string::npos) << err;
-  rc = runCommand("cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml --sbatch-arg --qos=x", &out, &err);
+  rc = runCommand(
+      "cd '" + dir.path() + "' && '" + kBin + "/charmix-shot' run tiny.yaml --sbatch-arg --qos=x",
+      &out, &err);
   EXPECT_EQ(rc, 2);
   EXPECT_NE(err.find("--sbatch-arg applies to submit, not run"), std::string::npos) << err;
   expectNothingWritten(dir);

@@ -241,7 +241,6 @@ TEST_F(ShotFile, RejectsOtherMistakes) {
   }
 }
 
-
 TEST_F(ShotFile, TKeysLieWithinTheFrames) {
   // A key outside the frames would be cut: the rendered curve would not be the written one.
   std::string e = errorOf("t: {keys: [[0, 0], [6, 1]]}\n");
@@ -259,11 +258,12 @@ TEST_F(ShotFile, TKeysLieWithinTheFrames) {
 class ShotClips : public ShotFile {
  protected:
   const std::string chars = std::string(CHARMIX_TEST_DATA) + "/characters";
-  const std::string horse = chars + "/quaternius_horse/Horse.gltf";        // Jump, WalkSlow, Death, Walk, Idle
-  const std::string knight = chars + "/kaykit_knight/Knight.glb";           // no clips
-  const std::string cesium = chars + "/cesium_man/CesiumMan.glb";           // one unnamed clip, 1.96 s
-  std::string shot(const std::string& source, const std::string& target, const std::string& animation,
-                   const std::string& frames = "{start: 0, end: 4}") {
+  const std::string horse =
+      chars + "/quaternius_horse/Horse.gltf";  // Jump, WalkSlow, Death, Walk, Idle
+  const std::string knight = chars + "/kaykit_knight/Knight.glb";  // no clips
+  const std::string cesium = chars + "/cesium_man/CesiumMan.glb";  // one unnamed clip, 1.96 s
+  std::string shot(const std::string& source, const std::string& target,
+                   const std::string& animation, const std::string& frames = "{start: 0, end: 4}") {
     return write("version: 1\nname: clips\nsource: " + source + "\ntarget: " + target +
                  "\nframes: " + frames + "\nanimation: " + animation + "\n");
   }
@@ -287,9 +287,10 @@ TEST_F(ShotClips, AClipTheCharacterLacksIsRefusedWithTheClipsItHas) {
             std::string::npos)
       << e;
   e = errorOf(shot(horse, cesium, "{clip: 'target:#1'}"));
-  EXPECT_NE(e.find("animation.clip (line 6): 'target:#1': the target CesiumMan.glb has no clip '#1' "
-                   "(has: #0)"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("animation.clip (line 6): 'target:#1': the target CesiumMan.glb has no clip '#1' "
+             "(has: #0)"),
+      std::string::npos)
       << e;
   e = errorOf(shot(horse, cesium, "{clip: 'source:Walk'}"), {"animation.clip=source:walk"});
   EXPECT_NE(e.find("animation.clip (from --set): 'source:walk'"), std::string::npos) << e;
@@ -307,12 +308,14 @@ TEST_F(ShotClips, AClipOfACharacterWithoutClipsIsRefused) {
       << e;
   // A rig file: its clips, the first without a name.
   e = errorOf(shot(horse, cesium, "{clip: 'rig:" + knight + "'}"));
-  EXPECT_NE(e.find("animation.clip (line 6): 'rig:" + knight + "': the rig file Knight.glb has no clips"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("animation.clip (line 6): 'rig:" + knight + "': the rig file Knight.glb has no clips"),
+      std::string::npos)
       << e;
   e = errorOf(shot(horse, cesium, "{clip: 'rig:" + horse + ":Gallop'}"));
   EXPECT_NE(e.find("the rig file Horse.gltf has no clip 'Gallop'"), std::string::npos) << e;
-  EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'rig:" + horse + ":Idle'}"))));
+  EXPECT_NO_THROW(
+      checkShotClips(loadShot(shot(horse, cesium, "{clip: 'rig:" + horse + ":Idle'}"))));
   EXPECT_NO_THROW(checkShotClips(loadShot(shot(horse, cesium, "{clip: 'rig:" + horse + "'}"))));
 }
 
@@ -320,7 +323,8 @@ TEST_F(ShotClips, WithoutLoopAFramePastTheClipsEndIsRefused) {
   // CesiumMan's walk is 1.96 s: frame 58 at 30 fps (1.93 s) is in it, frame 60 (2 s) is not.
   EXPECT_NO_THROW(checkShotClips(
       loadShot(shot(cesium, horse, "{clip: 'source:#0', loop: false}", "{start: 0, end: 58}"))));
-  std::string e = errorOf(shot(cesium, horse, "{clip: 'source:#0', loop: false}", "{start: 0, end: 60}"));
+  std::string e =
+      errorOf(shot(cesium, horse, "{clip: 'source:#0', loop: false}", "{start: 0, end: 60}"));
   EXPECT_NE(e.find("frames.end (line 5): frame 60 at 30 fps is 2 s, past the end of the source "
                    "CesiumMan.glb's clip '#0'"),
             std::string::npos)

@@ -165,7 +165,6 @@ TEST_F(SlurmPlanTest, AFailedFrameIsRetriedByItsArrayTask) {
   }
 }
 
-
 TEST_F(SlurmPlanTest, TimeMemAccountAndExtraOptionsReachEveryJobAndThreadsMatchTheCpus) {
   SlurmSettings ss = slurm();
   ss.cpusPerTask = 3;
@@ -207,13 +206,20 @@ TEST_F(SlurmPlanTest, TimeMemAccountAndExtraOptionsReachEveryJobAndThreadsMatchT
 }
 
 TEST_F(SlurmPlanTest, HostileOptionValuesAreRefusedOrReachSbatchQuoted) {
-  const std::vector<std::string> hostile = {"1:00\n#SBATCH --wrap=touch PWNED", "a\"b", "$(touch PWNED)",
-                                            "`touch PWNED`", "1;touch PWNED", "a'b", "1 2"};
+  const std::vector<std::string> hostile = {"1:00\n#SBATCH --wrap=touch PWNED",
+                                            "a\"b",
+                                            "$(touch PWNED)",
+                                            "`touch PWNED`",
+                                            "1;touch PWNED",
+                                            "a'b",
+                                            "1 2"};
   for (const std::string& v : hostile) {
     SCOPED_TRACE(visibleText(v));
     for (const char* which : {"time", "mem", "account"}) {
       SlurmSettings ss = slurm();
-      (std::string(which) == "time" ? ss.time : std::string(which) == "mem" ? ss.mem : ss.account) = v;
+      (std::string(which) == "time"  ? ss.time
+       : std::string(which) == "mem" ? ss.mem
+                                     : ss.account) = v;
       const std::string why = slurmSettingsProblem(ss);
       EXPECT_EQ(why.rfind(std::string("--") + which + ": ", 0), 0u) << why;
       EXPECT_EQ(why.find('\n'), std::string::npos) << why;
@@ -248,15 +254,18 @@ TEST_F(SlurmPlanTest, HostileOptionValuesAreRefusedOrReachSbatchQuoted) {
     std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
   }
   ss.extraArgs = {"--comment=a;touch PWNED; $(touch PWNED) `touch PWNED` 'q' $HOME #x"};
-  SlurmPlan p = planSlurm(planSteps(loadShot(dir.file("shot.yaml")), settings(dir.file("bin"))), ss);
+  SlurmPlan p =
+      planSlurm(planSteps(loadShot(dir.file("shot.yaml")), settings(dir.file("bin"))), ss);
   const std::string& frames = job(p, "frames").script;
-  EXPECT_NE(frames.find("\n#SBATCH --comment=\"a;touch PWNED; $(touch PWNED) `touch PWNED` 'q' $HOME "
-                        "#x\"\n"),
-            std::string::npos)
+  EXPECT_NE(
+      frames.find("\n#SBATCH --comment=\"a;touch PWNED; $(touch PWNED) `touch PWNED` 'q' $HOME "
+                  "#x\"\n"),
+      std::string::npos)
       << frames;
   writeText(dir.file("frames.sh"), frames);
   std::string out, err;
-  int rc = runCommand("cd '" + dir.path() + "' && SLURM_ARRAY_TASK_ID=0 bash frames.sh", &out, &err);
+  int rc =
+      runCommand("cd '" + dir.path() + "' && SLURM_ARRAY_TASK_ID=0 bash frames.sh", &out, &err);
   EXPECT_EQ(rc, 0) << err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("PWNED")));
 }
