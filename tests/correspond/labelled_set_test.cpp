@@ -198,6 +198,17 @@ CostOverride oracleCosts(const LabelledPair& labels, const RigFile& A, const Rig
   return o;
 }
 
+/// The pair matched with the oracle's costs, scored.
+PairScore oracleScore(const LabelledPair& p) {
+  CostSettings settings;
+  settings.levelWeight = 0;           // skips cost only what the oracle says
+  settings.chainsMayStayVoid = true;  // a chain the labels leave void is not grouped
+  const RigFile& s = characterRig(p.source);
+  const RigFile& d = characterRig(p.target);
+  return scorePair(p, correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, settings,
+                                          {}, oracleCosts(p, s, d, settings)));
+}
+
 }  // namespace
 
 // Not a check: what the search reaches when the costs are the labels themselves. Run with
@@ -211,16 +222,9 @@ CostOverride oracleCosts(const LabelledPair& labels, const RigFile& A, const Rig
 // void chain is grouped one-to-many onto the horse's Back and tail. So 19/21 is the
 // set's ceiling, and reaching it takes grouping rules as well as costs.
 TEST(LabelledSet, DISABLED_OracleCosts) {
-  CostSettings settings;
-  settings.levelWeight = 0;           // skips cost only what the oracle says
-  settings.chainsMayStayVoid = true;  // a chain the labels leave void is not grouped
   int right = 0;
   for (const LabelledPair& p : loadLabelledSet()) {
-    const RigFile& s = characterRig(p.source);
-    const RigFile& d = characterRig(p.target);
-    SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height,
-                                                   settings, {}, oracleCosts(p, s, d, settings));
-    PairScore score = scorePair(p, m);
+    PairScore score = oracleScore(p);
     right += score.fullyRight();
     std::printf("oracle: %-58s %d/%d\n", p.file.c_str(), score.bonesRight, score.bones);
     for (const std::string& w : score.wrong) std::printf("      %s\n", w.c_str());
@@ -231,17 +235,10 @@ TEST(LabelledSet, DISABLED_OracleCosts) {
 // Not a check: the same ceiling on the tagged set (every ordered pair of the 19
 // characters), split in sample and out of sample. Run with --gtest_also_run_disabled_tests.
 TEST(TaggedSet, DISABLED_OracleCosts) {
-  CostSettings settings;
-  settings.levelWeight = 0;
-  settings.chainsMayStayVoid = true;
   int right = 0, pairs = 0, bones = 0, bonesRight = 0;
   size_t lost = 0;
   for (const LabelledPair& p : loadTaggedSet()) {
-    const RigFile& s = characterRig(p.source);
-    const RigFile& d = characterRig(p.target);
-    SkeletonCorrespondence m = correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height,
-                                                   settings, {}, oracleCosts(p, s, d, settings));
-    PairScore score = scorePair(p, m);
+    PairScore score = oracleScore(p);
     ++pairs, right += score.fullyRight(), bones += score.bones, bonesRight += score.bonesRight;
     lost += score.lost.size();
     if (score.fullyRight()) continue;
