@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
         {{"pose", "POSE.json", "", "pose from charmix-pose (required)"},
          {"output", "FRAME.vdb", "", "level set output (required)"},
          {"t", "T", "", "interpolation step (default: the unified skeleton's)"},
-         {"mesh", "FRAME.ply", "", "also write the surface mesh, coloured by unified bone"},
+         {"mesh", "FRAME.ply", "", "also write the surface mesh, its vertex colours the lerped base "
+                                        "colours (8-bit sRGB), property bone the unified bone"},
+         {"part-colours", "", "", "colour the mesh by unified bone instead of base colour"},
          {"source-parts", "PARTS.vdb", "", "source part fields (default: beside its rig.json)"},
          {"target-parts", "PARTS.vdb", "", "target part fields (default: beside its rig.json)"},
          {"mode", "MODE", "revoxelize", "deformed parts: revoxelize (skinned parts voxelized "
@@ -50,6 +52,7 @@ int main(int argc, char** argv) {
     s.keepSpecks = cli.flag("keep-specks");
     s.keepPockets = cli.flag("keep-pockets");
     s.force = cli.flag("force");
+    s.colours = !cli.flag("part-colours");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {
       std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu pocket voxels filled, %zu specks "

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
          {"spp", "N", "16", "samples per pixel (4, 16, 64 stratify best)"},
          {"seed", "N", "1", "random seed; same seed, same image"},
          {"threads", "N", "0", "worker threads, 0 = all cores"},
-         {"material", "NAME", "clay", "clay | parts (colour by part label)"},
+         {"material", "NAME", "clay", "clay | parts (colour by part label) | albedo (the mesh's vertex colours)"},
          {"camera-position", "X,Y,Z", "", "pinhole camera position (needs --look-at)"},
          {"look-at", "X,Y,Z", "", "pinhole camera target"},
          {"fov", "DEG", "30", "vertical field of view"},
@@ -85,9 +85,8 @@ int main(int argc, char** argv) {
     if (cli.given("threads")) o.threads = cli.integer("threads", 0, 1024);
     if (cli.given("material")) {
       std::string m = cli.value("material");
-      if (m == "clay") o.material = Material::Clay;
-      else if (m == "parts") o.material = Material::Parts;
-      else throw ConfigError("--material: '" + m + "' is not clay or parts");
+      if (!parseMaterial(m, &o.material))
+        throw ConfigError("--material: '" + m + "' is not clay, parts or albedo");
     }
     CameraSpec& c = s.camera;
     if (cli.given("camera-position")) {

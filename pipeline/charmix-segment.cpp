@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
     CommandLine cli("charmix-segment",
                     "Reads a rigged character (.glb, .gltf, or RigNet .obj + _rig.txt), labels each\n"
                     "rest-pose vertex with its bone of largest skin weight and writes DIR/rig.json,\n"
-                    "DIR/rest.ply (labelled, coloured by part) and DIR/parts.png.",
+                    "DIR/rest.ply (labelled, vertex colours = base colour) and DIR/parts.png.",
                     {"CHARACTER"},
                     {{"output", "DIR", "", "output folder (required)"},
                      {"no-preview", "", "", "do not write parts.png"},
@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     s.preview = !cli.flag("no-preview");
     s.previewSize = cli.integer("preview-size", 64, 4096);
     SegmentResult r = runSegment(s);
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "charmix-segment: warning: %s\n", w.c_str());
     if (!cli.flag("quiet")) {
       std::printf("%s: %d bones, %zu vertices, %zu triangles, %zu clips, height %.4g\n",
                   r.character.name.c_str(), r.character.skeleton.size(),

@@ -22,7 +22,7 @@ target_compile_definitions(charmix_testkit PRIVATE
   CHARMIX_BIN_DIR="$<TARGET_FILE_DIR:charmix-segment>")
 
 charmix_test(core_tests core/large_buffer_test.cpp core/math_test.cpp core/sha256_test.cpp core/content_hash_test.cpp core/rig_builder_test.cpp core/cli_test.cpp)
-charmix_test(io_tests io/gltf_reader_test.cpp io/clip_sampler_test.cpp io/rignet_reader_test.cpp io/rig_json_test.cpp)
+charmix_test(io_tests io/gltf_reader_test.cpp io/texture_test.cpp io/clip_sampler_test.cpp io/rignet_reader_test.cpp io/rig_json_test.cpp)
 charmix_test(segment_tests segment/real_characters_test.cpp segment/bad_input_test.cpp)
 
 # Stage test folders add their own binaries with charmix_test().

@@ -1,4 +1,5 @@
 target_sources(charmix PRIVATE
   blend.cpp
   deformed_parts.cpp
+  part_colours.cpp
   specks.cpp)

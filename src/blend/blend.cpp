@@ -1,6 +1,7 @@
 #include "blend/blend.h"
 
 #include "blend/deformed_parts.h"
+#include "blend/part_colours.h"
 #include "blend/specks.h"
 
 #include <tbb/parallel_for.h>
@@ -16,6 +17,7 @@
 #include "core/errors.h"
 #include "core/voxel_budget.h"
 #include "core/palette.h"
+#include "core/texture.h"
 #include "core/pose.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
@@ -117,6 +119,24 @@ struct Evaluator {
     if (b.weightDst < 1) vs = b.srcScale * src.sampleLocal(b.srcPart, qs);
     if (b.weightDst > 0) vd = b.dstScale * dst.sampleLocal(b.dstPart, qd);
     return vs + (vd - vs) * b.weightDst;
+  }
+  /// Bone k's base colour at x: each side's at its box-mapped point (moved as for the
+  /// distance), lerped with the distance's weight.
+  Vec3 colour(size_t k, Vec3 x, const PartColours& srcColours, const PartColours& dstColours) const {
+    const BoneField& b = bones[k];
+    const Vec3 p = transformPoint(b.worldToBone, x);
+    Vec3 cs, cd;
+    if (b.weightDst < 1) {
+      Vec3 qs = b.toSrc(p);
+      if (srcAdvect) qs = srcAdvect->advect(b.srcPart, qs);
+      cs = srcColours.at(b.srcPart, qs);
+    }
+    if (b.weightDst > 0) {
+      Vec3 qd = b.toDst(p);
+      if (dstAdvect) qd = dstAdvect->advect(b.dstPart, qd);
+      cd = dstColours.at(b.dstPart, qd);
+    }
+    return cs + (cd - cs) * b.weightDst;
   }
   /// The bones whose culling box reaches the ball of radius `r` about world point `c`:
   /// only they can give a finite value anywhere in it.
@@ -626,24 +646,32 @@ BlendResult runBlend(const BlendSettings& s) {
       if (in) byBlock[(size_t(b[0]) * nb[1] + b[1]) * nb[2] + b[2]].push_back(static_cast<int>(v));
       else outside.push_back(static_cast<int>(v));
     }
+    // Base colours: each side's character read again with its colours, its patches indexed.
+    std::unique_ptr<PartColours> srcColours, dstColours;
+    if (s.colours) {
+      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src); },
+                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst); });
+      res.warnings = srcColours->warnings();
+      for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
+      ply.colors.resize(mesh.positions.size());
+    }
+    auto label = [&](int v, const int* near, size_t n) {
+      int arg = 0;
+      ev.value(mesh.positions[v], near, n, &arg);
+      ply.labels[v] = evBone[arg];
+      if (srcColours) ply.colors[v] = linearToSrgb8(ev.colour(size_t(arg), mesh.positions[v], *srcColours, *dstColours));
+    };
     tbb::parallel_for(size_t(0), byBlock.size(), [&](size_t block) {
       if (byBlock[block].empty()) return;
       int bi, bj, bk;
       const Vec3 centre = blockAt(block, bi, bj, bk) + Vec3{blockSide, blockSide, blockSide} * 0.5;
       std::vector<int> near;
       ev.bonesNear(centre, blockSide * 0.5 * std::sqrt(3.0), near);
-      for (int v : byBlock[block]) {
-        int arg = 0;
-        ev.value(mesh.positions[v], near.data(), near.size(), &arg);
-        ply.labels[v] = evBone[arg];
-      }
+      for (int v : byBlock[block]) label(v, near.data(), near.size());
     });
-    for (int v : outside) {
-      int arg = 0;
-      ev.value(mesh.positions[v], &arg);
-      ply.labels[v] = evBone[arg];
-    }
-    for (int l : ply.labels) ply.colors.push_back(partColor(l));
+    for (int v : outside) label(v, nullptr, ev.bones.size());
+    if (!srcColours)
+      for (int l : ply.labels) ply.colors.push_back(partColor(l));
     writePly(s.meshPath, ply, "blended " + uf.sourceName + " -> " + uf.targetName + " t=" + tbuf);
     res.meshTriangles = mesh.triangles.size();
   }

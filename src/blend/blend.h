@@ -15,10 +15,15 @@
 /// skinned parts again for the frame; `advect` keeps the rest fields and moves the query
 /// points by each part's skinning displacement (blend/deformed_parts.h).
 /// Optional smooth union: V = smooth-min over bones of radius k (off by default).
+///
+/// Colour: a mesh vertex takes, from the unified bone of the minimum, the lerp with the
+/// same weight of the source's and the target's base colour at its box-mapped points
+/// (blend/part_colours.h), in linear light; a one-sided bone takes its one side's.
 #pragma once
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/math.h"
 
@@ -38,6 +43,9 @@ struct BlendSettings {
   bool keepSpecks = false;
   /// Keep sealed inner pockets (blend/specks.h fillPockets); filled by default.
   bool keepPockets = false;
+  /// Give the mesh's vertices the characters' base colours (blend/part_colours.h), lerped
+  /// with the distance's weights; false: part colours, as before colours were read.
+  bool colours = true;
   bool force = false;
 };
 
@@ -46,6 +54,7 @@ struct BlendResult {
   size_t evaluated = 0, bandVoxels = 0, meshTriangles = 0;
   size_t specks = 0;  ///< solid pieces removed as smaller than the lattice holds
   size_t pocketVoxels = 0;  ///< band voxels of sealed inner pockets, filled
+  std::vector<std::string> warnings;  ///< from reading the characters' colours
 };
 
 /// The blended field V(x) of one frame, loaded from the settings' files.

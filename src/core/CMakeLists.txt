@@ -1,4 +1,5 @@
 target_sources(charmix PRIVATE
+  base_colour.cpp
   cli.cpp
   content_hash.cpp
   large_buffer.cpp
@@ -8,6 +9,7 @@ target_sources(charmix PRIVATE
   palette.cpp
   rig_builder.cpp
   sha256.cpp
+  texture.cpp
   skeleton.cpp
   unified_skeleton.cpp
   voxel_budget.cpp)

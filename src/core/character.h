@@ -10,6 +10,7 @@
 
 #include "core/math.h"
 #include "core/skeleton.h"
+#include "core/texture.h"
 
 namespace charmix {
 
@@ -47,6 +48,22 @@ struct RestMesh {
   std::vector<std::array<int, 3>> triangles;  ///< #F, indices into positions
   std::vector<SkinInfluences> influences;     ///< #V
   std::vector<int> labels;                    ///< #V: bone of max weight (paper §4)
+  /// Base colour (core/base_colour.h), filled only when a reader is asked for colours;
+  /// all four are then #V.
+  std::vector<int> materials;                    ///< index into Character::materials, -1 none
+  std::vector<std::array<float, 2>> texcoords;   ///< TEXCOORD_n of the material's texture
+  std::vector<Vec3> vertexColours;               ///< COLOR_0, linear RGB (1 where absent)
+  std::vector<Vec3> baseColours;                 ///< the three multiplied at the vertex, linear
+};
+
+/// A material as far as its base colour goes (glTF pbrMetallicRoughness, or
+/// KHR_materials_unlit, whose colour is the same base colour).
+struct BaseColourMaterial {
+  std::string name;
+  Vec3 factor{1, 1, 1};  ///< baseColorFactor, linear RGB
+  int texture = -1;      ///< index into Character::textures; -1 none (or unreadable)
+  int texCoord = 0;      ///< which TEXCOORD_n the texture reads
+  bool unlit = false;    ///< KHR_materials_unlit
 };
 
 enum class ChannelPath { Translation, Rotation, Scale };
@@ -87,6 +104,12 @@ struct Character {
   std::vector<Clip> clips;
   int rigidMeshes = 0;  ///< unskinned meshes attached to a joint
   int skins = 0;
+  /// Base colour sources (read only when asked for colours).
+  std::vector<BaseColourMaterial> materials;
+  std::vector<Texture> textures;
+  /// One line each: what was read with less than the file asks (an image that is missing
+  /// or cannot be decoded, a texture extension charmix does not read).
+  std::vector<std::string> warnings;
 };
 
 }  // namespace charmix

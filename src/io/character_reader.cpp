@@ -10,12 +10,12 @@
 
 namespace charmix {
 
-Character loadCharacter(const std::string& path) {
+Character loadCharacter(const std::string& path, bool colours) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   Character ch;
   if (ext == ".glb" || ext == ".gltf") {
-    ch = readGltfCharacter(path);
+    ch = readGltfCharacter(path, colours);
   } else if (ext == ".obj") {
     ch = readRignetCharacter(path);
   } else {

@@ -10,6 +10,7 @@ namespace charmix {
 
 /// Reads `path` and runs completeRig(): the character every stage starts from.
 /// @throws InputError (bad file) or UnsupportedError (unknown extension or feature).
-Character loadCharacter(const std::string& path);
+/// @param colours also read the base colour (glTF only; see readGltfCharacter).
+Character loadCharacter(const std::string& path, bool colours = false);
 
 }  // namespace charmix

@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 
+#include "core/base_colour.h"
 #include "core/errors.h"
 #include "core/sha256.h"
 #include "io/file_bytes.h"
@@ -18,7 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Images are never needed: skip decoding (and tolerate missing texture files).
+// Images are needed only for colours: otherwise skip decoding (and tolerate missing
+// texture files).
 bool ignoreImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
                  const unsigned char*, int, void*) {
   return true;
@@ -30,6 +33,27 @@ std::string firstLine(const std::string& s) {
   auto nl = t.find('\n');
   if (nl != std::string::npos) t = t.substr(0, nl);
   return t;
+}
+
+/// Images that could not be decoded, by index: the character keeps its factor colour.
+struct ImageFailures {
+  std::map<int, std::string> why;
+};
+
+// Decodes with tinygltf's own decoder (stb_image) but never fails the load: a texture is
+// not worth a character.
+bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
+                 int reqWidth, int reqHeight, const unsigned char* bytes, int size, void* user) {
+  std::string e, w;
+  if (!tinygltf::LoadImageData(image, index, &e, &w, reqWidth, reqHeight, bytes, size, nullptr)) {
+    image->image.clear();
+    image->width = image->height = 0;
+    std::string msg = firstLine(e.empty() ? w : e);
+    static_cast<ImageFailures*>(user)->why[index] = msg.empty() ? "cannot be decoded" : msg;
+  }
+  (void)err;
+  (void)warn;
+  return true;
 }
 
 int componentSize(int componentType) {
@@ -307,9 +331,10 @@ bool sideFileWrite(std::string* err, const std::string&, const std::vector<unsig
 }
 
 void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
-               tinygltf::Model* model) {
+               tinygltf::Model* model, ImageFailures* images) {
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(ignoreImage, nullptr);
+  if (images) loader.SetImageLoader(decodeImage, images);
+  else loader.SetImageLoader(ignoreImage, nullptr);
   SideFiles side;
   std::error_code ec;
   side.folder = fs::weakly_canonical(fs::absolute(path, ec).parent_path(), ec);
@@ -334,14 +359,209 @@ void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
   }
 }
 
+
+/// Per glTF material: its index in Character::materials and its KHR_texture_transform
+/// (u' = a u + b v + c, v' = d u + e v + f), applied to the texture coordinates as read.
+struct ColourSources {
+  struct Uv {
+    double a = 1, b = 0, c = 0, d = 0, e = 1, f = 0;
+  };
+  std::vector<Uv> transform;
+};
+
+double numberOr(const tinygltf::Value& v, double fallback) {
+  return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+std::string imageName(const tinygltf::Model& model, int i) {
+  std::string n = "images[" + std::to_string(i) + "]";
+  const tinygltf::Image& im = model.images[i];
+  if (!im.name.empty()) n += " '" + im.name + "'";
+  else if (!im.uri.empty() && im.uri.rfind("data:", 0) != 0) n += " '" + im.uri + "'";
+  return n;
+}
+
+/// The base colour of every material, and every base-colour texture decoded into linear
+/// light. Whatever cannot be read leaves the factor colour and one warning line.
+ColourSources readColourSources(const tinygltf::Model& model, const std::string& path,
+                                const ImageFailures& failures, Character& ch) {
+  ColourSources out;
+  std::map<int, int> textureOf;  // glTF texture -> Character::textures, or -1
+  auto warn = [&](const std::string& what) { ch.warnings.push_back(path + ": " + what); };
+  auto texture = [&](int ti, const std::string& field) -> int {
+    auto found = textureOf.find(ti);
+    if (found != textureOf.end()) return found->second;
+    int& slot = textureOf[ti];
+    slot = -1;
+    if (ti < 0 || ti >= static_cast<int>(model.textures.size())) {
+      warn(field + ": no such texture; the factor colour is used");
+      return -1;
+    }
+    const tinygltf::Texture& t = model.textures[ti];
+    if (t.source < 0 || t.source >= static_cast<int>(model.images.size())) {
+      std::string ext;
+      for (const auto& [name, value] : t.extensions) ext += (ext.empty() ? "" : ", ") + name;
+      warn("textures[" + std::to_string(ti) + "]: " +
+           (ext.empty() ? std::string("no image")
+                        : "its image is given only by " + ext + ", which charmix does not read") +
+           "; the factor colour is used");
+      return -1;
+    }
+    const tinygltf::Image& im = model.images[t.source];
+    auto failed = failures.why.find(t.source);
+    if (failed != failures.why.end()) {
+      warn(imageName(model, t.source) + ": " + failed->second + "; the factor colour is used");
+      return -1;
+    }
+    const int bytesPer = im.bits == 16 ? 2 : 1;
+    if (im.image.empty() || im.width < 1 || im.height < 1 || im.component < 1 ||
+        (im.bits != 8 && im.bits != 16) ||
+        im.image.size() < size_t(im.width) * im.height * im.component * bytesPer) {
+      warn(imageName(model, t.source) + ": missing or unreadable; the factor colour is used");
+      return -1;
+    }
+    Texture tex;
+    tex.name = imageName(model, t.source);
+    tex.width = im.width;
+    tex.height = im.height;
+    tex.texels.resize(size_t(im.width) * im.height * 3);
+    std::array<float, 256> lut;
+    for (int i = 0; i < 256; ++i) lut[i] = static_cast<float>(srgbToLinear(i / 255.0));
+    const size_t texels = size_t(im.width) * im.height;
+    for (size_t p = 0; p < texels; ++p)
+      for (int c = 0; c < 3; ++c) {
+        // Grey images (one or two channels) repeat their one colour channel.
+        const int src = im.component >= 3 ? c : 0;
+        const size_t at = p * im.component + src;
+        float v;
+        if (bytesPer == 1) {
+          v = lut[im.image[at]];
+        } else {
+          uint16_t u;
+          std::memcpy(&u, &im.image[at * 2], 2);
+          v = static_cast<float>(srgbToLinear(u / 65535.0));
+        }
+        tex.texels[p * 3 + c] = v;
+      }
+    if (t.sampler >= 0 && t.sampler < static_cast<int>(model.samplers.size())) {
+      const tinygltf::Sampler& s = model.samplers[t.sampler];
+      auto wrap = [](int mode) {
+        if (mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT) return TextureWrap::MirroredRepeat;
+        if (mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE) return TextureWrap::ClampToEdge;
+        return TextureWrap::Repeat;
+      };
+      tex.wrapS = wrap(s.wrapS);
+      tex.wrapT = wrap(s.wrapT);
+      if (s.magFilter >= 0) {
+        tex.nearest = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+      } else {
+        tex.nearest = s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ||
+                      s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST ||
+                      s.minFilter == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR;
+      }
+    }
+    slot = static_cast<int>(ch.textures.size());
+    ch.textures.push_back(std::move(tex));
+    return slot;
+  };
+  for (size_t mi = 0; mi < model.materials.size(); ++mi) {
+    const tinygltf::Material& m = model.materials[mi];
+    const std::string field = "materials[" + std::to_string(mi) + "]";
+    BaseColourMaterial bm;
+    bm.name = m.name;
+    bm.unlit = m.extensions.count("KHR_materials_unlit") > 0;
+    const auto& f = m.pbrMetallicRoughness.baseColorFactor;
+    if (f.size() >= 3) {
+      for (int c = 0; c < 3; ++c) bm.factor[c] = std::isfinite(f[c]) ? std::clamp(f[c], 0.0, 1.0) : 1.0;
+    }
+    ColourSources::Uv uv;
+    const tinygltf::TextureInfo& info = m.pbrMetallicRoughness.baseColorTexture;
+    if (info.index >= 0) {
+      bm.texture = texture(info.index, field + ".pbrMetallicRoughness.baseColorTexture");
+      bm.texCoord = std::max(info.texCoord, 0);
+      auto tt = info.extensions.find("KHR_texture_transform");
+      if (tt != info.extensions.end() && tt->second.IsObject()) {
+        const tinygltf::Value& x = tt->second;
+        double ox = 0, oy = 0, sx = 1, sy = 1;
+        if (x.Has("offset") && x.Get("offset").IsArray() && x.Get("offset").ArrayLen() == 2)
+          ox = numberOr(x.Get("offset").Get(0), 0), oy = numberOr(x.Get("offset").Get(1), 0);
+        if (x.Has("scale") && x.Get("scale").IsArray() && x.Get("scale").ArrayLen() == 2)
+          sx = numberOr(x.Get("scale").Get(0), 1), sy = numberOr(x.Get("scale").Get(1), 1);
+        const double r = x.Has("rotation") ? numberOr(x.Get("rotation"), 0) : 0;
+        if (x.Has("texCoord")) bm.texCoord = std::max(0, static_cast<int>(numberOr(x.Get("texCoord"), 0)));
+        // glTF's T * R * S, R = [cos sin; -sin cos].
+        uv.a = std::cos(r) * sx, uv.b = std::sin(r) * sy, uv.c = ox;
+        uv.d = -std::sin(r) * sx, uv.e = std::cos(r) * sy, uv.f = oy;
+      }
+    }
+    ch.materials.push_back(bm);
+    out.transform.push_back(uv);
+  }
+  return out;
+}
+
+/// One primitive's material, texture coordinates and COLOR_0, appended per vertex. An
+/// attribute that cannot be read is left out with a warning: colour never fails a load.
+void readPrimitiveColours(const tinygltf::Model& model, const AccessorReader& acc,
+                          const std::string& path, const std::string& primField,
+                          const tinygltf::Primitive& prim, size_t nv, const ColourSources& sources,
+                          Character& ch) {
+  (void)model;
+  RestMesh& mesh = ch.mesh;
+  const int material = prim.material >= 0 && prim.material < static_cast<int>(ch.materials.size())
+                           ? prim.material : -1;
+  const int texCoord = material >= 0 ? ch.materials[material].texCoord : 0;
+  std::vector<double> uv, colour;
+  int uvComps = 0, colourComps = 0;
+  auto attribute = [&](const std::string& name, std::initializer_list<int> want, int* comps,
+                       std::vector<double>& out) {
+    auto it = prim.attributes.find(name);
+    if (it == prim.attributes.end()) return;
+    try {
+      out = acc.floats(it->second, want, comps);
+    } catch (const std::exception& e) {
+      ch.warnings.push_back(path + ": " + primField + ".attributes." + name + ": " + firstLine(e.what()) +
+                            "; left out of the base colour");
+      out.clear();
+      return;
+    }
+    if (out.size() != nv * size_t(*comps)) {
+      ch.warnings.push_back(path + ": " + primField + ".attributes." + name +
+                            ": count differs from POSITION; left out of the base colour");
+      out.clear();
+    }
+  };
+  if (material >= 0 && ch.materials[material].texture >= 0)
+    attribute("TEXCOORD_" + std::to_string(texCoord), {2}, &uvComps, uv);
+  attribute("COLOR_0", {3, 4}, &colourComps, colour);
+  const ColourSources::Uv t = material >= 0 ? sources.transform[material] : ColourSources::Uv{};
+  for (size_t v = 0; v < nv; ++v) {
+    mesh.materials.push_back(material);
+    std::array<float, 2> st{0.f, 0.f};
+    if (!uv.empty()) {
+      const double u = uv[v * 2], w = uv[v * 2 + 1];
+      st = {static_cast<float>(t.a * u + t.b * w + t.c), static_cast<float>(t.d * u + t.e * w + t.f)};
+    }
+    mesh.texcoords.push_back(st);
+    Vec3 c{1, 1, 1};
+    if (!colour.empty())
+      for (int k = 0; k < 3; ++k) {
+        const double x = colour[v * colourComps + k];
+        c[k] = std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 1.0;
+      }
+    mesh.vertexColours.push_back(c);
+  }
+}
+
 }  // namespace
 
-Character readGltfCharacter(const std::string& path) {
+Character readGltfCharacter(const std::string& path, bool colours) {
   std::vector<unsigned char> bytes = readFileBytes(path);
   if (bytes.empty()) throw InputError(path, "", "file is empty");
 
   tinygltf::Model model;
-  loadModel(path, bytes, &model);
+  ImageFailures imageFailures;
+  loadModel(path, bytes, &model, colours ? &imageFailures : nullptr);
   AccessorReader acc(model, path);
 
   Character ch;
@@ -515,6 +735,9 @@ Character readGltfCharacter(const std::string& path) {
     return -1;
   };
 
+  ColourSources palette;
+  if (colours) palette = readColourSources(model, path, imageFailures, ch);
+
   RestMesh& mesh = ch.mesh;
   for (int ni = 0; ni < nodeCount; ++ni) {
     const tinygltf::Node& node = model.nodes[ni];
@@ -647,6 +870,8 @@ Character readGltfCharacter(const std::string& path) {
         mesh.influences.push_back(inf);
       }
 
+      if (colours) readPrimitiveColours(model, acc, path, primField, prim, nv, palette, ch);
+
       std::vector<uint32_t> idx;
       if (prim.indices >= 0) {
         int ic;
@@ -677,6 +902,7 @@ Character readGltfCharacter(const std::string& path) {
   }
   if (mesh.positions.empty())
     throw InputError(path, "meshes", "the skin has no geometry: no skinned or joint-parented mesh");
+  if (colours) computeVertexBaseColours(ch);
   for (const Vec3& p : mesh.positions)
     if (!isFinite(p)) throw InputError(path, "skins", "skinning produced non-finite positions");
 

@@ -16,6 +16,9 @@ namespace charmix {
 /// labels and part boxes are filled by completeRig() (core/rig_builder.h).
 /// @throws InputError naming the file and the glTF field on any malformed or unsupported
 /// content (no skin, accessors out of bounds, non-finite values, node cycles, ...).
-Character readGltfCharacter(const std::string& path);
+/// @param colours also read the base colour (materials, decoded base-colour textures,
+/// TEXCOORD_n, COLOR_0; core/base_colour.h). What of it cannot be read leaves the factor
+/// colour and a line in Character::warnings, never an error.
+Character readGltfCharacter(const std::string& path, bool colours = false);
 
 }  // namespace charmix

@@ -49,7 +49,8 @@ void writeRigJson(const std::string& path, const RigFile& r) {
                {"vertices", r.meshVertices},
                {"triangles", r.meshTriangles},
                {"skins", r.skins},
-               {"rigid_meshes", r.rigidMeshes}};
+               {"rigid_meshes", r.rigidMeshes},
+               {"colours", r.meshColours}};
   ojson bones = ojson::array();
   for (const Bone& b : r.skeleton.bones) {
     ojson jb;
@@ -105,6 +106,11 @@ RigFile readRigJson(const std::string& path) {
   r.meshTriangles = mesh["triangles"].integer(0, INT32_MAX);
   if (mesh.has("skins")) r.skins = mesh["skins"].integer(0, INT32_MAX);
   if (mesh.has("rigid_meshes")) r.rigidMeshes = mesh["rigid_meshes"].integer(0, INT32_MAX);
+  if (mesh.has("colours")) {
+    r.meshColours = mesh["colours"].string();
+    if (r.meshColours != "base" && r.meshColours != "parts")
+      mesh["colours"].fail("expected \"base\" or \"parts\"");
+  }
 
   JsonField bones = root["bones"];
   const size_t nb = bones.size();

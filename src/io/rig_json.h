@@ -27,6 +27,9 @@ struct RigFile {
   std::vector<int> labels;  ///< bone index per rest-mesh vertex
   std::string meshFile;     ///< as stored: relative to the rig.json folder
   int meshVertices = 0, meshTriangles = 0;
+  /// What the mesh file's vertex colours are: "base" (the base colour, 8-bit sRGB) or
+  /// "parts" (part colours; files written before colours were read say nothing).
+  std::string meshColours = "parts";
   double height = 0;  ///< rest height (Y extent), world units
   Box bounds;         ///< rest-mesh box, world
   std::vector<ClipInfo> clips;

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
+#include "core/texture.h"
 #include "io/ply.h"
 #include "render/level_set_mesh.h"
 
@@ -36,6 +37,8 @@ void validateMesh(const RenderMesh& mesh) {
                          "vertex index " + std::to_string(v) + " out of range");
   if (!mesh.labels.empty() && mesh.labels.size() != mesh.positions.size())
     throw InputError(file, "labels", "one label per vertex expected");
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size())
+    throw InputError(file, "colors", "one colour per vertex expected");
   Bounds b = meshBounds(mesh);
   if (!(length(b.hi - b.lo) > 0)) throw InputError(file, "vertex", "mesh has zero extent");
 }
@@ -72,6 +75,11 @@ RenderMesh loadRenderMesh(const std::string& path) {
       mesh.positions.push_back({float(p.x), float(p.y), float(p.z)});
     mesh.triangles = std::move(ply.triangles);
     mesh.labels = std::move(ply.labels);
+    mesh.colors.reserve(ply.colors.size());
+    for (const auto& c : ply.colors) {
+      const Vec3 l = srgb8ToLinear(c);
+      mesh.colors.push_back({float(l.x), float(l.y), float(l.z)});
+    }
   } else {
     throw UnsupportedError(path, "", "unknown input type '" + ext + "' (expected .vdb or .ply)");
   }

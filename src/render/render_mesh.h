@@ -17,6 +17,7 @@ struct RenderMesh {
   std::vector<std::array<float, 3>> normals;    ///< #V, unit, outward (see computeNormals)
   std::vector<std::array<int, 3>> triangles;    ///< #F, counter-clockwise seen from outside
   std::vector<int> labels;                      ///< #V part (bone) index, or empty
+  std::vector<std::array<float, 3>> colors;     ///< #V linear RGB base colour, or empty
   std::string source;                           ///< the file it came from, for messages
 };
 

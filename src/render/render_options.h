@@ -14,7 +14,15 @@ namespace charmix {
 enum class Material {
   Clay,   ///< one warm grey albedo everywhere
   Parts,  ///< each surface coloured by its part label (core/palette.h partColor)
+  /// The mesh's own vertex colours (the characters' base colour; PLY red/green/blue,
+  /// 8-bit sRGB), interpolated across each triangle; clay where the mesh has none.
+  Albedo,
 };
+
+/// "clay", "parts" or "albedo".
+const char* materialName(Material material);
+/// Parses a material name; false when it is not one.
+bool parseMaterial(const std::string& name, Material* material);
 
 struct Lighting {
   Vec3 sunDirection = normalize(Vec3{-0.45, 0.8, 0.55});  ///< world, unit, towards the sun

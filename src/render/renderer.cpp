@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "core/palette.h"
+#include "core/texture.h"
 #include "render/ray_scene.h"
 #include "render/sky.h"
 
@@ -93,11 +94,6 @@ Vec3 inCone(Vec3 axis, double cosMax, double u, double v) {
   return t * (s * cs) + b * (s * sn) + axis * c;  // unit: orthonormal frame
 }
 
-double srgbToLinear(uint8_t c) {
-  double x = c / 255.0;
-  return x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
-}
-
 Vec3 mul(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 
 Ray makeRay(Vec3 o, Vec3 d, double tfar) {
@@ -144,7 +140,7 @@ class FrameRenderer {
     for (int l : mesh.labels) maxLabel = std::max(maxLabel, l);
     for (int i = 0; i <= maxLabel; ++i) {
       auto c = partColor(i);
-      palette_.push_back({srgbToLinear(c[0]), srgbToLinear(c[1]), srgbToLinear(c[2])});
+      palette_.push_back(srgb8ToLinear(c));
     }
   }
 
@@ -206,7 +202,14 @@ class FrameRenderer {
     }
   };
 
-  Vec3 albedo(int label) const {
+  Vec3 albedo(const std::array<int, 3>& tri, double u, double v, int label) const {
+    if (opt_.material == Material::Albedo && !mesh_.colors.empty()) {
+      const auto& a = mesh_.colors[tri[0]];
+      const auto& b = mesh_.colors[tri[1]];
+      const auto& c = mesh_.colors[tri[2]];
+      const double w = 1 - u - v;
+      return {a[0] * w + b[0] * u + c[0] * v, a[1] * w + b[1] * u + c[1] * v, a[2] * w + b[2] * u + c[2] * v};
+    }
     if (opt_.material == Material::Parts) {
       if (label < 0) return Vec3{0.22, 0.22, 0.22};  // partColor(-1) grey, linear
       return palette_[label] * 0.8;
@@ -272,7 +275,7 @@ class FrameRenderer {
         if (dot(ng, d) > 0) ng = -ng, n = -n;
         p += ng * epsilon_;
         const int part = label(tri, h.u, h.v);
-        st.albedo = albedo(part);
+        st.albedo = albedo(tri, h.u, h.v, part);
         if (part >= 0) s.labels.push_back(part);
       } else if (light_.ground && d.y < 0 && eye.y > groundY_) {
         st.kind = SampleState::Ground;
@@ -431,6 +434,27 @@ class FrameRenderer {
 };
 
 }  // namespace
+
+const char* materialName(Material m) {
+  switch (m) {
+    case Material::Parts:
+      return "parts";
+    case Material::Albedo:
+      return "albedo";
+    case Material::Clay:
+    default:
+      return "clay";
+  }
+}
+
+bool parseMaterial(const std::string& name, Material* m) {
+  for (Material c : {Material::Clay, Material::Parts, Material::Albedo})
+    if (name == materialName(c)) {
+      *m = c;
+      return true;
+    }
+  return false;
+}
 
 RenderedImage renderImage(const RenderMesh& mesh, const Camera& camera, const Lighting& lighting,
                           const RenderOptions& options) {

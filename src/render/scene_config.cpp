@@ -113,9 +113,8 @@ void applySceneConfig(const std::string& file, RenderSettings& s) {
   }
   if (const YAML::Node m = root["material"]) {
     std::string v = r.text(m, "material");
-    if (v == "clay") s.options.material = Material::Clay;
-    else if (v == "parts") s.options.material = Material::Parts;
-    else r.fail(m, "material", "expected clay or parts, not '" + v + "'");
+    if (!parseMaterial(v, &s.options.material))
+      r.fail(m, "material", "expected clay, parts or albedo, not '" + v + "'");
   }
   if (const YAML::Node c = root["camera"]) {
     r.onlyKeys(c, "camera", {"mode", "position", "look_at", "up", "fov", "azimuth", "elevation",

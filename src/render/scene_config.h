@@ -3,7 +3,7 @@
 /// ```yaml
 /// version: 1
 /// image: {width: 960, height: 540, spp: 16, seed: 1}
-/// material: parts            # clay | parts
+/// material: parts            # clay | parts | albedo
 /// camera: {mode: turntable, frames: 48, elevation: 12, fov: 30}
 /// # camera: {mode: pinhole, position: [0, 1, 4], look_at: [0, 0.8, 0], fov: 35}
 /// sun: {direction: [-0.45, 0.8, 0.55], angle: 4, intensity: 1.5, color: [1, 0.93, 0.82]}

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "core/errors.h"
-#include "core/palette.h"
+#include "core/texture.h"
 #include "io/character_reader.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
@@ -15,7 +15,8 @@ namespace charmix {
 SegmentResult runSegment(const SegmentSettings& s) {
   namespace fs = std::filesystem;
   SegmentResult r;
-  r.character = loadCharacter(s.input);  // all validation happens before any write
+  r.character = loadCharacter(s.input, true);  // all validation happens before any write
+  r.warnings = r.character.warnings;
   const Character& ch = r.character;
 
   std::error_code ec;
@@ -31,14 +32,17 @@ SegmentResult runSegment(const SegmentSettings& s) {
   ply.positions = ch.mesh.positions;
   ply.triangles = ch.mesh.triangles;
   ply.labels = ch.mesh.labels;
-  for (int l : ch.mesh.labels) ply.colors.push_back(partColor(l));
-  writePly(r.meshPath, ply, "rest pose of " + ch.name + ", vertex property bone = part label");
+  for (const Vec3& c : ch.mesh.baseColours) ply.colors.push_back(linearToSrgb8(c));
+  writePly(r.meshPath, ply,
+           "rest pose of " + ch.name + ", vertex colour = base colour (sRGB), vertex property bone = part label");
 
   if (s.preview) {
     r.previewPath = (fs::path(s.outputDir) / "parts.png").string();
     writeImage8(r.previewPath, renderPartPreview(ch, s.previewSize));
   }
-  writeRigJson(r.rigPath, makeRigFile(ch, "rest.ply"));  // last: its presence means done
+  RigFile rig = makeRigFile(ch, "rest.ply");
+  rig.meshColours = "base";
+  writeRigJson(r.rigPath, rig);  // last: its presence means done
   return r;
 }
 

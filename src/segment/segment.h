@@ -1,9 +1,11 @@
 /// @file segment.h
 /// @brief The segment stage (paper §4): load a character, label each rest vertex with its
-/// bone of largest skin weight, and write `rig.json`, the labelled rest mesh and a preview.
+/// bone of largest skin weight, and write `rig.json`, the labelled rest mesh (its vertex
+/// colours the base colour, 8-bit sRGB; core/base_colour.h) and a preview.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/character.h"
 
@@ -20,6 +22,9 @@ struct SegmentSettings {
 struct SegmentResult {
   Character character;
   std::string rigPath, meshPath, previewPath;  ///< previewPath empty when not written
+  /// One line each: colour the character's file asks for that could not be read (the
+  /// factor colour stands in).
+  std::vector<std::string> warnings;
 };
 
 /// Runs the stage. Nothing is written unless the input loads and validates; outputs are

@@ -446,8 +446,9 @@ Shot loadShot(const std::string& path, const std::vector<std::string>& overrides
     if (n["spp"]) shot.spp = r.integer(n["spp"], "render.spp", 1, 4096);
     if (n["material"]) {
       shot.material = r.string(n["material"], "render.material");
-      if (shot.material != "clay" && shot.material != "parts")
-        r.fail(n["material"], "render.material", "expected clay or parts, got '" + shot.material + "'");
+      if (shot.material != "clay" && shot.material != "parts" && shot.material != "albedo")
+        r.fail(n["material"], "render.material",
+               "expected clay, parts or albedo, got '" + shot.material + "'");
     }
     if (n["preview"]) shot.preview = r.boolean(n["preview"], "render.preview");
     if (std::string why = framePixelsOverBudget(shot.width, shot.height); !why.empty())

@@ -276,8 +276,12 @@ ShotPlan planSteps(const Shot& shot, const PlanSettings& ps) {
                "--quiet"};
       if (shot.blendVoxelSize > 0)
         words.insert(words.end(), {"--voxel-size", formatT(shot.blendVoxelSize)});
+      // The blend reads each character again for its skinned parts and base colours.
+      std::vector<std::string> blendImplicit{unified, S.rig, T.rig, exe("blend")};
+      blendImplicit.insert(blendImplicit.end(), S.files.begin(), S.files.end());
+      blendImplicit.insert(blendImplicit.end(), T.files.begin(), T.files.end());
       add(StepKind::PerFrame, "blend", "blend." + num, {vdb, ply}, {pose, S.parts, T.parts},
-          {unified, S.rig, T.rig, exe("blend")}, words, "blend " + num + " t=" + t)
+          blendImplicit, words, "blend " + num + " t=" + t)
           .frame = f;
 
       words = renderWords(ply, exr, f, t);
