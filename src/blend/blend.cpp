@@ -232,6 +232,20 @@ double BlendField::value(Vec3 x, int* bone) const {
   return v;
 }
 
+BlendField::Mapped BlendField::mapped(Vec3 x) const {
+  Mapped m;
+  int arg = -1;
+  impl_->ev.value(x, &arg);
+  if (arg < 0) return m;
+  const BoneField& b = impl_->ev.bones[size_t(arg)];
+  m.bone = impl_->evBone[size_t(arg)];
+  const Vec3 p = transformPoint(b.worldToBone, x);
+  m.weightTarget = b.weightDst;
+  if (b.srcPart >= 0) m.sourceBone = impl_->src.parts()[size_t(b.srcPart)].bone, m.source = b.toSrc(p);
+  if (b.dstPart >= 0) m.targetBone = impl_->dst.parts()[size_t(b.dstPart)].bone, m.target = b.toDst(p);
+  return m;
+}
+
 BlendField::BlendField(const BlendSettings& s) {
   if (s.mode != "rigid" && s.mode != "revoxelize" && s.mode != "advect")
     throw ConfigError("--mode: expected rigid, revoxelize or advect");

@@ -68,6 +68,16 @@ class BlendField {
   double value(Vec3 world, int* bone = nullptr) const;
   double t() const;
   double voxelSize() const;  ///< of the output lattice
+  /// Where the colour of world point `world` comes from: the unified bone of the minimum,
+  /// its box-mapped points in the source and target parts (bone-local, rest frame, before
+  /// any advection), and the target's weight. A side the bone lacks has part -1.
+  struct Mapped {
+    int bone = -1;
+    std::string sourceBone, targetBone;  ///< the parts' bone names; empty when absent
+    Vec3 source, target;
+    double weightTarget = 0;
+  };
+  Mapped mapped(Vec3 world) const;
   struct Impl;
   const Impl* impl() const { return impl_.get(); }
 
