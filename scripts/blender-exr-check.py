@@ -30,7 +30,7 @@ if layered.type != "MULTILAYER":
     fail("%s loads as %s, not MULTILAYER" % (frame, layered.type))
 outputs = [o.name for o in node.outputs if o.enabled]
 print("check: compositor passes " + ",".join(outputs))
-for want in ["Combined", "Alpha", "depth", "normal", "shadow", "partid", "CryptoBone00", "CryptoBone01", "CryptoBone02"]:
+for want in ["Combined", "Alpha", "depth", "normal", "shadow", "partid", "CryptoBone00", "CryptoBone01", "CryptoBone02", "albedo"]:
     if want not in outputs:
         fail("compositor Image node has no %s output (has %s)" % (want, outputs))
 

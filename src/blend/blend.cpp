@@ -663,8 +663,11 @@ BlendResult runBlend(const BlendSettings& s) {
     // Base colours: each side's character read again with its colours, its patches indexed.
     std::unique_ptr<PartColours> srcColours, dstColours;
     if (s.colours) {
-      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src); },
-                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst); });
+      // Revoxelized parts are the skinned patches carried back to their bones: so are the
+      // patches their colours are looked up on.
+      const bool skinned = s.mode == "revoxelize";
+      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
+                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
       res.warnings = srcColours->warnings();
       for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
       ply.colors.resize(mesh.positions.size());

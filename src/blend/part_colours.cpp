@@ -4,6 +4,7 @@
 
 #include "core/base_colour.h"
 #include "core/errors.h"
+#include "core/pose.h"
 #include "io/character_reader.h"
 #include "io/rig_json.h"
 #include "io/vdb_parts.h"
@@ -25,7 +26,8 @@ struct PartColours::Impl {
 
 PartColours::~PartColours() = default;
 
-PartColours::PartColours(const std::string& rigPath, const PartFieldSet& parts)
+PartColours::PartColours(const std::string& rigPath, const PartFieldSet& parts,
+                         const std::vector<Mat4>* posed)
     : impl_(std::make_unique<Impl>()) {
   const RigFile rig = readRigJson(rigPath);
   Impl& I = *impl_;
@@ -42,6 +44,15 @@ PartColours::PartColours(const std::string& rigPath, const PartFieldSet& parts)
     I.mean = sum / double(m.baseColours.size());
   }
   const Skeleton& sk = rig.skeleton;
+  if (posed && posed->size() != sk.bones.size())
+    throw InputError(rigPath, "bones", "the pose has " + std::to_string(posed->size()) +
+                                           " bones for this rig's " + std::to_string(sk.size()));
+  std::vector<Vec3> skinned;
+  std::vector<Mat4> toLocal;
+  if (posed) {
+    skinned = skinMesh(ch, *posed);
+    for (const Mat4& p : *posed) toLocal.push_back(inverseAffine(p));
+  }
   I.patches.resize(parts.parts().size());
   std::vector<int> slot(m.positions.size(), -1);
   for (size_t p = 0; p < parts.parts().size(); ++p) {
@@ -57,7 +68,8 @@ PartColours::PartColours(const std::string& rigPath, const PartFieldSet& parts)
         int& s = slot[tri[k]];
         if (s < 0) {
           s = static_cast<int>(patch.local.size());
-          patch.local.push_back(sk.toLocal(bone, m.positions[tri[k]]));
+          patch.local.push_back(posed ? transformPoint(toLocal[bone], skinned[tri[k]])
+                                      : sk.toLocal(bone, m.positions[tri[k]]));
           used.push_back(tri[k]);
         }
         c[k] = s;

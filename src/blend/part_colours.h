@@ -21,8 +21,12 @@ class PartColours {
  public:
   /// Re-reads the character of `rigPath` with its colours (its hash checked against the
   /// rig) and indexes its patches by the parts of `parts` (by bone name).
-  /// @throws InputError when the source changed since segmentation.
-  PartColours(const std::string& rigPath, const PartFieldSet& parts);
+  /// @param posed when given (the blend's revoxelize mode), the patches are the skinned
+  /// ones carried back into their bones' frames (x_local = P_b^-1 x_posed), as the parts
+  /// were voxelized again; otherwise the rest patches.
+  /// @throws InputError when the source changed since segmentation or the pose does not fit.
+  PartColours(const std::string& rigPath, const PartFieldSet& parts,
+              const std::vector<Mat4>* posed = nullptr);
   ~PartColours();
   PartColours(const PartColours&) = delete;
   PartColours& operator=(const PartColours&) = delete;

@@ -49,6 +49,7 @@ struct ChannelLayout {
   std::vector<float> ExrFrame::*buffer;
   int stride, offset;
   bool full;
+  bool optional = false;  // added after frames were written without it: absent reads as 0
 };
 
 constexpr int kCoverageStride = 2 * kPartRanks;
@@ -77,6 +78,8 @@ const std::vector<ChannelLayout>& layout() {
         names.push_back(std::string(kPartLayer) + (layer < 10 ? "0" : "") + std::to_string(layer) + "." + c);
     for (size_t i = 0; i < names.size(); ++i)
       v.push_back({kPartLayer, names[i].c_str(), &ExrFrame::partCoverage, kCoverageStride, int(i), true});
+    for (int c = 0; c < 3; ++c)
+      v.push_back({"albedo", c == 0 ? "albedo.R" : c == 1 ? "albedo.G" : "albedo.B", &ExrFrame::albedo, 3, c, false, true});
     return v;
   }();
   return l;
@@ -257,8 +260,15 @@ void writeExr(const std::string& path, const ExrFrame& f) {
   const size_t n = size_t(f.width) * size_t(f.height);
   if (f.width <= 0 || f.height <= 0 || f.rgba.size() != n * 4 || f.depth.size() != n ||
       f.normal.size() != n * 3 || f.partId.size() != n || f.shadow.size() != n ||
-      (!f.partCoverage.empty() && f.partCoverage.size() != n * kCoverageStride))
+      (!f.partCoverage.empty() && f.partCoverage.size() != n * kCoverageStride) ||
+      (!f.albedo.empty() && f.albedo.size() != n * 3))
     throw IoError(path, "internal: frame buffers do not match the image size");
+  if (f.albedo.empty()) {
+    ExrFrame withAlbedo = f;
+    withAlbedo.albedo.assign(n * 3, 0.f);
+    writeExr(path, withAlbedo);
+    return;
+  }
   // Both files written and checked before either replaces an earlier frame.
   AtomicFile layered(path), rgba(exrRgbaPath(path));
   writeLayered(layered, f);
@@ -286,6 +296,7 @@ ExrFrame readExr(const std::string& path) {
     f.partId.assign(n, 0.f);
     f.shadow.assign(n, 0.f);
     f.partCoverage.assign(n * kCoverageStride, 0.f);
+    f.albedo.assign(n * 3, 0.f);
     std::vector<bool> found(layout().size(), false);
     for (int p = 0; p < in.parts(); ++p) {
       const Imf::Header& ph = in.header(p);
@@ -306,7 +317,8 @@ ExrFrame readExr(const std::string& path) {
       part.readPixels(dw.min.y, dw.max.y);
     }
     for (size_t i = 0; i < layout().size(); ++i)
-      if (!found[i]) throw InputError(path, std::string("channel ") + layout()[i].name, "missing");
+      if (!found[i] && !layout()[i].optional)
+        throw InputError(path, std::string("channel ") + layout()[i].name, "missing");
     auto matrix = [&](const char* name, Mat4& dst) {
       const auto* a = hd.findTypedAttribute<Imf::M44fAttribute>(name);
       if (!a) throw InputError(path, std::string("header.") + name, "missing");

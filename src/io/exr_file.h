@@ -31,6 +31,10 @@ struct ExrFrame {
   /// Name of each part index (the unified bone names); a missing or empty name is
   /// written as "part<index>".
   std::vector<std::string> partNames;
+  /// width * height * 3: the character's albedo (its surface colour before lighting),
+  /// linear, averaged over the pixel's samples and so premultiplied by A like the beauty;
+  /// written as albedo.R/G/B (zeros when empty; frames older than the layer read as zeros).
+  std::vector<float> albedo;
   Mat4 worldToCamera;         ///< column-vector convention (p_cam = M * p_world)
   Mat4 worldToNdc;            ///< column-vector, homogeneous: divide x, y by w
   int frame = 0;

@@ -166,6 +166,7 @@ RenderResult runRender(const RenderSettings& s) {
   f.partId = std::move(img.partId);
   f.shadow = std::move(img.shadow);
   f.partCoverage = std::move(img.partCoverage);
+  f.albedo = std::move(img.albedo);
   f.partNames = std::move(partNames);
   f.worldToCamera = worldToCamera(camera);
   f.worldToNdc = worldToNdc(camera, img.width, img.height);

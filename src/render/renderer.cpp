@@ -154,6 +154,7 @@ class FrameRenderer {
     img.normal.assign(n * 3, 0.f);
     img.partId.assign(n, -1.f);
     img.shadow.assign(n, 0.f);
+    img.albedo.assign(n * 3, 0.f);
     img.partCoverage.assign(n * 2 * kPartRanks, 0.f);
     for (size_t i = 0; i < img.partCoverage.size(); i += 2) img.partCoverage[i] = -1.f;
     const int ts = std::max(1, opt_.tileSize);
@@ -313,7 +314,7 @@ class FrameRenderer {
     }
     scene_.occluded(s.secondary.data(), s.blocked.get(), m);
 
-    Vec3 colour;
+    Vec3 colour, albedoSum;
     Vec3 groundLit, groundOpen;
     int groundCount = 0;
     auto blocked = [&](int ray) { return s.slot[ray] >= 0 && s.blocked[s.slot[ray]]; };
@@ -324,6 +325,7 @@ class FrameRenderer {
       Vec3 sky = blocked(2 * i + 1) ? Vec3{} : st.skyRadiance;
       if (st.kind == SampleState::Character) {
         colour += mul(st.albedo, sun + sky);
+        albedoSum += st.albedo;
       } else {
         ++groundCount;
         groundLit += sun + sky;
@@ -336,6 +338,7 @@ class FrameRenderer {
     rgba[1] = float(colour.y / spp);
     rgba[2] = float(colour.z / spp);
     rgba[3] = float(double(hitsCount) / spp);
+    for (int c = 0; c < 3; ++c) img.albedo[idx * 3 + c] = float(albedoSum[c] / spp);
     if (groundCount > 0) {
       double open = groundOpen.x + groundOpen.y + groundOpen.z;
       double lit = groundLit.x + groundLit.y + groundLit.z;

@@ -27,6 +27,7 @@ struct RenderedImage {
   /// Per pixel kPartRanks (part, coverage) pairs, largest coverage first, (-1, 0) unused:
   /// coverage is the share of the pixel's samples that hit the part.
   std::vector<float> partCoverage;
+  std::vector<float> albedo;  ///< RGB: the hit samples' albedo summed over spp (premultiplied)
   uint64_t rays = 0;          ///< ray queries: primary plus one sun and one sky per hit
   uint64_t tracedRays = 0;    ///< those sent to Embree (the rest missed the mesh's box)
 };

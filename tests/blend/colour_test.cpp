@@ -104,7 +104,17 @@ struct Pair {
 /// surface's colour at the nearest point.
 double endpointShare(const PlyMesh& m, const Reference& ref) {
   size_t good = 0;
-  for (size_t v = 0; v < m.positions.size(); ++v) good += within(plyColour(m, v), ref.at(m.positions[v]));
+  std::vector<double> bad, ok;
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const bool w = within(plyColour(m, v), ref.at(m.positions[v]));
+    good += w;
+    (w ? ok : bad).push_back(ref.bvh->distance(m.positions[v]));
+  }
+  if (std::getenv("CHARMIX_COLOUR_DEBUG")) {
+    std::sort(bad.begin(), bad.end());
+    std::sort(ok.begin(), ok.end());
+    std::printf("  debug: %zu bad, median distance bad %.4g ok %.4g\n", bad.size(), bad.empty() ? 0 : bad[bad.size() / 2], ok.empty() ? 0 : ok[ok.size() / 2]);
+  }
   return m.positions.empty() ? 0 : double(good) / m.positions.size();
 }
 
@@ -181,7 +191,7 @@ TEST(BlendColour, FoxToCubeCatKeepsEachSidesBaseColour) {
 // An unlit textured character against flat per-primitive material colours.
 TEST(BlendColour, CuteBatToQuaterniusKnightKeepsEachSidesBaseColour) {
   Pair pair("quaternius_cute_bat/Bat.gltf", "quaternius_knight/KnightCharacter.gltf");
-  const Shares s = measure(pair, "target:#0", 10);
+  const Shares s = measure(pair, "source:#0", 10);
   print("quaternius_cute_bat -> quaternius_knight", s);
   expectShares(s);
 }

@@ -110,9 +110,9 @@ TEST(ExrFile, PartsChannelsTypesAndCompression) {
       EXPECT_EQ(spec.channelformat(c), exact ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::HALF) << name;
     }
   }
-  EXPECT_EQ(parts, (std::vector<std::string>{"rgba", "depth", "normal", "shadow", "partid", "CryptoBone"}));
+  EXPECT_EQ(parts, (std::vector<std::string>{"rgba", "depth", "normal", "shadow", "partid", "CryptoBone", "albedo"}));
   EXPECT_EQ(channels, exrChannelNames());
-  EXPECT_EQ(channels.size(), 4u + 1 + 3 + 1 + 1 + 2 * kPartRanks);
+  EXPECT_EQ(channels.size(), 4u + 1 + 3 + 1 + 1 + 2 * kPartRanks + 3);
 
   auto rgba = OIIO::ImageInput::open(exrRgbaPath(dir.file("f.exr")));
   ASSERT_TRUE(rgba);
@@ -176,11 +176,12 @@ TEST(ExrFile, ExrheaderAndOiiotoolListTheChannels) {
     EXPECT_NE(out.find(needle), std::string::npos) << needle << "\n" << out;
   for (const char* stale : {"partid,", " Z,", "N.x"}) EXPECT_EQ(out.find(stale), std::string::npos) << stale;
   ASSERT_EQ(testing::runCommand("oiiotool --info -v -a '" + dir.file("f.exr") + "'", &out, &err), 0) << err;
-  for (const char* needle : {"6 subimages: 6x3 [h,h,h,h], 6x3 [f], 6x3 [h,h,h], 6x3 [h], 6x3 [f], 6x3 [f,f,f,f,f,f,f,f,f,f,f,f]",
+  for (const char* needle : {"7 subimages: 6x3 [h,h,h,h], 6x3 [f], 6x3 [h,h,h], 6x3 [h], 6x3 [f], 6x3 [f,f,f,f,f,f,f,f,f,f,f,f], 6x3 [h,h,h]",
                              "channel list: R, G, B, A\n", "channel list: depth.Z\n",
                              "channel list: normal.X, normal.Y, normal.Z\n", "channel list: shadow.Y\n",
                              "channel list: partid.X\n", "channel list: CryptoBone00.R, CryptoBone00.G",
-                             "CryptoBone02.B, CryptoBone02.A\n", "compression: \"zip\"", "cryptomatte/"})
+                             "CryptoBone02.B, CryptoBone02.A\n", "channel list: albedo.R, albedo.G, albedo.B\n",
+                             "compression: \"zip\"", "cryptomatte/"})
     EXPECT_NE(out.find(needle), std::string::npos) << needle << "\n" << out;
   // oiiotool's statistics of the beauty: alpha is 0 in the left third, up to 1 elsewhere.
   ASSERT_EQ(testing::runCommand("oiiotool --stats '" + dir.file("f.exr") + "'", &out, &err), 0) << err;
