@@ -333,6 +333,24 @@ void BM_Blend(benchmark::State& state) {
   state.SetLabel(pairName(p) + " " + mode);
 }
 
+/// The default (revoxelize) blend with its mesh coloured by part instead of base colour:
+/// BM_Blend's revoxelize run less this one is what the base colours cost a frame.
+void BM_BlendPartColours(benchmark::State& state) {
+  const int p = int(state.range(0)), res = int(state.range(1));
+  Workspace& w = workspace();
+  BlendSettings s;
+  timed(
+      state, int(state.range(2)),
+      [&] {
+        s = w.blendSettings(p, "revoxelize", res);
+        s.outputPath = (w.pairDir(p) / "bench-blend.vdb").string();
+        s.meshPath = (w.pairDir(p) / "bench-blend.ply").string();
+        s.colours = false;
+      },
+      [&] { benchmark::DoNotOptimize(runBlend(s)); });
+  state.SetLabel(pairName(p) + " revoxelize, part colours");
+}
+
 /// The rigid blend's mesh at 480x270, 16 spp, parts material (the demo's frames).
 void BM_Render(benchmark::State& state) {
   const int p = int(state.range(0)), res = int(state.range(1)), threads = int(state.range(2));
@@ -354,6 +372,27 @@ void BM_Render(benchmark::State& state) {
         state.counters["triangles"] = r.triangles;
       });
   state.SetLabel(pairName(p));
+}
+
+/// The same frame with material `clay` (mat 0) or `albedo` (mat 1, the mesh's base colours).
+void BM_RenderMaterial(benchmark::State& state) {
+  const int p = int(state.range(0)), res = int(state.range(1)), threads = int(state.range(3));
+  const bool albedo = state.range(2) == 1;
+  Workspace& w = workspace();
+  RenderSettings s;
+  timed(
+      state, threads,
+      [&] {
+        s.input = w.blendMesh(p, res);
+        s.output = (w.pairDir(p) / "bench-frame.exr").string();
+        s.options.width = 480;
+        s.options.height = 270;
+        s.options.samplesPerPixel = 16;
+        s.options.material = albedo ? Material::Albedo : Material::Clay;
+        s.options.threads = threads;
+      },
+      [&] { benchmark::DoNotOptimize(runRender(s)); });
+  state.SetLabel(pairName(p) + (albedo ? " albedo" : " clay"));
 }
 
 constexpr int kCharacterCount = int(sizeof kCharacters / sizeof kCharacters[0]);
@@ -383,6 +422,19 @@ void blendArgs(benchmark::internal::Benchmark* b) {
       for (int res : {128, 256})
         for (int th : {1, 2}) b->Args({p, m, res, th});
 }
+void partColourArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"pair", "res", "threads"});
+  for (int p = 0; p < kPairCount; ++p)
+    for (int res : {128, 256})
+      for (int th : {1, 2}) b->Args({p, res, th});
+}
+void materialArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"pair", "res", "mat", "threads"});
+  for (int p = 0; p < kPairCount; ++p)
+    for (int res : {128, 256})
+      for (int m : {0, 1})
+        for (int th : {1, 2}) b->Args({p, res, m, th});
+}
 void renderArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"pair", "res", "threads"});
   for (int p = 0; p < kPairCount; ++p)
@@ -411,8 +463,18 @@ BENCHMARK(BM_Correspond)->Apply(pairArgs)->UseRealTime()->Unit(benchmark::kMilli
 BENCHMARK(BM_Unify)->Apply(pairArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Pose)->Apply(pairArgs)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Blend)->Apply(blendArgs)->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BlendPartColours)
+    ->Apply(partColourArgs)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Render)
     ->Apply(renderArgs)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderMaterial)
+    ->Apply(materialArgs)
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
     if (cli.flag("no-ground")) l.ground = false;
 
     RenderResult r = runRender(s);
+    if (!r.warning.empty()) std::fprintf(stderr, "charmix-render: warning: %s\n", r.warning.c_str());
     if (!cli.flag("quiet")) {
       std::printf("%d triangles, %dx%d at %d spp: %.3f s, %.1f Mrays/s\n", r.triangles, o.width,
                   o.height, o.samplesPerPixel, r.seconds, r.rays / r.seconds * 1e-6);

@@ -145,6 +145,8 @@ RenderResult runRender(const RenderSettings& s) {
   std::vector<std::string> partNames;
   if (!s.bones.empty()) partNames = readPartNames(s.bones);
   RenderMesh mesh = loadRenderMesh(s.input);
+  if (s.options.material == Material::Albedo && mesh.colors.empty())
+    result.warning = s.input + ": no vertex colours (red, green, blue) for material albedo; rendered as clay";
   for (int label : mesh.labels)
     if (!partNames.empty() && label >= int(partNames.size()))
       throw InputError(s.bones, "bones", "names " + std::to_string(partNames.size()) + " bones but " + s.input +

@@ -42,6 +42,9 @@ struct RenderResult {
   int triangles = 0;
   double seconds = 0;  ///< rendering only (BVH build included), not loading or writing
   uint64_t rays = 0;
+  /// Set when the frame shows less than asked (material albedo on a mesh without colours,
+  /// which renders clay).
+  std::string warning;
 };
 
 /// `pattern` with its last run of '#' replaced by `frame`, zero-padded to the run's length.

@@ -156,6 +156,7 @@ Shares measure(Pair& pair, const std::string& clip, int frame) {
   PoseFile pose;
   s.sourceRest = endpointShare(pair.blend(0, "", 0, &pose), Reference(pair.p->sourceRig, nullptr));
   s.targetRest = endpointShare(pair.blend(1, "", 0, &pose), Reference(pair.p->targetRig, nullptr));
+  if (clip.empty()) frame = 0;  // rest: "posed" repeats the rest measure
   PlyMesh m = pair.blend(0, clip, frame, &pose);
   s.sourcePosed = endpointShare(m, Reference(pair.p->sourceRig, &pose.source.world));
   m = pair.blend(1, clip, frame, &pose);
@@ -213,8 +214,12 @@ TEST(BlendColour, DISABLED_AllCharacters) {
     const std::string& a = all[i];
     const std::string& b = all[(i + 1) % all.size()];
     Pair pair(a, b);
-    const Shares s = measure(pair, "source:#0", 10);
-    print((a.substr(0, a.find('/')) + " -> " + b.substr(0, b.find('/'))).c_str(), s);
+    // The source's own first clip, else the target's (transferred), else rest only.
+    std::string clip;
+    if (!readRigJson(pair.p->sourceRig).clips.empty()) clip = "source:#0";
+    else if (!readRigJson(pair.p->targetRig).clips.empty()) clip = "target:#0";
+    const Shares s = measure(pair, clip, 10);
+    print((a.substr(0, a.find('/')) + " -> " + b.substr(0, b.find('/')) + " (" + (clip.empty() ? "rest" : clip) + ")").c_str(), s);
     std::fflush(stdout);
   }
 }

@@ -181,6 +181,42 @@ TEST(Renderer, PartsMaterialShowsThePaletteColours) {
   }
 }
 
+TEST(Renderer, AlbedoMaterialShadesWithTheVertexColoursAndFillsTheAlbedoPass) {
+  // Uniform white sky, no sun, no ground: a facing flat square lit by the whole open
+  // hemisphere reflects its albedo times one factor common to every pixel. The left half
+  // of the square is red, the right half blue (per-vertex colours, a strip each); with no
+  // colours the same mesh renders clay.
+  Lighting l;
+  l.sunIntensity = 0;
+  l.skyZenith = l.skyHorizon = {1, 1, 1};
+  l.ground = false;
+  RenderOptions o = smallOptions(4);
+  o.material = Material::Albedo;
+  RenderMesh strips = labelledStrips(0.7, 0, 2);
+  const std::array<float, 3> red{0.8f, 0.1f, 0.05f}, blue{0.05f, 0.2f, 0.9f};
+  for (int v = 0; v < 8; ++v) strips.colors.push_back(v < 4 ? red : blue);
+  RenderedImage img = renderImage(strips, frontCamera(3), l, o);
+  const int row = (o.height / 2) * o.width;
+  const int left = row + o.width / 2 - 6, right = row + o.width / 2 + 6;
+  ASSERT_EQ(img.partId[left], 0);
+  ASSERT_EQ(img.partId[right], 1);
+  for (int c = 0; c < 3; ++c) {
+    // The pass is the albedo itself (alpha 1 inside the square).
+    EXPECT_NEAR(img.albedo[left * 3 + c], red[c], 1e-6);
+    EXPECT_NEAR(img.albedo[right * 3 + c], blue[c], 1e-6);
+  }
+  const double scale = img.rgba[left * 4] / red[0];
+  EXPECT_GT(scale, 0.1);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(img.rgba[left * 4 + c], red[c] * scale, 2e-3);
+    EXPECT_NEAR(img.rgba[right * 4 + c], blue[c] * scale, 2e-3);
+  }
+  strips.colors.clear();
+  RenderedImage clay = renderImage(strips, frontCamera(3), l, o);
+  EXPECT_NEAR(clay.albedo[left * 3 + 0], 0.5, 1e-6);
+  EXPECT_NEAR(clay.albedo[left * 3 + 2], 0.4, 1e-6);
+}
+
 TEST(Renderer, GroundCatchesTheShadowBelowAndStaysLitFarAway) {
   RenderMesh sphere = uvSphere({0, 1.0, 0}, 0.5);
   // Add a tiny speck at y = 0 so the ground plane (at the lowest vertex) sits there.
