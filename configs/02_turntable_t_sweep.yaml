@@ -18,4 +18,4 @@ t:
     - [40, 1.0, hold]
 voxel: {resolution: 128}
 camera: {turntable: 48, elevation: 12}   # frames per revolution
-render: {width: 960, height: 540, spp: 16, material: parts}
+render: {width: 960, height: 540, spp: 16, material: albedo}

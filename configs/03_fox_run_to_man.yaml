@@ -19,4 +19,4 @@ t:
 voxel: {resolution: 128}
 blend: {mode: revoxelize}
 camera: {azimuth: 60, elevation: 10}
-render: {width: 960, height: 540, spp: 16, material: parts}
+render: {width: 960, height: 540, spp: 16, material: albedo}

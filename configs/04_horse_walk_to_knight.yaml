@@ -11,4 +11,4 @@ frames: {start: 0, end: 47}
 t: {keys: [[0, 0.0, linear], [47, 1.0]]}
 voxel: {resolution: 128}
 camera: auto
-render: {width: 960, height: 540, spp: 16, material: parts}
+render: {width: 960, height: 540, spp: 16, material: albedo}

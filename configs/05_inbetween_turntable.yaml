@@ -12,5 +12,5 @@ frames: {start: 0, end: 35}
 t: 0.5                        # a constant
 voxel: {resolution: 128}
 camera: {turntable: 36, elevation: 15}
-render: {width: 960, height: 540, spp: 16, material: clay}
+render: {width: 960, height: 540, spp: 16, material: albedo}
 output: renders/inbetween_turntable/clay.####.exr

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <tuple>
 
 #include "blend/blend.h"
 #include "core/base_colour.h"
@@ -118,52 +119,90 @@ double endpointShare(const PlyMesh& m, const Reference& ref) {
   return m.positions.empty() ? 0 : double(good) / m.positions.size();
 }
 
-/// Share of the vertices of an in-between mesh whose every channel lies between the two
-/// sides' colours (each the nearest point of that side's rest surface to the vertex's
-/// box-mapped point, found here independently of the blend's own lookup), within the
-/// tolerance.
-double betweenShare(const PlyMesh& m, const BlendField& field, const std::string& sourceRig,
-                    const std::string& targetRig) {
+/// A character's rest patches, one per bone: the triangles touching a vertex labelled
+/// with it (as voxelize cuts them), for the colour a part's box-mapped point should take.
+struct PatchReference {
+  const Reference& whole;
+  RigFile rig;
+  std::map<int, std::vector<std::array<int, 3>>> patches;  // bone -> triangles
+  std::map<int, std::unique_ptr<TriangleBvh>> bvhs;
+  PatchReference(const Reference& w, const std::string& rigPath) : whole(w), rig(readRigJson(rigPath)) {}
+  /// sRGB colour at the point of bone `name`'s patch nearest the bone-local point.
+  Vec3 at(const std::string& name, Vec3 local) {
+    const int b = rig.skeleton.find(name);
+    const Bone& bone = rig.skeleton.bones[b];
+    const Vec3 x = bone.head + bone.frame * local;
+    if (!bvhs.count(b)) {
+      auto& tris = patches[b];
+      for (const auto& t : whole.character.mesh.triangles)
+        if (rig.labels[t[0]] == b || rig.labels[t[1]] == b || rig.labels[t[2]] == b) tris.push_back(t);
+      bvhs[b] = std::make_unique<TriangleBvh>(whole.positions, tris);
+    }
+    int tri = -1;
+    bvhs[b]->distance(x, &tri);
+    const auto& t = patches[b][tri];
+    const auto& p = whole.positions;
+    const Vec3 w = closestBarycentric(x, p[t[0]], p[t[1]], p[t[2]]);
+    const Vec3 c = surfaceBaseColour(whole.character, t, w);
+    return {linearToSrgb(c.x), linearToSrgb(c.y), linearToSrgb(c.z)};
+  }
+};
+
+/// Shares of the vertices of an in-between mesh whose every channel lies between the two
+/// sides' colours at the vertex's box-mapped points, within the tolerance, found here
+/// independently of the blend's own lookup: (first) at the nearest point of each side's
+/// part patch, the blend's definition; (second) at the nearest point of each side's whole
+/// rest surface, which differs where a mapped point lies nearer another part.
+std::pair<double, double> betweenShares(const PlyMesh& m, const BlendField& field, const std::string& sourceRig,
+                                        const std::string& targetRig) {
   const Reference src(sourceRig, nullptr), dst(targetRig, nullptr);
-  const RigFile rs = readRigJson(sourceRig), rd = readRigJson(targetRig);
+  PatchReference ps(src, sourceRig), pd(dst, targetRig);
   auto world = [](const RigFile& r, const std::string& bone, Vec3 local) {
     const Bone& b = r.skeleton.bones[r.skeleton.find(bone)];
     return b.head + b.frame * local;
   };
-  size_t good = 0;
+  auto between = [](Vec3 c, Vec3 a, Vec3 b) {
+    for (int k = 0; k < 3; ++k)
+      if (c[k] < std::min(a[k], b[k]) - kTolerance || c[k] > std::max(a[k], b[k]) + kTolerance) return false;
+    return true;
+  };
+  size_t patch = 0, whole = 0;
   for (size_t v = 0; v < m.positions.size(); ++v) {
     const BlendField::Mapped mp = field.mapped(m.positions[v]);
     const bool hs = !mp.sourceBone.empty() && mp.weightTarget < 1, hd = !mp.targetBone.empty() && mp.weightTarget > 0;
-    Vec3 cs = hs ? src.at(world(rs, mp.sourceBone, mp.source)) : Vec3{};
-    Vec3 cd = hd ? dst.at(world(rd, mp.targetBone, mp.target)) : Vec3{};
-    if (!hs) cs = cd;
-    if (!hd) cd = cs;
+    Vec3 cs = hs ? ps.at(mp.sourceBone, mp.source) : Vec3{}, cd = hd ? pd.at(mp.targetBone, mp.target) : Vec3{};
+    Vec3 ws = hs ? src.at(world(ps.rig, mp.sourceBone, mp.source)) : Vec3{};
+    Vec3 wd = hd ? dst.at(world(pd.rig, mp.targetBone, mp.target)) : Vec3{};
+    if (!hs) cs = cd, ws = wd;
+    if (!hd) cd = cs, wd = ws;
     const Vec3 c = plyColour(m, v);
-    bool ok = true;
-    for (int a = 0; a < 3; ++a)
-      ok = ok && c[a] >= std::min(cs[a], cd[a]) - kTolerance && c[a] <= std::max(cs[a], cd[a]) + kTolerance;
-    good += ok;
+    patch += between(c, cs, cd);
+    whole += between(c, ws, wd);
   }
-  return m.positions.empty() ? 0 : double(good) / m.positions.size();
+  const double n = std::max<double>(1, m.positions.size());
+  return {patch / n, whole / n};
 }
 
 struct Shares {
-  double sourceRest = 0, targetRest = 0, sourcePosed = 0, targetPosed = 0, between = 0;
+  double sourceRest = 0, targetRest = 0, sourcePosed = 0, targetPosed = 0, between = 0, betweenWhole = 0;
 };
 
-Shares measure(Pair& pair, const std::string& clip, int frame) {
+/// Posed ends: the source under `sourceClip` at t = 0, the target under `targetClip` at
+/// t = 1 (each empty: rest again). Each side's own clip makes the blend's end the
+/// character posed exactly; a clip transferred from the other side poses it as the unified
+/// skeleton moves, which the skinned reference only approximates.
+Shares measure(Pair& pair, const std::string& sourceClip, const std::string& targetClip, int frame) {
   Shares s;
   PoseFile pose;
   s.sourceRest = endpointShare(pair.blend(0, "", 0, &pose), Reference(pair.p->sourceRig, nullptr));
   s.targetRest = endpointShare(pair.blend(1, "", 0, &pose), Reference(pair.p->targetRig, nullptr));
-  if (clip.empty()) frame = 0;  // rest: "posed" repeats the rest measure
-  PlyMesh m = pair.blend(0, clip, frame, &pose);
+  PlyMesh m = pair.blend(0, sourceClip, sourceClip.empty() ? 0 : frame, &pose);
   s.sourcePosed = endpointShare(m, Reference(pair.p->sourceRig, &pose.source.world));
-  m = pair.blend(1, clip, frame, &pose);
+  m = pair.blend(1, targetClip, targetClip.empty() ? 0 : frame, &pose);
   s.targetPosed = endpointShare(m, Reference(pair.p->targetRig, &pose.target.world));
   std::unique_ptr<BlendField> field;
   m = pair.blend(0.5, "", 0, &pose, &field);
-  s.between = betweenShare(m, *field, pair.p->sourceRig, pair.p->targetRig);
+  std::tie(s.between, s.betweenWhole) = betweenShares(m, *field, pair.p->sourceRig, pair.p->targetRig);
   return s;
 }
 
@@ -176,15 +215,15 @@ void expectShares(const Shares& s) {
 }
 
 void print(const char* name, const Shares& s) {
-  std::printf("%-60s t=0 rest %.3f posed %.3f | t=1 rest %.3f posed %.3f | t=0.5 between %.3f\n", name,
-              s.sourceRest, s.sourcePosed, s.targetRest, s.targetPosed, s.between);
+  std::printf("%-64s t=0 rest %.3f posed %.3f | t=1 rest %.3f posed %.3f | t=0.5 between %.3f (whole surface %.3f)\n",
+              name, s.sourceRest, s.sourcePosed, s.targetRest, s.targetPosed, s.between, s.betweenWhole);
 }
 
 // Textures (the fox's painted one, linear filtering) against vertex colours times a
 // nearest-filtered atlas (the blocky cat).
 TEST(BlendColour, FoxToCubeCatKeepsEachSidesBaseColour) {
   Pair pair("fox/Fox.glb", "quaternius_cube_cat/Cat.gltf");
-  const Shares s = measure(pair, "source:#0", 10);
+  const Shares s = measure(pair, "source:#0", "target:#0", 10);
   print("fox -> quaternius_cube_cat", s);
   expectShares(s);
 }
@@ -192,7 +231,7 @@ TEST(BlendColour, FoxToCubeCatKeepsEachSidesBaseColour) {
 // An unlit textured character against flat per-primitive material colours.
 TEST(BlendColour, CuteBatToQuaterniusKnightKeepsEachSidesBaseColour) {
   Pair pair("quaternius_cute_bat/Bat.gltf", "quaternius_knight/KnightCharacter.gltf");
-  const Shares s = measure(pair, "source:#0", 10);
+  const Shares s = measure(pair, "source:#0", "target:#0", 10);
   print("quaternius_cute_bat -> quaternius_knight", s);
   expectShares(s);
 }
@@ -210,16 +249,16 @@ TEST(BlendColour, DISABLED_AllCharacters) {
       "quaternius_llama/Llama.gltf", "quaternius_mech_george/George.gltf",
       "quaternius_pirate_shark/Characters_Shark.gltf", "quaternius_pirate_skeleton/Characters_Skeleton.gltf",
       "quaternius_wolf/Wolf.gltf", "robot_expressive/RobotExpressive.glb"};
+  const char* only = std::getenv("CHARMIX_COLOUR_ONLY");  // one source, for a closer look
   for (size_t i = 0; i < all.size(); ++i) {
     const std::string& a = all[i];
+    if (only && a.find(only) != 0) continue;
     const std::string& b = all[(i + 1) % all.size()];
     Pair pair(a, b);
-    // The source's own first clip, else the target's (transferred), else rest only.
-    std::string clip;
-    if (!readRigJson(pair.p->sourceRig).clips.empty()) clip = "source:#0";
-    else if (!readRigJson(pair.p->targetRig).clips.empty()) clip = "target:#0";
-    const Shares s = measure(pair, clip, 10);
-    print((a.substr(0, a.find('/')) + " -> " + b.substr(0, b.find('/')) + " (" + (clip.empty() ? "rest" : clip) + ")").c_str(), s);
+    // Each side's own first clip (rest when it has none).
+    const bool sc = !readRigJson(pair.p->sourceRig).clips.empty(), tc = !readRigJson(pair.p->targetRig).clips.empty();
+    const Shares s = measure(pair, sc ? "source:#0" : "", tc ? "target:#0" : "", 10);
+    print((a.substr(0, a.find('/')) + (sc ? "" : " (rest)") + " -> " + b.substr(0, b.find('/')) + (tc ? "" : " (rest)")).c_str(), s);
     std::fflush(stdout);
   }
 }

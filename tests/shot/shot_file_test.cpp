@@ -229,7 +229,7 @@ TEST_F(ShotFile, RejectsOtherMistakes) {
       errorOf("blend: {mode: magic}\n").find("blend.mode (line 7): 'magic' is not a blend mode"),
       std::string::npos);
   EXPECT_NE(errorOf("render: {material: chrome}\n")
-                .find("render.material (line 7): expected clay or parts"),
+                .find("render.material (line 7): expected clay, parts or albedo"),
             std::string::npos);
   std::string p = write("version: 1\nname: x\nsource: [a.glb\n");
   try {
