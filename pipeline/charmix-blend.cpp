@@ -15,11 +15,14 @@ int main(int argc, char** argv) {
         "and writes the in-between character as a level set (grid 'surface') and a mesh.",
         {},
         {{"pose", "POSE.json", "", "pose from charmix-pose (required)"},
-         {"output", "FRAME.vdb", "", "level set output (required)"},
+         {"output", "FRAME.vdb", "", "level set output (required), with grid 'albedo' (base "
+                                     "colours, linear RGB)"},
          {"t", "T", "", "interpolation step (default: the unified skeleton's)"},
          {"mesh", "FRAME.ply", "", "also write the surface mesh, its vertex colours the lerped base "
                                         "colours (8-bit sRGB), property bone the unified bone"},
-         {"part-colours", "", "", "colour the mesh by unified bone instead of base colour"},
+         {"part-colours", "", "", "colour the mesh by unified bone instead of base colour (and "
+                                  "write no colour grid)"},
+         {"no-colour-grid", "", "", "write the level set alone, without its grid 'albedo'"},
          {"source-parts", "PARTS.vdb", "", "source part fields (default: beside its rig.json)"},
          {"target-parts", "PARTS.vdb", "", "target part fields (default: beside its rig.json)"},
          {"mode", "MODE", "revoxelize", "deformed parts: revoxelize (skinned parts voxelized "
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
     s.keepPockets = cli.flag("keep-pockets");
     s.force = cli.flag("force");
     s.colours = !cli.flag("part-colours");
+    s.colourGrid = !cli.flag("no-colour-grid");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {
       std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu pocket voxels filled, %zu specks "

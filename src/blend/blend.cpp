@@ -632,61 +632,79 @@ BlendResult runBlend(const BlendSettings& s) {
   if (!s.keepPockets) res.pocketVoxels = fillPockets(band, signs);
   if (!s.keepSpecks) res.specks = removeSpecks(band);
 
-  SurfaceMesh mesh;
-  char tbuf[32];
-  std::snprintf(tbuf, sizeof tbuf, "%.6g", res.t);
-  writeSurface(s.outputPath, band,
-               {{"t", tbuf}, {"frame", std::to_string(pose.frame)}, {"source", uf.sourceName},
-                {"target", uf.targetName}, {"mode", s.mode}, {"pose", s.posePath}},
-               s.meshPath.empty() ? nullptr : &mesh);
-  if (!s.meshPath.empty()) {
-    PlyMesh ply;
-    ply.positions = mesh.positions;
-    ply.triangles = mesh.triangles;
-    ply.labels.resize(mesh.positions.size());
-    // Each vertex's label is the bone of the minimum (its unified bone index: colours stay
-    // put across frames), found among the bones near its culling block of the lattice, as
-    // in the passes above (every bone tested at every vertex was 3 % of a frame's CPU).
-    const double blockSide = kBlock * kCoarse * h;
+  // Points of the output (mesh vertices, colour-grid voxels) are handled by the culling
+  // block of the lattice they fall in: each block's bones near it are found once (every
+  // bone tested at every vertex was 3 % of a frame's CPU).
+  const double blockSide = kBlock * kCoarse * h;
+  auto byBlocks = [&](const std::vector<Vec3>& points, const auto& visit) {
     std::vector<std::vector<int>> byBlock(size_t(nb[0]) * nb[1] * nb[2]);
     std::vector<int> outside;  // off the lattice (none expected): every bone
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    for (size_t v = 0; v < points.size(); ++v) {
       int b[3];
       bool in = true;
       for (int a = 0; a < 3; ++a) {
-        b[a] = static_cast<int>(std::floor((mesh.positions[v][a] / h - lo[a]) / (kBlock * kCoarse)));
+        b[a] = static_cast<int>(std::floor((points[v][a] / h - lo[a]) / (kBlock * kCoarse)));
         in = in && b[a] >= 0 && b[a] < nb[a];
       }
       if (in) byBlock[(size_t(b[0]) * nb[1] + b[1]) * nb[2] + b[2]].push_back(static_cast<int>(v));
       else outside.push_back(static_cast<int>(v));
     }
-    // Base colours: each side's character read again with its colours, its patches indexed.
-    std::unique_ptr<PartColours> srcColours, dstColours;
-    if (s.colours) {
-      // Revoxelized parts are the skinned patches carried back to their bones: so are the
-      // patches their colours are looked up on.
-      const bool skinned = s.mode == "revoxelize";
-      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
-                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
-      res.warnings = srcColours->warnings();
-      for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
-      ply.colors.resize(mesh.positions.size());
-    }
-    auto label = [&](int v, const int* near, size_t n) {
-      int arg = 0;
-      ev.value(mesh.positions[v], near, n, &arg);
-      ply.labels[v] = evBone[arg];
-      if (srcColours) ply.colors[v] = linearToSrgb8(ev.colour(size_t(arg), mesh.positions[v], *srcColours, *dstColours));
-    };
     tbb::parallel_for(size_t(0), byBlock.size(), [&](size_t block) {
       if (byBlock[block].empty()) return;
       int bi, bj, bk;
       const Vec3 centre = blockAt(block, bi, bj, bk) + Vec3{blockSide, blockSide, blockSide} * 0.5;
       std::vector<int> near;
       ev.bonesNear(centre, blockSide * 0.5 * std::sqrt(3.0), near);
-      for (int v : byBlock[block]) label(v, near.data(), near.size());
+      for (int v : byBlock[block]) visit(v, near.data(), near.size());
     });
-    for (int v : outside) label(v, nullptr, ev.bones.size());
+    for (int v : outside) visit(v, nullptr, ev.bones.size());
+  };
+
+  // Base colours: each side's character read again with its colours, its patches indexed.
+  std::unique_ptr<PartColours> srcColours, dstColours;
+  if (s.colours) {
+    // Revoxelized parts are the skinned patches carried back to their bones: so are the
+    // patches their colours are looked up on.
+    const bool skinned = s.mode == "revoxelize";
+    bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
+              [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
+    res.warnings = srcColours->warnings();
+    for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
+  }
+  /// The lerped base colour at world points, from the bone of each one's minimum.
+  SurfaceColours colourOf;
+  if (srcColours)
+    colourOf = [&](const std::vector<Vec3>& points, std::vector<Vec3>& out) {
+      out.assign(points.size(), Vec3{});
+      byBlocks(points, [&](int v, const int* near, size_t n) {
+        int arg = 0;
+        ev.value(points[v], near, n, &arg);
+        out[v] = ev.colour(size_t(arg), points[v], *srcColours, *dstColours);
+      });
+    };
+
+  SurfaceMesh mesh;
+  char tbuf[32];
+  std::snprintf(tbuf, sizeof tbuf, "%.6g", res.t);
+  writeSurface(s.outputPath, band,
+               {{"t", tbuf}, {"frame", std::to_string(pose.frame)}, {"source", uf.sourceName},
+                {"target", uf.targetName}, {"mode", s.mode}, {"pose", s.posePath}},
+               s.meshPath.empty() ? nullptr : &mesh, s.colourGrid ? colourOf : SurfaceColours());
+  if (!s.meshPath.empty()) {
+    PlyMesh ply;
+    ply.positions = mesh.positions;
+    ply.triangles = mesh.triangles;
+    ply.labels.resize(mesh.positions.size());
+    if (srcColours) ply.colors.resize(mesh.positions.size());
+    // Each vertex's label is the bone of the minimum (its unified bone index: colours stay
+    // put across frames); its colour that bone's lerped base colour.
+    byBlocks(mesh.positions, [&](int v, const int* near, size_t n) {
+      int arg = 0;
+      ev.value(mesh.positions[v], near, n, &arg);
+      ply.labels[v] = evBone[arg];
+      if (srcColours)
+        ply.colors[v] = linearToSrgb8(ev.colour(size_t(arg), mesh.positions[v], *srcColours, *dstColours));
+    });
     if (!srcColours)
       for (int l : ply.labels) ply.colors.push_back(partColor(l));
     writePly(s.meshPath, ply, "blended " + uf.sourceName + " -> " + uf.targetName + " t=" + tbuf);

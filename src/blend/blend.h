@@ -46,6 +46,8 @@ struct BlendSettings {
   /// Give the mesh's vertices the characters' base colours (blend/part_colours.h), lerped
   /// with the distance's weights; false: part colours, as before colours were read.
   bool colours = true;
+  /// With colours, also write the frame's grid `albedo` (io/vdb_surface.h) beside the level set.
+  bool colourGrid = true;
   bool force = false;
 };
 

@@ -7,6 +7,7 @@
 #include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -21,7 +22,7 @@ namespace charmix {
 
 void writeSurface(const std::string& path, const SurfaceBand& band,
                   const std::vector<std::pair<std::string, std::string>>& metadata,
-                  SurfaceMesh* mesh) {
+                  SurfaceMesh* mesh, const SurfaceColours& colours) {
   static std::once_flag once;
   std::call_once(once, [] { openvdb::initialize(); });
   const float bg = static_cast<float>(band.halfWidth * band.voxelSize);
@@ -64,11 +65,35 @@ void writeSurface(const std::string& path, const SurfaceBand& band,
     }
   }
 
+  openvdb::GridPtrVec grids{grid};
+  if (colours) {
+    const float reach = static_cast<float>(kColourReachVoxels * band.voxelSize);
+    std::vector<openvdb::Coord> at;
+    std::vector<Vec3> points;
+    for (auto it = grid->cbeginValueOn(); it; ++it)
+      if (std::abs(*it) <= reach) {
+        at.push_back(it.getCoord());
+        points.push_back(Vec3{double(at.back().x()), double(at.back().y()), double(at.back().z())} * band.voxelSize);
+      }
+    std::vector<Vec3> rgb;
+    colours(points, rgb);
+    auto albedo = openvdb::Vec3SGrid::create(openvdb::Vec3s(0, 0, 0));
+    albedo->setTransform(grid->transform().copy());
+    albedo->setName("albedo");
+    albedo->setGridClass(openvdb::GRID_UNKNOWN);
+    albedo->setVectorType(openvdb::VEC_INVARIANT);
+    auto acc = albedo->getAccessor();
+    for (size_t i = 0; i < at.size() && i < rgb.size(); ++i)
+      acc.setValue(at[i], openvdb::Vec3s(float(rgb[i].x), float(rgb[i].y), float(rgb[i].z)));
+    albedo->insertMeta("colour_space", openvdb::StringMetadata("linear"));
+    albedo->insertMeta("charmix_version", openvdb::StringMetadata(kVersion));
+    grids.push_back(albedo);
+  }
+
   AtomicFile out(path);
   try {
     openvdb::io::File file(out.tempPath());
     file.setCompression(openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK);
-    openvdb::GridPtrVec grids{grid};
     file.write(grids);
     file.close();
   } catch (const std::exception& e) {

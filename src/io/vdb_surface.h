@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -28,11 +29,20 @@ struct SurfaceMesh {
   std::vector<std::array<int, 3>> triangles;  ///< quads split in two
 };
 
+/// Colours (linear RGB) of world points, all at once (`out` resized to `points`).
+using SurfaceColours = std::function<void(const std::vector<Vec3>& points, std::vector<Vec3>& out)>;
+
+/// Voxels within this many voxels of the zero crossing get a colour: every corner of
+/// every cell the surface crosses, so a trilinear read anywhere on it sees colours only.
+inline constexpr double kColourReachVoxels = 1.7320508075688772;
+
 /// Renormalises the band into a distance narrow band (reinitialisation that keeps the
 /// zero crossing), writes it atomically as grid `surface` with `metadata` (string pairs), and
-/// returns its mesh when `mesh` is non-null. @throws IoError.
+/// returns its mesh when `mesh` is non-null. With `colours`, also grid `albedo` (Vec3f,
+/// linear RGB, background 0) at the level set's voxels within kColourReachVoxels of its
+/// zero crossing. @throws IoError.
 void writeSurface(const std::string& path, const SurfaceBand& band,
                   const std::vector<std::pair<std::string, std::string>>& metadata,
-                  SurfaceMesh* mesh);
+                  SurfaceMesh* mesh, const SurfaceColours& colours = {});
 
 }  // namespace charmix

@@ -1,6 +1,7 @@
 #include "render/level_set_mesh.h"
 
 #include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
 #include "core/errors.h"
@@ -72,6 +73,19 @@ RenderMesh meshLevelSet(const std::string& path) {
     for (const auto& p : mesh.positions) {
       openvdb::Vec3d ijk = xf.worldToIndex(openvdb::Vec3d(p[0], p[1], p[2]));
       mesh.labels.push_back(acc.getValue(openvdb::Coord::round(ijk)));
+    }
+  }
+  // The blend's colour grid, read trilinearly at each vertex (it covers every cell the
+  // surface crosses).
+  for (const auto& g : *grids) {
+    if (g->getName() != "albedo") continue;
+    auto albedo = openvdb::gridPtrCast<openvdb::Vec3SGrid>(g);
+    if (!albedo) throw InputError(path, "grid albedo", "expected a Vec3f grid of linear RGB colours");
+    openvdb::tools::GridSampler<openvdb::Vec3SGrid, openvdb::tools::BoxSampler> sample(*albedo);
+    mesh.colors.reserve(mesh.positions.size());
+    for (const auto& p : mesh.positions) {
+      const openvdb::Vec3s c = sample.wsSample(openvdb::Vec3d(p[0], p[1], p[2]));
+      mesh.colors.push_back({c.x(), c.y(), c.z()});
     }
   }
   return mesh;

@@ -20,6 +20,7 @@
 #include "io/pose_json.h"
 #include "io/rig_json.h"
 #include "pose/pose_stage.h"
+#include "render/level_set_mesh.h"
 #include "testkit/pair_fixture.h"
 #include "unify/unify.h"
 #include "voxelize/triangle_bvh.h"
@@ -74,7 +75,7 @@ struct Pair {
   }
   /// Blends at t, rest pose (clip empty) or the clip at `frame`; the pose read back.
   PlyMesh blend(double t, const std::string& clip, int frame, PoseFile* pose,
-                std::unique_ptr<BlendField>* field = nullptr) {
+                std::unique_ptr<BlendField>* field = nullptr, std::string* vdb = nullptr) {
     const std::string tag = std::to_string(t) + clip.substr(0, clip.find(':')) + std::to_string(frame);
     UnifySettings us;
     us.correspondencePath = p->correspondence;
@@ -97,6 +98,7 @@ struct Pair {
     bs.force = true;
     runBlend(bs);
     if (field) *field = std::make_unique<BlendField>(bs);
+    if (vdb) *vdb = bs.outputPath;
     return readPly(bs.meshPath);
   }
 };
@@ -226,6 +228,23 @@ TEST(BlendColour, FoxToCubeCatKeepsEachSidesBaseColour) {
   const Shares s = measure(pair, "source:#0", "target:#0", 10);
   print("fox -> quaternius_cube_cat", s);
   expectShares(s);
+  // The frame's colour grid, read at the level set's own mesh (as the renderer reads a
+  // .vdb), carries the same colours.
+  PoseFile pose;
+  std::string vdb;
+  pair.blend(0, "source:#0", 10, &pose, nullptr, &vdb);
+  const RenderMesh fromGrid = meshLevelSet(vdb);
+  ASSERT_EQ(fromGrid.colors.size(), fromGrid.positions.size());
+  PlyMesh m;
+  for (size_t v = 0; v < fromGrid.positions.size(); ++v) {
+    const auto& p = fromGrid.positions[v];
+    const auto& c = fromGrid.colors[v];
+    m.positions.push_back({p[0], p[1], p[2]});
+    m.colors.push_back(linearToSrgb8({c[0], c[1], c[2]}));
+  }
+  const double grid = endpointShare(m, Reference(pair.p->sourceRig, &pose.source.world));
+  std::printf("fox posed t=0 from the colour grid: %.3f\n", grid);
+  EXPECT_GE(grid, 0.85);  // trilinear over voxels: a texture's edges blur by a voxel
 }
 
 // An unlit textured character against flat per-primitive material colours.
