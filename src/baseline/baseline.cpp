@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "baseline/conv_wasserstein.h"
 #include "baseline/dense_field.h"
 #include "baseline/field_ops.h"
 #include "baseline/whole_character.h"
 #include "core/errors.h"
+#include "core/texture.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
 #include "io/vdb_surface.h"
@@ -75,20 +77,34 @@ Box normalisedBounds(const WholeCharacter& c) {
   return b;
 }
 
+/// Linear colours of world points of the output (empty when neither side has colour).
+using ColourFn = std::function<Vec3(Vec3)>;
+
 void writeOutputs(const BaselineSettings& s, const SurfaceBand& band, const std::string& source,
-                  const std::string& target, BaselineResult* r) {
+                  const std::string& target, BaselineResult* r, const ColourFn& colour = {}) {
   if (band.ijk.empty()) throw InputError(s.source, "", "the " + s.method + " surface is empty at this t");
   char tbuf[32];
   std::snprintf(tbuf, sizeof tbuf, "%.6g", s.t);
   SurfaceMesh mesh;
+  SurfaceColours grid;
+  if (colour)
+    grid = [&](const std::vector<Vec3>& points, std::vector<Vec3>& out) {
+      out.assign(points.size(), Vec3{});
+      tbb::parallel_for(size_t(0), points.size(), [&](size_t i) { out[i] = colour(points[i]); });
+    };
   writeSurface(s.outputPath, band,
                {{"t", tbuf}, {"method", s.method}, {"source", source}, {"target", target}},
-               s.meshPath.empty() ? nullptr : &mesh);
+               s.meshPath.empty() ? nullptr : &mesh, grid);
   r->bandVoxels = band.ijk.size();
   if (!s.meshPath.empty()) {
     PlyMesh ply;
     ply.positions = mesh.positions;
     ply.triangles = mesh.triangles;
+    if (colour) {
+      ply.colors.resize(mesh.positions.size());
+      tbb::parallel_for(size_t(0), mesh.positions.size(),
+                        [&](size_t i) { ply.colors[i] = linearToSrgb8(colour(mesh.positions[i])); });
+    }
     writePly(s.meshPath, ply, s.method + " " + source + " -> " + target + " t=" + tbuf);
     r->meshTriangles = mesh.triangles.size();
   }
@@ -151,7 +167,9 @@ BaselineResult runBaseline(const BaselineSettings& s) {
     SurfaceBand band = worldBand(box, h, [&](Vec3 x) { return a.value(x); });
     r.methodSeconds = since(tm);
     r.voxelSize = h;
-    writeOutputs(s, band, a.name(), a.name(), &r);
+    ColourFn own;
+    if (a.hasColour()) own = [&](Vec3 x) { return a.colourAt(x); };
+    writeOutputs(s, band, a.name(), a.name(), &r, own);
     r.seconds = since(t0);
     if (!s.reportPath.empty()) writeReport(s, r);
     return r;
@@ -220,7 +238,16 @@ BaselineResult runBaseline(const BaselineSettings& s) {
   world.extend(root + origin * scale);
   world.extend(root + (origin + Vec3{double(n[0] - 1), double(n[1] - 1), double(n[2] - 1)} * spacing) * scale);
   SurfaceBand band = worldBand(world, h, [&](Vec3 x) { return f.sample((x - root) / scale, 1e30) * scale; });
-  writeOutputs(s, band, a.name(), b.name(), &r);
+  // Colour: each side's at the normalised point's place on that side, the nearest point
+  // of its rest surface (the baselines know no parts to map through), lerped by t.
+  ColourFn colour;
+  if (a.hasColour() || b.hasColour())
+    colour = [&](Vec3 x) {
+      const Vec3 q = (x - root) / scale;
+      const Vec3 ca = a.colourAt(a.root() + q * a.height()), cb = b.colourAt(b.root() + q * b.height());
+      return ca + (cb - ca) * s.t;
+    };
+  writeOutputs(s, band, a.name(), b.name(), &r, colour);
   r.seconds = since(t0);
   if (!s.reportPath.empty()) writeReport(s, r);
   return r;

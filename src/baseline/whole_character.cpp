@@ -7,10 +7,14 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/base_colour.h"
 #include "core/errors.h"
+#include "core/texture.h"
+#include "io/ply.h"
 #include "io/rig_json.h"
 #include "io/vdb_parts.h"
 #include "segment/segment.h"
+#include "voxelize/triangle_bvh.h"
 #include "voxelize/voxelize.h"
 
 namespace charmix {
@@ -82,6 +86,9 @@ double distanceToBox(const Box& b, Vec3 p) {
 struct WholeCharacter::Impl {
   PartFieldSet parts;
   std::vector<Box> boxes;
+  PlyMesh rest;                        // with colours, or none
+  std::vector<Vec3> linear;            // rest's vertex colours, decoded
+  std::unique_ptr<TriangleBvh> bvh;    // over rest, when it has colours
   explicit Impl(PartFieldSet p) : parts(std::move(p)) {
     for (const auto& part : parts.parts()) boxes.push_back(worldBox(part));
   }
@@ -91,6 +98,18 @@ WholeCharacter::WholeCharacter() = default;
 WholeCharacter::WholeCharacter(WholeCharacter&&) noexcept = default;
 WholeCharacter::~WholeCharacter() = default;
 double WholeCharacter::voxelSize() const { return impl_->parts.info().voxelSize; }
+bool WholeCharacter::hasColour() const { return impl_->bvh != nullptr; }
+
+Vec3 WholeCharacter::colourAt(Vec3 world) const {
+  const Impl& I = *impl_;
+  if (!I.bvh) return {1, 1, 1};
+  int tri = -1;
+  I.bvh->distance(world, &tri);
+  if (tri < 0) return {1, 1, 1};
+  const auto& t = I.rest.triangles[tri];
+  const Vec3 w = closestBarycentric(world, I.rest.positions[t[0]], I.rest.positions[t[1]], I.rest.positions[t[2]]);
+  return I.linear[t[0]] * w.x + I.linear[t[1]] * w.y + I.linear[t[2]] * w.z;
+}
 
 WholeCharacter WholeCharacter::load(const std::string& input, int resolution) {
   std::error_code ec;
@@ -125,6 +144,19 @@ WholeCharacter WholeCharacter::load(const std::string& input, int resolution) {
   WholeCharacter c;
   c.impl_ = std::make_unique<Impl>(PartFieldSet::read(partsPath));
   if (c.impl_->parts.parts().empty()) throw InputError(partsPath, "", "no part has geometry");
+  if (rig.meshColours == "base") {
+    // Colour is a finish, never a reason to fail: a rest mesh that does not read leaves
+    // the baseline uncoloured, as before colours were read.
+    try {
+      PlyMesh rest = readPly(rigMeshPath(rigPath, rig));
+      if (!rest.colors.empty() && rest.colors.size() == rest.positions.size() && !rest.triangles.empty()) {
+        for (const auto& col : rest.colors) c.impl_->linear.push_back(srgb8ToLinear(col));
+        c.impl_->bvh = std::make_unique<TriangleBvh>(rest.positions, rest.triangles);
+        c.impl_->rest = std::move(rest);
+      }
+    } catch (const InputError&) {
+    }
+  }
   c.name_ = rig.name;
   c.bounds_ = rig.bounds;
   c.height_ = rig.height > 0 ? rig.height : 1;

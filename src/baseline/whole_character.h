@@ -37,6 +37,12 @@ class WholeCharacter {
   double value(Vec3 world) const;
   /// The same in normalised coordinates q = (world - root) / height, normalised units.
   double normalisedValue(Vec3 q) const { return value(root_ + q * height_) / height_; }
+  /// Whether the rest mesh carries base colours (rest.ply of a rig whose mesh.colours is
+  /// "base"); without, colourAt gives white.
+  bool hasColour() const;
+  /// Linear base colour of the rest-mesh point nearest a world point: the rest.ply's
+  /// vertex colours (8-bit sRGB) decoded and interpolated barycentrically. Thread-safe.
+  Vec3 colourAt(Vec3 world) const;
 
  private:
   WholeCharacter();
