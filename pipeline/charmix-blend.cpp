@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
     s.colourGrid = !cli.flag("no-colour-grid");
     BlendResult r = runBlend(s);
     if (!cli.flag("quiet")) {
+      for (const std::string& w : r.warnings) std::fprintf(stderr, "charmix-blend: warning: %s\n", w.c_str());
       std::printf("t=%g voxel %.4g: %zu samples, %zu band voxels, %zu pocket voxels filled, %zu specks "
                   "removed, %zu triangles, %.2f s\nwrote %s\n",
                   r.t, r.voxelSize, r.evaluated, r.bandVoxels, r.pocketVoxels, r.specks,

@@ -666,10 +666,18 @@ BlendResult runBlend(const BlendSettings& s) {
     // Revoxelized parts are the skinned patches carried back to their bones: so are the
     // patches their colours are looked up on.
     const bool skinned = s.mode == "revoxelize";
-    bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
-              [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
-    res.warnings = srcColours->warnings();
-    for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
+    // Colour is a finish, never a reason to fail a frame: a side whose character cannot
+    // be read again (parts made in memory, a moved source) leaves the mesh coloured by part.
+    try {
+      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
+                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
+      res.warnings = srcColours->warnings();
+      for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
+    } catch (const InputError& e) {
+      res.warnings.push_back(std::string("no base colours (coloured by part): ") + e.what());
+      srcColours.reset();
+      dstColours.reset();
+    }
   }
   /// The lerped base colour at world points, from the bone of each one's minimum.
   SurfaceColours colourOf;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "core/base_colour.h"
 #include "core/errors.h"
 #include "core/rig_builder.h"
 #include "io/gltf_reader.h"
@@ -23,6 +24,8 @@ Character loadCharacter(const std::string& path, bool colours) {
                                          "' (expected .glb, .gltf or RigNet .obj)");
   }
   completeRig(ch);
+  // A format without colour (RigNet) is white, the glTF default material's colour.
+  if (colours && ch.mesh.baseColours.empty()) computeVertexBaseColours(ch);
   return ch;
 }
 

@@ -40,19 +40,54 @@ struct ImageFailures {
   std::map<int, std::string> why;
 };
 
+/// Largest base-colour texture decoded, in texels (8192 x 8192; 768 MiB as linear floats):
+/// a header claiming more is refused before the decoder allocates for it.
+constexpr uint64_t kMaxTexels = uint64_t(1) << 26;
+
+/// Width and height from a PNG or JPEG header; false when neither (the decoder decides).
+bool imageSize(const unsigned char* b, size_t n, uint64_t* w, uint64_t* h) {
+  auto be16 = [&](size_t i) { return uint64_t(b[i]) << 8 | b[i + 1]; };
+  auto be32 = [&](size_t i) { return be16(i) << 16 | be16(i + 2); };
+  if (n >= 24 && std::memcmp(b, "\x89PNG\r\n\x1a\n", 8) == 0) {
+    *w = be32(16), *h = be32(20);
+    return true;
+  }
+  if (n < 4 || b[0] != 0xFF || b[1] != 0xD8) return false;
+  // JPEG: walk the marker segments to the first start-of-frame.
+  for (size_t i = 2; i + 9 < n;) {
+    if (b[i] != 0xFF) return false;
+    const unsigned char m = b[i + 1];
+    if (m == 0xFF) {
+      ++i;
+      continue;
+    }
+    if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
+      *h = be16(i + 5), *w = be16(i + 7);
+      return true;
+    }
+    i += 2 + be16(i + 2);
+  }
+  return false;
+}
+
 // Decodes with tinygltf's own decoder (stb_image) but never fails the load: a texture is
 // not worth a character.
-bool decodeImage(tinygltf::Image* image, const int index, std::string* err, std::string* warn,
-                 int reqWidth, int reqHeight, const unsigned char* bytes, int size, void* user) {
+bool decodeImage(tinygltf::Image* image, const int index, std::string*, std::string*, int reqWidth,
+                 int reqHeight, const unsigned char* bytes, int size, void* user) {
+  auto* failures = static_cast<ImageFailures*>(user);
+  uint64_t w0 = 0, h0 = 0;
+  if (size > 0 && imageSize(bytes, size_t(size), &w0, &h0) && w0 * h0 > kMaxTexels) {
+    failures->why[index] = std::to_string(w0) + " x " + std::to_string(h0) + " texels, more than the " +
+                           std::to_string(kMaxTexels) + " charmix decodes";
+    return true;
+  }
   std::string e, w;
   if (!tinygltf::LoadImageData(image, index, &e, &w, reqWidth, reqHeight, bytes, size, nullptr)) {
     image->image.clear();
     image->width = image->height = 0;
     std::string msg = firstLine(e.empty() ? w : e);
-    static_cast<ImageFailures*>(user)->why[index] = msg.empty() ? "cannot be decoded" : msg;
+    failures->why[index] = msg.empty() ? "cannot be decoded" : msg;
   }
-  (void)err;
-  (void)warn;
   return true;
 }
 
@@ -286,6 +321,9 @@ bool allowOutside() {
 // carry any file's bytes into the stage outputs).
 struct SideFiles {
   fs::path folder;  // canonical folder of the model
+  // An empty side file is unreadable, so an empty image leaves the factor colour (tinygltf
+  // refuses the whole model for an empty image, but not for a missing one).
+  bool refuseEmpty = false;
   std::string refused;  // the error tinygltf's message loses, reported by loadModel
 };
 
@@ -321,6 +359,10 @@ bool sideFileRead(std::vector<unsigned char>* out, std::string* err, const std::
     if (err) *err += side->refused;
     return false;
   }
+  if (side->refuseEmpty && out->empty()) {
+    if (err) *err += path + " is empty";
+    return false;
+  }
   return true;
 }
 
@@ -336,6 +378,7 @@ void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
   if (images) loader.SetImageLoader(decodeImage, images);
   else loader.SetImageLoader(ignoreImage, nullptr);
   SideFiles side;
+  side.refuseEmpty = images != nullptr;
   std::error_code ec;
   side.folder = fs::weakly_canonical(fs::absolute(path, ec).parent_path(), ec);
   loader.SetFsCallbacks({sideFileExists, sideFileExpand, sideFileRead, sideFileWrite, &side});
@@ -358,7 +401,6 @@ void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
     throw InputError(path, "", (isGlb ? "invalid .glb: " : "invalid glTF: ") + msg);
   }
 }
-
 
 /// Per glTF material: its index in Character::materials and its KHR_texture_transform
 /// (u' = a u + b v + c, v' = d u + e v + f), applied to the texture coordinates as read.
@@ -502,11 +544,9 @@ ColourSources readColourSources(const tinygltf::Model& model, const std::string&
 
 /// One primitive's material, texture coordinates and COLOR_0, appended per vertex. An
 /// attribute that cannot be read is left out with a warning: colour never fails a load.
-void readPrimitiveColours(const tinygltf::Model& model, const AccessorReader& acc,
-                          const std::string& path, const std::string& primField,
+void readPrimitiveColours(const AccessorReader& acc, const std::string& path, const std::string& primField,
                           const tinygltf::Primitive& prim, size_t nv, const ColourSources& sources,
                           Character& ch) {
-  (void)model;
   RestMesh& mesh = ch.mesh;
   const int material = prim.material >= 0 && prim.material < static_cast<int>(ch.materials.size())
                            ? prim.material : -1;
@@ -870,7 +910,7 @@ Character readGltfCharacter(const std::string& path, bool colours) {
         mesh.influences.push_back(inf);
       }
 
-      if (colours) readPrimitiveColours(model, acc, path, primField, prim, nv, palette, ch);
+      if (colours) readPrimitiveColours(acc, path, primField, prim, nv, palette, ch);
 
       std::vector<uint32_t> idx;
       if (prim.indices >= 0) {

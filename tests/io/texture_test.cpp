@@ -307,8 +307,12 @@ TEST(BaseColour, EmbeddedAsDataUriOrExternalFile) {
 }
 
 TEST(BaseColour, UnreadableImageLeavesTheFactorColourAndOneWarning) {
-  for (std::string image : {"file:missing.png", "garbage", "webp-only"}) {
+  for (std::string image : {"file:missing.png", "garbage", "webp-only", "file:empty.png", "file:huge.png"}) {
     TempDir dir;
+    testing::writeText(dir.file("empty.png"), "");
+    // A PNG header claiming 100000 x 100000 texels (and nothing after it): refused before
+    // any decoder allocates for it.
+    testing::writeText(dir.file("huge.png"), std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0", 29));
     BoxOptions o;
     o.image = image;
     o.factor = {0.25, 0.5, 1, 1};
@@ -317,7 +321,8 @@ TEST(BaseColour, UnreadableImageLeavesTheFactorColourAndOneWarning) {
     const std::string& w = ch.warnings[0];
     EXPECT_EQ(w.find('\n'), std::string::npos) << w;
     EXPECT_NE(w.find(image == "webp-only" ? "EXT_texture_webp" : "images[0]"), std::string::npos) << w;
-    if (image == "file:missing.png") EXPECT_NE(w.find("missing.png"), std::string::npos) << w;
+    if (image.rfind("file:", 0) == 0) EXPECT_NE(w.find(image.substr(5)), std::string::npos) << w;
+    if (image == "file:huge.png") EXPECT_NE(w.find("100000 x 100000"), std::string::npos) << w;
     EXPECT_TRUE(ch.textures.empty());
     for (const Vec3& c : ch.mesh.baseColours) expectColour(c, {0.25, 0.5, 1});
     // Without colours the same file reads as before, silently.

@@ -66,7 +66,7 @@ TEST(SceneConfig, RejectsMistakesNamingKeyAndLine) {
   expectError("image: {width: 3}\n", "version", "missing");
   expectError("version: 1\nlights: {}\n", "lights", "unknown key (line 2)");
   expectError("version: 1\nimage:\n  width: -4\n", "image.width", "line 3");
-  expectError("version: 1\nmaterial: chrome\n", "material", "clay or parts");
+  expectError("version: 1\nmaterial: chrome\n", "material", "clay, parts or albedo");
   expectError("version: 1\ncamera: {mode: pinhole, position: [0, 0, 1]}\n", "camera", "look_at");
   expectError("version: 1\nsun: {direction: [0, 0]}\n", "sun.direction", "[x, y, z]");
   expectError("version: 1\nimage: {spp: many}\n", "image.spp", "number");

@@ -10,6 +10,9 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/base_colour.h"
+#include "io/character_reader.h"
+#include "io/ply.h"
 #include "testkit/procedural_gltf.h"
 #include "testkit/temp_dir.h"
 
@@ -159,6 +162,29 @@ TEST(SegmentOutput, RefusesToReplaceUserFilesWithoutForce) {
   EXPECT_EQ(again.code, 0) << again.err;
   for (const auto& f : fs::directory_iterator(d.file("out")))
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << "temporary left behind";
+}
+
+// A character whose texture is missing is still a character: exit 0, its factor colour
+// (times its vertex colours) in rest.ply, and one warning line naming the image.
+TEST(SegmentBadInput, MissingTextureImageLeavesTheFactorColourWithAWarning) {
+  TempDir d;
+  nlohmann::json cat = nlohmann::json::parse(testing::readText(kChars + "/quaternius_cube_cat/Cat.gltf"));
+  cat["images"] = {{{"name", "CatAtlas"}, {"uri", "Cat_atlas_missing.png"}}};
+  testing::writeText(d.file("Cat.gltf"), cat.dump());
+  Outcome o = segment(d.file("Cat.gltf"), d, "--no-preview");
+  EXPECT_EQ(o.code, 0) << o.err;
+  ASSERT_TRUE(o.rigWritten);
+  EXPECT_EQ(o.err.find('\n'), o.err.size() - 1) << o.err;
+  EXPECT_NE(o.err.find("warning"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("CatAtlas"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("factor colour"), std::string::npos) << o.err;
+  const Character ch = loadCharacter(d.file("Cat.gltf"), true);
+  const PlyMesh rest = readPly(d.file("out/rest.ply"));
+  ASSERT_EQ(rest.colors.size(), ch.mesh.vertexColours.size());
+  for (size_t v = 0; v < rest.colors.size(); ++v) {
+    // No factor in the file: white, so the vertex colour alone.
+    ASSERT_EQ(rest.colors[v], linearToSrgb8(ch.mesh.vertexColours[v])) << v;
+  }
 }
 
 }  // namespace
