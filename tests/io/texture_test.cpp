@@ -143,6 +143,7 @@ struct BoxOptions {
   std::vector<double> factor{1, 1, 1, 1};
   bool vertexColours = false;  // COLOR_0 as normalised unsigned short VEC4
   bool unlit = false;
+  nlohmann::json transform;  // KHR_texture_transform of the base colour texture, if set
 };
 
 /// A one-joint character: a unit box's 12 triangles with one vertex per corner per
@@ -204,6 +205,10 @@ std::string writeTexturedBox(const TempDir& dir, const BoxOptions& o, const std:
                    {"uri", "data:application/octet-stream;base64," + base64(buf)}}};
   nlohmann::json mat = {{"name", "checker"},
                         {"pbrMetallicRoughness", {{"baseColorFactor", o.factor}, {"baseColorTexture", {{"index", 0}}}}}};
+  if (!o.transform.is_null()) {
+    mat["pbrMetallicRoughness"]["baseColorTexture"]["extensions"] = {{"KHR_texture_transform", o.transform}};
+    j["extensionsUsed"] = {"KHR_texture_transform"};
+  }
   if (o.unlit) {
     mat["extensions"] = {{"KHR_materials_unlit", nlohmann::json::object()}};
     j["extensionsUsed"] = {"KHR_materials_unlit"};
@@ -293,6 +298,30 @@ TEST(BaseColour, VertexColoursFactorAndUnlit) {
   EXPECT_TRUE(ch.materials[0].unlit);
   // red 1 (texel (1, 0)) x 1 x 1; green 128 x 0.5 x 32768/65535; blue 128 x 1 x 1.
   expectColour(ch.mesh.baseColours[0], {1, kGrey128 * 0.5 * 32768 / 65535.0, kGrey128}, 1e-5);
+}
+
+TEST(BaseColour, TextureTransformMovesTheCoordinates) {
+  // uv' = T R S uv (KHR_texture_transform). An offset of half the image moves (0.25, 0.25)
+  // from texel (0, 0) (red 0) to (1, 0) (red 1); a quarter turn takes (0.25, 0.75) to
+  // (0.75, -0.25), texel (1, 1) under REPEAT (red 0), where it was in texel (0, 1) (red 1).
+  struct Case {
+    nlohmann::json transform;
+    std::array<float, 2> uv;
+    double red;
+  };
+  const Case cases[] = {{nlohmann::json(), {0.25f, 0.25f}, 0},
+                        {{{"offset", {0.5, 0}}}, {0.25f, 0.25f}, 1},
+                        {nlohmann::json(), {0.25f, 0.75f}, 1},
+                        {{{"rotation", M_PI / 2}}, {0.25f, 0.75f}, 0},
+                        {{{"scale", {3, 1}}}, {0.25f, 0.25f}, 1}};  // u 0.75: texel (1, 0)
+  for (const Case& c : cases) {
+    TempDir dir;
+    BoxOptions o;
+    o.transform = c.transform;
+    Character ch = loadCharacter(writeTexturedBox(dir, o, {c.uv}), true);
+    EXPECT_TRUE(ch.warnings.empty());
+    EXPECT_NEAR(ch.mesh.baseColours[0].x, c.red, 1e-6) << c.transform.dump();
+  }
 }
 
 TEST(BaseColour, EmbeddedAsDataUriOrExternalFile) {

@@ -34,7 +34,7 @@ void readAs(const std::string& target, const std::string& bytes, const TempDir& 
     return d.file(name);
   };
   if (target == "gltf") {
-    readGltfCharacter(put(bytes.rfind("glTF", 0) == 0 ? "in.glb" : "in.gltf", bytes));
+    readGltfCharacter(put(bytes.rfind("glTF", 0) == 0 ? "in.glb" : "in.gltf", bytes), true);
   } else if (target == "rignet") {
     const std::string sep = "----rig----\n";
     const size_t at = bytes.find(sep);
