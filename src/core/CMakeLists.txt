@@ -1,5 +1,6 @@
 target_sources(charmix PRIVATE
   base_colour.cpp
+  body_parts.cpp
   cli.cpp
   content_hash.cpp
   large_buffer.cpp

@@ -6,7 +6,9 @@
 #include <optional>
 
 #include "correspond/assignment.h"
+#include "correspond/body_plan.h"
 #include "correspond/lost_limbs.h"
+#include "correspond/satellites.h"
 
 namespace charmix {
 namespace {
@@ -15,46 +17,15 @@ namespace {
 /// the tip a shifted neck left void).
 constexpr int kRepairRounds = 3;
 
-double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
-  Vec3 ab = b - a;
-  double l2 = dot(ab, ab);
-  double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return length(p - (a + ab * t));
-}
+/// How far (in rest heights) a satellite's head may lie from its limb's end to continue it.
+constexpr double kSatelliteReach = 0.03;
 
-/// Satellites of a skeleton: the tops of the subtrees outside the body tree that are
-/// neither under the body root nor above it (IK feet and pole targets beside the body
-/// under a floor bone, detached IK roots), each with the bone under the body root
-/// nearest its head.
-struct Satellites {
-  std::vector<int> above;                  ///< the body root and its ancestors
-  std::vector<std::pair<int, int>> tops;   ///< (satellite top, attachment bone)
-  std::vector<char> solid;                 ///< per top: its subtree holds part vertices
-};
-
-Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
-  Satellites out;
-  if (c.bodyRoot < 0) return out;
-  const int n = sk.size();
-  std::vector<char> under(n, 0), above(n, 0);
-  for (int p = c.bodyRoot; p >= 0; p = sk.bones[p].parent) above[p] = 1, out.above.push_back(p);
-  for (int i = 0; i < n; ++i)
-    under[i] = i == c.bodyRoot || (sk.bones[i].parent >= 0 && under[sk.bones[i].parent]);
-  for (int i = 0; i < n; ++i) {
-    if (under[i] || above[i]) continue;
-    const int p = sk.bones[i].parent;
-    if (p >= 0 && !above[p]) continue;  // inside a satellite subtree
-    int best = -1;
-    double bestDistance = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n; ++j) {
-      if (!under[j]) continue;
-      double d = segmentDistance(sk.bones[i].head, sk.bones[j].head, sk.bones[j].tail);
-      if (d < bestDistance) bestDistance = d, best = j;
-    }
-    out.tops.push_back({i, best});
-    out.solid.push_back(c.nodes[i].subtreeVertices > 0);
-  }
-  return out;
+/// World units per normalised unit of `c` (the rest height it was normalised by).
+double restHeight(const Skeleton& sk, const CorrSkeleton& c, double given) {
+  if (given > 0) return given;
+  for (int i = 0; i < sk.size(); ++i)
+    if (c.nodes[i].length > 0) return sk.bones[i].length / c.nodes[i].length;
+  return 1;
 }
 
 /// The bones paired with `bone` (of the source side when `fromSource`), or none.
@@ -122,6 +93,78 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
   return out;
 }
 
+/// Satellites (subtrees beside the body: IK feet) that carry a body part the other
+/// character has, left void by the hierarchical match, pair with the void chain of that
+/// part below the bone their limb meets: the horse's hoof on an IK bone beside its leg
+/// with the foot below the thigh and shin its leg took. The pair breaks the hierarchy on
+/// the satellite's side; unify hangs it from the limb (buildUnifiedSkeleton) and pose
+/// carries the satellite with the limb (characterFromUnified).
+void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, double sourceHeight,
+                        const Skeleton& D, const CorrSkeleton& cd, double targetHeight,
+                        const BodyPartAgreement& parts, const MatchConstraints& user,
+                        std::vector<BonePair>& pairs) {
+  for (const bool fromSource : {true, false}) {
+    const double height = fromSource ? sourceHeight : targetHeight;
+    const Skeleton& A = fromSource ? S : D;
+    const Skeleton& B = fromSource ? D : S;
+    const CorrSkeleton& ca = fromSource ? cs : cd;
+    const std::vector<char>& keepA = fromSource ? parts.sourceKeep : parts.targetKeep;
+    const std::vector<char>& keepB = fromSource ? parts.targetKeep : parts.sourceKeep;
+    const std::vector<int>& voidA = fromSource ? user.sourceVoid : user.targetVoid;
+    const std::vector<int>& voidB = fromSource ? user.targetVoid : user.sourceVoid;
+    auto mine = [&](BonePair& p) -> std::vector<int>& { return fromSource ? p.source : p.target; };
+    auto other = [&](BonePair& p) -> std::vector<int>& { return fromSource ? p.target : p.source; };
+    auto agree = [&](int a, int b) {
+      return !(fromSource ? parts.apart(a, b) : parts.apart(b, a));
+    };
+    // The index of the void pair holding only `bone` (of A when `ofA`), or -1.
+    auto voidPair = [&](int bone, bool ofA) {
+      for (size_t i = 0; i < pairs.size(); ++i) {
+        std::vector<int>& m = ofA ? mine(pairs[i]) : other(pairs[i]);
+        std::vector<int>& o = ofA ? other(pairs[i]) : mine(pairs[i]);
+        if (o.empty() && m.size() == 1 && m[0] == bone) return int(i);
+      }
+      return -1;
+    };
+    const std::vector<int> body = bodyParents(A, ca);
+    for (auto [top, attach] : satellites(A, ca).tops) {
+      if (!keepA[top] || std::count(voidA.begin(), voidA.end(), top) || voidPair(top, true) < 0)
+        continue;
+      const int limb = body[top];
+      // Only a satellite that starts where its limb ends continues it: one whose head lies
+      // off the limb's end (a horse's hoof control on the ground, ahead of the fetlock)
+      // would part from the limb in the in-betweens.
+      if (limb < 0 || length(A.bones[top].head - A.bones[limb].tail) > kSatelliteReach * height)
+        continue;
+      auto held = std::find_if(pairs.begin(), pairs.end(), [&](BonePair& p) {
+        return !other(p).empty() && std::count(mine(p).begin(), mine(p).end(), limb);
+      });
+      if (held == pairs.end()) continue;
+      const int q = other(*held).back();
+      for (int r : B.bones[q].children) {
+        if (!keepB[r] || std::count(voidB.begin(), voidB.end(), r) || voidPair(r, false) < 0 ||
+            !agree(top, r))
+          continue;
+        std::vector<int> chain{r};
+        while (B.bones[chain.back()].children.size() == 1) {
+          const int next = B.bones[chain.back()].children[0];
+          if (!keepB[next] || std::count(voidB.begin(), voidB.end(), next) ||
+              voidPair(next, false) < 0 || !agree(top, next))
+            break;
+          chain.push_back(next);
+        }
+        pairs.erase(pairs.begin() + voidPair(top, true));
+        for (int b : chain) pairs.erase(pairs.begin() + voidPair(b, false));
+        BonePair made;
+        mine(made) = {top};
+        other(made) = chain;
+        pairs.push_back(made);
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vector<BonePair>& pairs) {
@@ -149,7 +192,10 @@ namespace {
 SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, const Skeleton& target,
                              const CorrSkeleton& d, const CostSettings& settings,
                              const MatchConstraints& constraints, const CostOverride& override) {
-  BoneCosts costs(s, d, settings, override);
+  std::optional<BodyPartAgreement> parts;
+  if (settings.bodyPartWeight > 0 && !override.pair)
+    parts = bodyPartAgreement(source, s, target, d);
+  BoneCosts costs(s, d, settings, override, parts ? &*parts : nullptr);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
   std::optional<HierarchyMatcher> first, second;
@@ -313,6 +359,11 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
     out = std::move(again);
     current = std::move(more);
   }
+  if (settings.bodyPartWeight > 0 && settings.satellitesMeetTheirParts && out.feasible &&
+      !override.pair)
+    pairLostSatellites(source, s, restHeight(source, s, sourceHeight), target, d,
+                       restHeight(target, d, targetHeight), bodyPartAgreement(source, s, target, d),
+                       constraints, out.pairs);
   return out;
 }
 

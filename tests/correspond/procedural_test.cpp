@@ -8,6 +8,7 @@
 
 #include "correspond/chain_grouping.h"
 #include "correspond/labelled_set.h"
+#include "correspond/satellites.h"
 #include "correspond/skeleton_correspondence.h"
 #include "correspond/test_skeletons.h"
 
@@ -90,14 +91,21 @@ TEST(Procedural, ForestRootsArePairedUnderTheVirtualRoot) {
 }
 
 TEST(Procedural, BipedLegsMatchQuadrupedHindLegs) {
-  // Hips to pelvis, spine to spine and legs to hind legs, side by side. (The arms do
-  // not reach the forelegs: a known gap, see the stage report.)
+  // Hips to pelvis, the biped's longer spine to the quadruped's, legs to hind legs and,
+  // by their body parts, arms to forelegs and hands to fore feet.
   Skeleton a = biped(1), b = quadruped(false);
   auto m = describe(match(a, b), a, b);
-  for (const char* p : {"hips -> pelvis", "spine -> spine", "thigh.L -> backleg.L",
+  for (const char* p : {"hips -> pelvis", "spine,chest -> spine", "thigh.L -> backleg.L",
                         "shin.L -> backshin.L", "foot.L -> backfoot.L", "thigh.R -> backleg.R",
-                        "shin.R -> backshin.R", "foot.R -> backfoot.R"})
-    EXPECT_TRUE(m.count(p)) << p;
+                        "shin.R -> backshin.R", "foot.R -> backfoot.R", "upperarm.L -> frontleg.L",
+                        "forearm.L -> frontshin.L", "hand.L -> frontfoot.L",
+                        "upperarm.R -> frontleg.R", "forearm.R -> frontshin.R",
+                        "hand.R -> frontfoot.R"})
+    EXPECT_TRUE(m.count(p)) << p << "\n" << ::testing::PrintToString(m);
+  // Without the body-part term the arms go to void.
+  CostSettings off;
+  off.bodyPartWeight = 0;
+  EXPECT_FALSE(describe(match(a, b, off), a, b).count("upperarm.L -> frontleg.L"));
 }
 
 TEST(Procedural, SatellitesPairOnlyAlongTheirLimbs) {
@@ -170,6 +178,7 @@ TEST(Procedural, LegsMeetHindLegsWhereverTheBodyRootSits) {
     EXPECT_TRUE(m.count(pair)) << pair;
   CostSettings off;
   off.limbTopsFromLimbCentre = false;
+  off.bodyPartWeight = 0;  // the rule on its own: the body parts alone also pair them
   auto root = describe(match(a, b, off), a, b);
   // Measured from the body root both characters' legs go to void (as measured: the
   // thighs and the hind legs void, the shins with them).
@@ -199,6 +208,7 @@ TEST(Grouping, ABulkySpineBoneAboveTheArmsJoinsThePairBelow) {
   EXPECT_EQ(partnersOfSpine(CostSettings{}), "Body");
   CostSettings off;
   off.spineRunsJoinBelow = false;
+  off.bodyPartWeight = 0;  // the rules on their own
   // Since the thighs no longer take the llama's IK feet, the spine joins Body anyway
   // (torso_joint_1 with it); with the thighs on the feet, the rule decides.
   EXPECT_EQ(partnersOfSpine(off), "Body");
@@ -212,10 +222,16 @@ TEST(Satellites, CesiumMansThighsTakeTheHindLegsNotTheIKFeet) {
   };
   CostSettings off;
   off.limbTopsNotSatellites = false;
+  off.bodyPartWeight = 0;  // the rule on its own
   for (const char* target : {"quaternius_horse", "quaternius_llama"}) {
     EXPECT_EQ(partnersIn(off, target, "leg_joint_L_1"), "BackFoot.L") << target;
-    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_L_1"), "BackLeg.L") << target;
-    EXPECT_EQ(partnersIn(CostSettings{}, target, "leg_joint_R_1"), "BackLeg.R") << target;
+    // The thigh takes the top of the hind leg (the part-less BackLeg, with the upper leg
+    // where the body parts group them), never the foot.
+    for (const char* thigh : {"leg_joint_L_1", "leg_joint_R_1"}) {
+      const std::string p = partnersIn(CostSettings{}, target, thigh);
+      EXPECT_EQ(p.rfind("BackLeg.", 0), 0u) << target << " " << thigh << ": " << p;
+      EXPECT_EQ(p.find("Foot"), std::string::npos) << target << " " << thigh << ": " << p;
+    }
   }
 }
 
@@ -334,13 +350,41 @@ TEST(Coverage, EveryBoneOfEveryLabelledPairIsInExactlyOnePair) {
 }
 
 // Every correspondence of the broad set (all 110 ordered pairs of the bundled characters)
-// respects both hierarchies, after Algorithm 1 and the run absorption too.
+// respects both hierarchies, after Algorithm 1 and the run absorption too, except the
+// pairs of satellites (IK feet beside the body) with the part their limb meets, which
+// cross it on purpose (CostSettings::satellitesMeetTheirParts): without those pairs, none.
 TEST(Coverage, EveryBroadSetCorrespondenceRespectsBothHierarchies) {
+  int crossing = 0;
   for (const LabelledPair& p : loadLabelledSet("labels_all")) {
     const RigFile& s = characterRig(p.source);
     const RigFile& d = characterRig(p.target);
     SkeletonCorrespondence m =
         correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, CostSettings{});
+    auto tops = [](const RigFile& r) {
+      std::set<int> out;
+      for (auto [top, attach] : satellites(r.skeleton, normaliseSkeleton(r.skeleton, r.height)).tops)
+        out.insert(top);
+      return out;
+    };
+    const std::set<int> ts = tops(s), td = tops(d);
+    std::vector<BonePair> kept;
+    for (const BonePair& q : m.pairs) {
+      const bool satellite = (q.source.size() == 1 && ts.count(q.source[0]) && !q.target.empty()) ||
+                             (q.target.size() == 1 && td.count(q.target[0]) && !q.source.empty());
+      crossing += satellite;
+      if (!satellite) kept.push_back(q);
+    }
+    EXPECT_EQ(hierarchyBreak(s.skeleton, d.skeleton, kept), "") << p.file;
+  }
+  std::printf("pairs holding a satellite: %d\n", crossing);
+  EXPECT_GT(crossing, 0);
+  CostSettings off;
+  off.satellitesMeetTheirParts = false;
+  for (const LabelledPair& p : loadLabelledSet("labels_all")) {
+    const RigFile& s = characterRig(p.source);
+    const RigFile& d = characterRig(p.target);
+    SkeletonCorrespondence m =
+        correspondSkeletons(s.skeleton, s.height, d.skeleton, d.height, off);
     EXPECT_EQ(hierarchyBreak(s.skeleton, d.skeleton, m.pairs), "") << p.file;
   }
 }
