@@ -1,6 +1,7 @@
 #include "blend/blend.h"
 
 #include "blend/deformed_parts.h"
+#include "blend/part_colours.h"
 #include "blend/specks.h"
 
 #include <tbb/parallel_for.h>
@@ -16,6 +17,7 @@
 #include "core/errors.h"
 #include "core/voxel_budget.h"
 #include "core/palette.h"
+#include "core/texture.h"
 #include "core/pose.h"
 #include "io/file_bytes.h"
 #include "io/ply.h"
@@ -118,6 +120,24 @@ struct Evaluator {
     if (b.weightDst > 0) vd = b.dstScale * dst.sampleLocal(b.dstPart, qd);
     return vs + (vd - vs) * b.weightDst;
   }
+  /// Bone k's base colour at x: each side's at its box-mapped point (moved as for the
+  /// distance), lerped with the distance's weight.
+  Vec3 colour(size_t k, Vec3 x, const PartColours& srcColours, const PartColours& dstColours) const {
+    const BoneField& b = bones[k];
+    const Vec3 p = transformPoint(b.worldToBone, x);
+    Vec3 cs, cd;
+    if (b.weightDst < 1) {
+      Vec3 qs = b.toSrc(p);
+      if (srcAdvect) qs = srcAdvect->advect(b.srcPart, qs);
+      cs = srcColours.at(b.srcPart, qs);
+    }
+    if (b.weightDst > 0) {
+      Vec3 qd = b.toDst(p);
+      if (dstAdvect) qd = dstAdvect->advect(b.dstPart, qd);
+      cd = dstColours.at(b.dstPart, qd);
+    }
+    return cs + (cd - cs) * b.weightDst;
+  }
   /// The bones whose culling box reaches the ball of radius `r` about world point `c`:
   /// only they can give a finite value anywhere in it.
   void bonesNear(Vec3 c, double r, std::vector<int>& out) const {
@@ -210,6 +230,20 @@ double BlendField::value(Vec3 x, int* bone) const {
   double v = impl_->ev.value(x, &arg);
   if (bone) *bone = arg >= 0 ? impl_->evBone[arg] : -1;
   return v;
+}
+
+BlendField::Mapped BlendField::mapped(Vec3 x) const {
+  Mapped m;
+  int arg = -1;
+  impl_->ev.value(x, &arg);
+  if (arg < 0) return m;
+  const BoneField& b = impl_->ev.bones[size_t(arg)];
+  m.bone = impl_->evBone[size_t(arg)];
+  const Vec3 p = transformPoint(b.worldToBone, x);
+  m.weightTarget = b.weightDst;
+  if (b.srcPart >= 0) m.sourceBone = impl_->src.parts()[size_t(b.srcPart)].bone, m.source = b.toSrc(p);
+  if (b.dstPart >= 0) m.targetBone = impl_->dst.parts()[size_t(b.dstPart)].bone, m.target = b.toDst(p);
+  return m;
 }
 
 BlendField::BlendField(const BlendSettings& s) {
@@ -598,29 +632,18 @@ BlendResult runBlend(const BlendSettings& s) {
   if (!s.keepPockets) res.pocketVoxels = fillPockets(band, signs);
   if (!s.keepSpecks) res.specks = removeSpecks(band);
 
-  SurfaceMesh mesh;
-  char tbuf[32];
-  std::snprintf(tbuf, sizeof tbuf, "%.6g", res.t);
-  writeSurface(s.outputPath, band,
-               {{"t", tbuf}, {"frame", std::to_string(pose.frame)}, {"source", uf.sourceName},
-                {"target", uf.targetName}, {"mode", s.mode}, {"pose", s.posePath}},
-               s.meshPath.empty() ? nullptr : &mesh);
-  if (!s.meshPath.empty()) {
-    PlyMesh ply;
-    ply.positions = mesh.positions;
-    ply.triangles = mesh.triangles;
-    ply.labels.resize(mesh.positions.size());
-    // Each vertex's label is the bone of the minimum (its unified bone index: colours stay
-    // put across frames), found among the bones near its culling block of the lattice, as
-    // in the passes above (every bone tested at every vertex was 3 % of a frame's CPU).
-    const double blockSide = kBlock * kCoarse * h;
+  // Points of the output (mesh vertices, colour-grid voxels) are handled by the culling
+  // block of the lattice they fall in: each block's bones near it are found once (every
+  // bone tested at every vertex was 3 % of a frame's CPU).
+  const double blockSide = kBlock * kCoarse * h;
+  auto byBlocks = [&](const std::vector<Vec3>& points, const auto& visit) {
     std::vector<std::vector<int>> byBlock(size_t(nb[0]) * nb[1] * nb[2]);
     std::vector<int> outside;  // off the lattice (none expected): every bone
-    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    for (size_t v = 0; v < points.size(); ++v) {
       int b[3];
       bool in = true;
       for (int a = 0; a < 3; ++a) {
-        b[a] = static_cast<int>(std::floor((mesh.positions[v][a] / h - lo[a]) / (kBlock * kCoarse)));
+        b[a] = static_cast<int>(std::floor((points[v][a] / h - lo[a]) / (kBlock * kCoarse)));
         in = in && b[a] >= 0 && b[a] < nb[a];
       }
       if (in) byBlock[(size_t(b[0]) * nb[1] + b[1]) * nb[2] + b[2]].push_back(static_cast<int>(v));
@@ -632,18 +655,66 @@ BlendResult runBlend(const BlendSettings& s) {
       const Vec3 centre = blockAt(block, bi, bj, bk) + Vec3{blockSide, blockSide, blockSide} * 0.5;
       std::vector<int> near;
       ev.bonesNear(centre, blockSide * 0.5 * std::sqrt(3.0), near);
-      for (int v : byBlock[block]) {
-        int arg = 0;
-        ev.value(mesh.positions[v], near.data(), near.size(), &arg);
-        ply.labels[v] = evBone[arg];
-      }
+      for (int v : byBlock[block]) visit(v, near.data(), near.size());
     });
-    for (int v : outside) {
-      int arg = 0;
-      ev.value(mesh.positions[v], &arg);
-      ply.labels[v] = evBone[arg];
+    for (int v : outside) visit(v, nullptr, ev.bones.size());
+  };
+
+  // Base colours: each side's character read again with its colours, its patches indexed.
+  std::unique_ptr<PartColours> srcColours, dstColours;
+  if (s.colours) {
+    // Revoxelized parts are the skinned patches carried back to their bones: so are the
+    // patches their colours are looked up on.
+    const bool skinned = s.mode == "revoxelize";
+    // Colour is a finish, never a reason to fail a frame: a side whose character cannot
+    // be read again (parts made in memory, a moved source) leaves the mesh coloured by part.
+    try {
+      bothSides([&] { srcColours = std::make_unique<PartColours>(uf.sourceRig, F.src, skinned ? &pose.source.world : nullptr); },
+                [&] { dstColours = std::make_unique<PartColours>(uf.targetRig, F.dst, skinned ? &pose.target.world : nullptr); });
+      res.warnings = srcColours->warnings();
+      for (const std::string& w : dstColours->warnings()) res.warnings.push_back(w);
+    } catch (const InputError& e) {
+      res.warnings.push_back(std::string("no base colours (coloured by part): ") + e.what());
+      srcColours.reset();
+      dstColours.reset();
     }
-    for (int l : ply.labels) ply.colors.push_back(partColor(l));
+  }
+  /// The lerped base colour at world points, from the bone of each one's minimum.
+  SurfaceColours colourOf;
+  if (srcColours)
+    colourOf = [&](const std::vector<Vec3>& points, std::vector<Vec3>& out) {
+      out.assign(points.size(), Vec3{});
+      byBlocks(points, [&](int v, const int* near, size_t n) {
+        int arg = 0;
+        ev.value(points[v], near, n, &arg);
+        out[v] = ev.colour(size_t(arg), points[v], *srcColours, *dstColours);
+      });
+    };
+
+  SurfaceMesh mesh;
+  char tbuf[32];
+  std::snprintf(tbuf, sizeof tbuf, "%.6g", res.t);
+  writeSurface(s.outputPath, band,
+               {{"t", tbuf}, {"frame", std::to_string(pose.frame)}, {"source", uf.sourceName},
+                {"target", uf.targetName}, {"mode", s.mode}, {"pose", s.posePath}},
+               s.meshPath.empty() ? nullptr : &mesh, s.colourGrid ? colourOf : SurfaceColours());
+  if (!s.meshPath.empty()) {
+    PlyMesh ply;
+    ply.positions = mesh.positions;
+    ply.triangles = mesh.triangles;
+    ply.labels.resize(mesh.positions.size());
+    if (srcColours) ply.colors.resize(mesh.positions.size());
+    // Each vertex's label is the bone of the minimum (its unified bone index: colours stay
+    // put across frames); its colour that bone's lerped base colour.
+    byBlocks(mesh.positions, [&](int v, const int* near, size_t n) {
+      int arg = 0;
+      ev.value(mesh.positions[v], near, n, &arg);
+      ply.labels[v] = evBone[arg];
+      if (srcColours)
+        ply.colors[v] = linearToSrgb8(ev.colour(size_t(arg), mesh.positions[v], *srcColours, *dstColours));
+    });
+    if (!srcColours)
+      for (int l : ply.labels) ply.colors.push_back(partColor(l));
     writePly(s.meshPath, ply, "blended " + uf.sourceName + " -> " + uf.targetName + " t=" + tbuf);
     res.meshTriangles = mesh.triangles.size();
   }

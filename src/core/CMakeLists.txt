@@ -1,4 +1,5 @@
 target_sources(charmix PRIVATE
+  base_colour.cpp
   body_parts.cpp
   cli.cpp
   content_hash.cpp
@@ -9,6 +10,7 @@ target_sources(charmix PRIVATE
   palette.cpp
   rig_builder.cpp
   sha256.cpp
+  texture.cpp
   skeleton.cpp
   unified_skeleton.cpp
   voxel_budget.cpp)

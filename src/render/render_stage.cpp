@@ -145,6 +145,8 @@ RenderResult runRender(const RenderSettings& s) {
   std::vector<std::string> partNames;
   if (!s.bones.empty()) partNames = readPartNames(s.bones);
   RenderMesh mesh = loadRenderMesh(s.input);
+  if (s.options.material == Material::Albedo && mesh.colors.empty())
+    result.warning = s.input + ": no vertex colours (red, green, blue) for material albedo; rendered as clay";
   for (int label : mesh.labels)
     if (!partNames.empty() && label >= int(partNames.size()))
       throw InputError(s.bones, "bones", "names " + std::to_string(partNames.size()) + " bones but " + s.input +
@@ -166,6 +168,7 @@ RenderResult runRender(const RenderSettings& s) {
   f.partId = std::move(img.partId);
   f.shadow = std::move(img.shadow);
   f.partCoverage = std::move(img.partCoverage);
+  f.albedo = std::move(img.albedo);
   f.partNames = std::move(partNames);
   f.worldToCamera = worldToCamera(camera);
   f.worldToNdc = worldToNdc(camera, img.width, img.height);
@@ -186,7 +189,8 @@ RenderResult runRender(const RenderSettings& s) {
         {"labelled", !mesh.labels.empty()},
         {"image", {{"width", f.width}, {"height", f.height}, {"spp", s.options.samplesPerPixel},
                    {"seed", s.options.seed}}},
-        {"material", s.options.material == Material::Parts ? "parts" : "clay"},
+        {"material", materialName(s.options.material)},
+        {"coloured", !mesh.colors.empty()},
         {"camera", {{"position", {eye.x, eye.y, eye.z}}, {"look_at", {at.x, at.y, at.z}},
                     {"fov", camera.fovY}}},
         {"frame", s.frame},
