@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -38,7 +39,24 @@ std::string firstLine(const std::string& s) {
 /// Images that could not be decoded, by index: the character keeps its factor colour.
 struct ImageFailures {
   std::map<int, std::string> why;
+  /// The model being loaded: its buffers are read before its images, and an image in a
+  /// bufferView reaches the decoder as a pointer into one of them with the view's length,
+  /// unchecked against the buffer's end.
+  const tinygltf::Model* model = nullptr;
 };
+
+/// Whether [bytes, bytes + size) starts inside one of `model`'s buffers and runs past its
+/// end (an image bufferView longer than its buffer).
+bool pastItsBuffer(const tinygltf::Model* model, const unsigned char* bytes, size_t size) {
+  if (!model) return false;
+  const auto at = reinterpret_cast<std::uintptr_t>(bytes);
+  for (const tinygltf::Buffer& b : model->buffers) {
+    const auto lo = reinterpret_cast<std::uintptr_t>(b.data.data());
+    const auto hi = lo + b.data.size();
+    if (at >= lo && at <= hi) return size > hi - at;
+  }
+  return false;
+}
 
 /// Largest base-colour texture decoded, in texels (8192 x 8192; 768 MiB as linear floats):
 /// a header claiming more is refused before the decoder allocates for it.
@@ -75,6 +93,10 @@ bool imageSize(const unsigned char* b, size_t n, uint64_t* w, uint64_t* h) {
 bool decodeImage(tinygltf::Image* image, const int index, std::string*, std::string*, int reqWidth,
                  int reqHeight, const unsigned char* bytes, int size, void* user) {
   auto* failures = static_cast<ImageFailures*>(user);
+  if (size > 0 && pastItsBuffer(failures->model, bytes, size_t(size))) {
+    failures->why[index] = "its bufferView runs past the end of its buffer";
+    return true;
+  }
   uint64_t w0 = 0, h0 = 0;
   if (size > 0 && imageSize(bytes, size_t(size), &w0, &h0) && w0 * h0 > kMaxTexels) {
     failures->why[index] = std::to_string(w0) + " x " + std::to_string(h0) + " texels, more than the " +
@@ -375,6 +397,7 @@ bool sideFileWrite(std::string* err, const std::string&, const std::vector<unsig
 void loadModel(const std::string& path, const std::vector<unsigned char>& bytes,
                tinygltf::Model* model, ImageFailures* images) {
   tinygltf::TinyGLTF loader;
+  if (images) images->model = model;
   if (images) loader.SetImageLoader(decodeImage, images);
   else loader.SetImageLoader(ignoreImage, nullptr);
   SideFiles side;

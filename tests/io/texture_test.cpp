@@ -137,7 +137,9 @@ std::string checkerPng(const TempDir& dir) {
 }
 
 struct BoxOptions {
-  std::string image = "bufferView";  // bufferView | data | file:<uri> | garbage | webp-only
+  /// bufferView | data | file:<uri> | garbage | webp-only | past-buffer (a view longer
+  /// than its buffer)
+  std::string image = "bufferView";
   int wrapS = 10497, wrapT = 10497;
   int magFilter = 9728;  // NEAREST
   std::vector<double> factor{1, 1, 1, 1};
@@ -178,7 +180,7 @@ std::string writeTexturedBox(const TempDir& dir, const BoxOptions& o, const std:
   const size_t imgOff = buf.size();
   std::string png = testing::readText(checkerPng(dir));
   if (o.image == "garbage") png = "this is not a PNG at all";
-  if (o.image == "bufferView" || o.image == "garbage") buf += png;
+  if (o.image == "bufferView" || o.image == "garbage" || o.image == "past-buffer") buf += png;
   align();
   nlohmann::json j;
   j["asset"] = {{"version", "2.0"}};
@@ -200,7 +202,8 @@ std::string writeTexturedBox(const TempDir& dir, const BoxOptions& o, const std:
                       {{"buffer", 0}, {"byteOffset", jOff}, {"byteLength", nv * 4}},
                       {{"buffer", 0}, {"byteOffset", wOff}, {"byteLength", nv * 16}},
                       {{"buffer", 0}, {"byteOffset", cOff}, {"byteLength", nv * 8}},
-                      {{"buffer", 0}, {"byteOffset", imgOff}, {"byteLength", std::max<size_t>(png.size(), 1)}}};
+                      {{"buffer", 0}, {"byteOffset", imgOff},
+                       {"byteLength", std::max<size_t>(png.size(), 1) * (o.image == "past-buffer" ? 64 : 1)}}};
   j["buffers"] = {{{"byteLength", buf.size()},
                    {"uri", "data:application/octet-stream;base64," + base64(buf)}}};
   nlohmann::json mat = {{"name", "checker"},
@@ -221,7 +224,8 @@ std::string writeTexturedBox(const TempDir& dir, const BoxOptions& o, const std:
   } else {
     j["textures"] = {{{"sampler", 0}, {"source", 0}}};
   }
-  if (o.image == "bufferView" || o.image == "garbage" || o.image == "webp-only")
+  if (o.image == "bufferView" || o.image == "garbage" || o.image == "webp-only" ||
+      o.image == "past-buffer")
     j["images"] = {{{"name", "checker"}, {"bufferView", 5}, {"mimeType", "image/png"}}};
   else if (o.image == "data")
     j["images"] = {{{"name", "checker"}, {"uri", "data:image/png;base64," + base64(png)}}};
@@ -336,7 +340,8 @@ TEST(BaseColour, EmbeddedAsDataUriOrExternalFile) {
 }
 
 TEST(BaseColour, UnreadableImageLeavesTheFactorColourAndOneWarning) {
-  for (std::string image : {"file:missing.png", "garbage", "webp-only", "file:empty.png", "file:huge.png"}) {
+  for (std::string image :
+       {"file:missing.png", "garbage", "webp-only", "file:empty.png", "file:huge.png", "past-buffer"}) {
     TempDir dir;
     testing::writeText(dir.file("empty.png"), "");
     // A PNG header claiming 100000 x 100000 texels (and nothing after it): refused before
