@@ -118,9 +118,9 @@ std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& 
   for (int i = 0; i < n; ++i) floor = std::min(floor, c.nodes[i].head.y);
   floor = std::min(floor, lowest[root]);
 
-  // The body's own frame: the midline at the vertex-weighted mean of the bones' middles
-  // (a rig may sit off its root's axis), the body axis along the midline geometry's
-  // principal direction (up for a standing body, along it for a lying one).
+  // The body's own frame (a rig may sit off its root's axis): the midline (below) and the
+  // body axis along the midline geometry's principal direction (up for a standing body,
+  // along it for a lying one). Heads and tails in normalised world coordinates.
   std::vector<Vec3> head(n), tail(n), mid(n);
   for (int i = 0; i < n; ++i) {
     head[i] = c.nodes[i].head;
@@ -188,8 +188,8 @@ std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& 
     const double angle = 0.5 * std::atan2(2 * syz, syy - szz);
     const Vec3 a{0, std::cos(angle), std::sin(angle)};
     if (std::abs(a.z) > std::abs(a.y)) {
-      // Lying: the head end is the one with more mass near it, far more when small
-      // limbs (ears, pincers) hang there.
+      // Lying: the head end is the one with more mass near it, ten times more for each
+      // small limb (an ear, a pincer) hanging there.
       auto endScore = [&](Vec3 dir) {
         double far = -1e300;
         for (int i : midline) far = std::max(far, dot(tail[i], dir));
