@@ -31,13 +31,6 @@ constexpr double kClearEnd = 2;
 /// thinner than this share of the trunk's or lies this far behind the hind limbs.
 constexpr double kTailWidth = 0.5, kTailBehind = 0.25;
 
-double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
-  const Vec3 ab = b - a;
-  const double l2 = dot(ab, ab);
-  const double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
-  return length(p - (a + ab * t));
-}
-
 std::string sided(const std::string& stem, int side) { return stem + (side > 0 ? ".L" : ".R"); }
 
 }  // namespace
@@ -259,12 +252,7 @@ std::vector<std::string> inferBodyParts(const Skeleton& sk, const CorrSkeleton& 
   for (int t : tops)
     if (!headLimb[t])
       for (int p = parent[t]; p >= 0 && onPath[p] < 0; p = parent[p]) carriesLimb[p] = 1;
-  double height = 1;  // world units per normalised unit
-  for (int i = 0; i < n; ++i)
-    if (c.nodes[i].length > 0) {
-      height = sk.bones[i].length / c.nodes[i].length;
-      break;
-    }
+  const double height = c.height;  // world units per normalised unit
   auto width = [&](int i) {
     const Bone& b = sk.bones[i];
     return b.part.empty() ? 0.0 : std::max(b.part.extents().x, b.part.extents().z) / height;

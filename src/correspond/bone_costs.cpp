@@ -90,6 +90,7 @@ CorrSkeleton normaliseSkeleton(const Skeleton& sk, double height,
     height = b.empty() ? 1 : std::max({b.extents().x, b.extents().y, b.extents().z});
     if (height <= 0) height = 1;
   }
+  c.height = height;
   Vec3 origin = ref >= 0 ? sk.bones[ref].head : Vec3{};
   const Mat3 rootFrame = ref >= 0 ? sk.bones[ref].frame : Mat3{};
   for (int i = 0; i < c.bones; ++i) {

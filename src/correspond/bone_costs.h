@@ -57,6 +57,8 @@ struct CorrSkeleton {
   /// Extent of all heads along the spine frame's axes (Node::headInSpineFrame), normalised.
   Vec3 spineExtent{1, 1, 1};
   int bones = 0;
+  /// World units per normalised unit: the rest height positions and lengths were divided by.
+  double height = 1;
   /// The body root (see NormaliseSettings::skipHelperRoots), -1 for an empty skeleton.
   int bodyRoot = -1;
   int virtualRoot() const { return bones; }

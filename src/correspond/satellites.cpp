@@ -4,7 +4,6 @@
 #include <limits>
 
 namespace charmix {
-namespace {
 
 double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
   Vec3 ab = b - a;
@@ -12,8 +11,6 @@ double segmentDistance(Vec3 p, Vec3 a, Vec3 b) {
   double t = l2 > 0 ? std::clamp(dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
   return length(p - (a + ab * t));
 }
-
-}  // namespace
 
 Satellites satellites(const Skeleton& sk, const CorrSkeleton& c) {
   Satellites out;

@@ -23,4 +23,7 @@ struct Satellites {
 
 Satellites satellites(const Skeleton& sk, const CorrSkeleton& c);
 
+/// Distance from `p` to the segment from `a` to `b` (a bone, head to tail).
+double segmentDistance(Vec3 p, Vec3 a, Vec3 b);
+
 }  // namespace charmix

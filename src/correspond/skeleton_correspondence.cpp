@@ -20,14 +20,6 @@ constexpr int kRepairRounds = 3;
 /// How far (in rest heights) a satellite's head may lie from its limb's end to continue it.
 constexpr double kSatelliteReach = 0.03;
 
-/// World units per normalised unit of `c` (the rest height it was normalised by).
-double restHeight(const Skeleton& sk, const CorrSkeleton& c, double given) {
-  if (given > 0) return given;
-  for (int i = 0; i < sk.size(); ++i)
-    if (c.nodes[i].length > 0) return sk.bones[i].length / c.nodes[i].length;
-  return 1;
-}
-
 /// The bones paired with `bone` (of the source side when `fromSource`), or none.
 std::vector<int> partnersOf(const std::vector<BonePair>& pairs, int bone, bool fromSource) {
   for (const BonePair& q : pairs) {
@@ -99,12 +91,10 @@ std::vector<std::pair<int, int>> satelliteConflicts(const Skeleton& S, const Cor
 /// with the foot below the thigh and shin its leg took. The pair breaks the hierarchy on
 /// the satellite's side; unify hangs it from the limb (buildUnifiedSkeleton) and pose
 /// carries the satellite with the limb (characterFromUnified).
-void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, double sourceHeight,
-                        const Skeleton& D, const CorrSkeleton& cd, double targetHeight,
-                        const BodyPartAgreement& parts, const MatchConstraints& user,
-                        std::vector<BonePair>& pairs) {
+void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, const Skeleton& D,
+                        const CorrSkeleton& cd, const BodyPartAgreement& parts,
+                        const MatchConstraints& user, std::vector<BonePair>& pairs) {
   for (const bool fromSource : {true, false}) {
-    const double height = fromSource ? sourceHeight : targetHeight;
     const Skeleton& A = fromSource ? S : D;
     const Skeleton& B = fromSource ? D : S;
     const CorrSkeleton& ca = fromSource ? cs : cd;
@@ -134,25 +124,23 @@ void pairLostSatellites(const Skeleton& S, const CorrSkeleton& cs, double source
       // Only a satellite that starts where its limb ends continues it: one whose head lies
       // off the limb's end (a horse's hoof control on the ground, ahead of the fetlock)
       // would part from the limb in the in-betweens.
-      if (limb < 0 || length(A.bones[top].head - A.bones[limb].tail) > kSatelliteReach * height)
+      if (limb < 0 || length(A.bones[top].head - A.bones[limb].tail) > kSatelliteReach * ca.height)
         continue;
       auto held = std::find_if(pairs.begin(), pairs.end(), [&](BonePair& p) {
         return !other(p).empty() && std::count(mine(p).begin(), mine(p).end(), limb);
       });
       if (held == pairs.end()) continue;
       const int q = other(*held).back();
+      // A bone of B the satellite may take: void, not forced void, of an agreeing part.
+      auto takes = [&](int b) {
+        return keepB[b] && !std::count(voidB.begin(), voidB.end(), b) && voidPair(b, false) >= 0 &&
+               agree(top, b);
+      };
       for (int r : B.bones[q].children) {
-        if (!keepB[r] || std::count(voidB.begin(), voidB.end(), r) || voidPair(r, false) < 0 ||
-            !agree(top, r))
-          continue;
+        if (!takes(r)) continue;
         std::vector<int> chain{r};
-        while (B.bones[chain.back()].children.size() == 1) {
-          const int next = B.bones[chain.back()].children[0];
-          if (!keepB[next] || std::count(voidB.begin(), voidB.end(), next) ||
-              voidPair(next, false) < 0 || !agree(top, next))
-            break;
-          chain.push_back(next);
-        }
+        while (B.bones[chain.back()].children.size() == 1 && takes(B.bones[chain.back()].children[0]))
+          chain.push_back(B.bones[chain.back()].children[0]);
         pairs.erase(pairs.begin() + voidPair(top, true));
         for (int b : chain) pairs.erase(pairs.begin() + voidPair(b, false));
         BonePair made;
@@ -188,14 +176,12 @@ std::string hierarchyBreak(const Skeleton& S, const Skeleton& D, const std::vect
 namespace {
 
 /// The recursion and Algorithm 1 under `constraints`, on normalised skeletons; no void
-/// run joins a forced pair.
+/// run joins a forced pair. `parts`: the body-part term's table, or null without it.
 SkeletonCorrespondence solve(const Skeleton& source, const CorrSkeleton& s, const Skeleton& target,
                              const CorrSkeleton& d, const CostSettings& settings,
-                             const MatchConstraints& constraints, const CostOverride& override) {
-  std::optional<BodyPartAgreement> parts;
-  if (settings.bodyPartWeight > 0 && !override.pair)
-    parts = bodyPartAgreement(source, s, target, d);
-  BoneCosts costs(s, d, settings, override, parts ? &*parts : nullptr);
+                             const MatchConstraints& constraints, const CostOverride& override,
+                             const BodyPartAgreement* parts) {
+  BoneCosts costs(s, d, settings, override, parts);
   // A matcher holds references to the costs and skeletons; the second pass (satellites)
   // gets its own, and chain costs are read from whichever pass is kept.
   std::optional<HierarchyMatcher> first, second;
@@ -293,7 +279,12 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
                                            const CostOverride& override) {
   const CorrSkeleton s = normaliseSkeleton(source, sourceHeight, settings.normalise);
   const CorrSkeleton d = normaliseSkeleton(target, targetHeight, settings.normalise);
-  SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override);
+  // The body parts depend on the skeletons alone: read once for every solve below.
+  std::optional<BodyPartAgreement> agreement;
+  if (settings.bodyPartWeight > 0 && !override.pair)
+    agreement = bodyPartAgreement(source, s, target, d);
+  const BodyPartAgreement* parts = agreement ? &*agreement : nullptr;
+  SkeletonCorrespondence out = solve(source, s, target, d, settings, constraints, override, parts);
   // Repairs: limbs both characters lose, tips lost beside a leaf, head chains one bone
   // off their head and, last, a head lost against one paired elsewhere, are forced into
   // the pairs the checks name and the rest re-solved, as a user's edits would be, unless
@@ -344,7 +335,7 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
         for (int x : partnersOf(out.pairs, pb, false))
           if (source.bones[x].parent == pa && !usedS[x]) more.sourceVoid.push_back(x), usedS[x] = 1;
       }
-    SkeletonCorrespondence again = solve(source, s, target, d, settings, more, override);
+    SkeletonCorrespondence again = solve(source, s, target, d, settings, more, override, parts);
     const bool tipsOnly =
         std::none_of(freshLimb.begin(), freshLimb.end(), [](char limb) { return limb; });
     if (again.feasible && tipsOnly && settings.repairsPinOtherLimbs &&
@@ -353,17 +344,14 @@ SkeletonCorrespondence correspondSkeletons(const Skeleton& source, double source
       // a head forced onto the head must not cost the arms their forelegs.
       for (auto [a, b] : otherLimbPairs(s, d, out.pairs, fresh))
         if (!usedS[a] && !usedD[b]) more.pairs.push_back({a, b}), usedS[a] = usedD[b] = 1;
-      again = solve(source, s, target, d, settings, more, override);
+      again = solve(source, s, target, d, settings, more, override, parts);
     }
     if (!again.feasible || movesOtherLimbs(s, d, out.pairs, again.pairs, fresh)) break;
     out = std::move(again);
     current = std::move(more);
   }
-  if (settings.bodyPartWeight > 0 && settings.satellitesMeetTheirParts && out.feasible &&
-      !override.pair)
-    pairLostSatellites(source, s, restHeight(source, s, sourceHeight), target, d,
-                       restHeight(target, d, targetHeight), bodyPartAgreement(source, s, target, d),
-                       constraints, out.pairs);
+  if (parts && settings.satellitesMeetTheirParts && out.feasible)
+    pairLostSatellites(source, s, target, d, *parts, constraints, out.pairs);
   return out;
 }
 
